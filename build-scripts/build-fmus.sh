@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Builds every FMU of the workspace into dist/<modelIdentifier>.fmu and refreshes
+# modelDescription/ from the variable tables.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+fmus=(quadrotor-tool-fmu)
+cargo build --release --locked $(printf -- '-p %s ' "${fmus[@]}")
+cargo run --release --locked -q -p fmu-build -- package target/release dist

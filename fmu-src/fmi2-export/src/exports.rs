@@ -1,0 +1,947 @@
+//! The C side: every FMI 2.0 CS function as a generic Rust function over a [`Model`]. The
+//! [`export_fmu!`](crate::export_fmu) macro instantiates them under their C names. This is
+//! where raw pointers become slices and strings, where the component is checked, and where
+//! panics stop.
+
+use std::any::Any;
+use std::cell::{Cell, RefCell};
+use std::ffi::{CStr, c_char, c_int};
+use std::panic::{self, AssertUnwindSafe};
+use std::sync::{LazyLock, Once};
+
+use crate::ffi::{
+    Boolean, CallbackFunctions, Component, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_MODEL_EXCHANGE,
+    FMI2_TRUE, FmiString, FmuStateHandle, Integer, Real, Status, ValueReference,
+};
+use crate::instance::{
+    Header, INSTANCE_MAGIC, Instance, StatusType, StatusValue, guid_hash, instance_name, masks,
+};
+use crate::logging::{Category, Logger};
+use crate::model::Model;
+use crate::model_description::{ModelDescription, check_table, model_description};
+use crate::state::Snapshot;
+use crate::variables::VariableTable;
+
+/// The static part of an FMU: its variable table and modelDescription, built once per
+/// loaded binary.
+pub struct Fmu<M: Model> {
+    pub table: VariableTable<M>,
+    pub description: ModelDescription,
+}
+
+impl<M: Model> Fmu<M> {
+    pub fn new() -> Self {
+        let mut table = VariableTable::default();
+        M::declare_variables(&mut table);
+        if let Err(problem) = check_table(&table) {
+            panic!(
+                "the variable table of {} is invalid: {problem}",
+                M::INFO.model_identifier
+            );
+        }
+        let description = model_description::<M>(&table);
+        Fmu { table, description }
+    }
+}
+
+impl<M: Model> Default for Fmu<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+pub type StaticFmu<M> = LazyLock<Fmu<M>>;
+
+thread_local! {
+    /// Set while this binary runs an FMI call on this thread: its panics are reported
+    /// through the FMI logger instead of the host's stderr.
+    static INSIDE_FMI_CALL: Cell<bool> = const { Cell::new(false) };
+    static PANIC_MESSAGE: RefCell<Option<String>> = const { RefCell::new(None) };
+}
+
+/// Chains a panic hook in front of the host's: panics inside this binary's FMI calls are
+/// recorded for the logger; all others go to the previous hook. The binary is linked with
+/// `-z nodelete`, so the hook's code stays mapped after the importer unloads the FMU.
+fn install_panic_hook() {
+    static INSTALL: Once = Once::new();
+    INSTALL.call_once(|| {
+        let previous = panic::take_hook();
+        panic::set_hook(Box::new(move |info| {
+            if INSIDE_FMI_CALL.with(Cell::get) {
+                let location = info
+                    .location()
+                    .map(|l| format!(" at {}:{}", l.file(), l.line()))
+                    .unwrap_or_default();
+                let text = payload_text(info.payload());
+                PANIC_MESSAGE.with(|m| *m.borrow_mut() = Some(format!("{text}{location}")));
+            } else {
+                previous(info);
+            }
+        }));
+    });
+}
+
+fn payload_text(payload: &(dyn Any + Send)) -> String {
+    if let Some(text) = payload.downcast_ref::<&str>() {
+        (*text).to_owned()
+    } else if let Some(text) = payload.downcast_ref::<String>() {
+        text.clone()
+    } else {
+        "a panic without a message".to_owned()
+    }
+}
+
+/// Runs `body`, turning a panic into `Err(message)`.
+fn catch_panic<T>(body: impl FnOnce() -> T) -> Result<T, String> {
+    let outer = INSIDE_FMI_CALL.with(|flag| flag.replace(true));
+    let result = panic::catch_unwind(AssertUnwindSafe(body));
+    INSIDE_FMI_CALL.with(|flag| flag.set(outer));
+    result.map_err(|payload| {
+        PANIC_MESSAGE
+            .with(|m| m.borrow_mut().take())
+            .unwrap_or_else(|| payload_text(&*payload))
+    })
+}
+
+/// The instance behind `c`, or `None` (logged where a logger is reachable).
+///
+/// # Safety
+/// `c` must be NULL or a pointer returned by an `fmi2Instantiate` of an FMU built with this
+/// layer that has not been freed.
+unsafe fn instance<'a, M: Model>(
+    fmu: &Fmu<M>,
+    c: Component,
+    function: &str,
+) -> Option<&'a mut Instance<M>> {
+    if c.is_null() {
+        return None;
+    }
+    // SAFETY: by the contract above, `c` points to an `Instance` of this layer, whose first
+    // field is the `#[repr(C)]` `Header`, identical in every FMU built with it.
+    let header = unsafe { &*(c as *const Header) };
+    if header.magic != INSTANCE_MAGIC {
+        return None;
+    }
+    if header.guid_hash != guid_hash(&fmu.description.guid) {
+        header.logger.log(
+            Status::Error,
+            Category::StatusError,
+            &format!(
+                "{function}: this component was instantiated from another FMU, not from {} (GUID {}); \
+                 pass each FMU its own instances",
+                M::INFO.model_identifier,
+                fmu.description.guid
+            ),
+        );
+        return None;
+    }
+    // SAFETY: magic and GUID match, so `c` is an `Instance<M>` of this binary's model.
+    Some(unsafe { &mut *(c as *mut Instance<M>) })
+}
+
+/// Runs an FMI function body on the instance behind `c`, catching panics.
+///
+/// # Safety
+/// As for [`instance`].
+unsafe fn with_instance<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    function: &'static str,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> Status {
+    // SAFETY: forwarded contract of `instance`.
+    let Some(instance) = (unsafe { instance(fmu, c, function) }) else {
+        return Status::Error;
+    };
+    let pointer: *mut Instance<M> = instance;
+    // SAFETY: `pointer` is the live instance; the closure holds the only borrow.
+    match catch_panic(|| body(unsafe { &mut *pointer })) {
+        Ok(status) => status,
+        Err(message) => {
+            // SAFETY: the closure's borrow ended when the panic unwound out of it.
+            unsafe { &mut *pointer }.enter_error_state(function, &message);
+            Status::Error
+        }
+    }
+}
+
+/// A C array as a slice; `Err` for a NULL pointer with a non-zero length.
+///
+/// # Safety
+/// A non-NULL `pointer` must point to `length` initialized values.
+unsafe fn slice<'a, T>(pointer: *const T, length: usize) -> Result<&'a [T], ()> {
+    if length == 0 {
+        Ok(&[])
+    } else if pointer.is_null() {
+        Err(())
+    } else {
+        // SAFETY: non-NULL and, by contract, `length` readable values.
+        Ok(unsafe { std::slice::from_raw_parts(pointer, length) })
+    }
+}
+
+/// # Safety
+/// A non-NULL `pointer` must point to `length` writable values.
+unsafe fn slice_mut<'a, T>(pointer: *mut T, length: usize) -> Result<&'a mut [T], ()> {
+    if length == 0 {
+        Ok(&mut [])
+    } else if pointer.is_null() {
+        Err(())
+    } else {
+        // SAFETY: non-NULL and, by contract, `length` writable values.
+        Ok(unsafe { std::slice::from_raw_parts_mut(pointer, length) })
+    }
+}
+
+/// # Safety
+/// A non-NULL `text` must be a NUL-terminated string.
+unsafe fn string<'a>(text: FmiString) -> Option<&'a str> {
+    if text.is_null() {
+        return None;
+    }
+    // SAFETY: non-NULL and NUL-terminated by contract.
+    unsafe { CStr::from_ptr(text) }.to_str().ok()
+}
+
+fn null_argument(
+    instance: &Instance<impl Model>,
+    function: &str,
+    argument: &str,
+    length: usize,
+) -> Status {
+    instance.log_error(
+        function,
+        &format!("{argument} is NULL but its length is {length}"),
+    );
+    Status::Error
+}
+
+pub fn get_types_platform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+pub fn get_version() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// # Safety
+/// Arguments as `fmi2Instantiate` receives them from an importer.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate<M: Model>(
+    fmu: &'static StaticFmu<M>,
+    name: FmiString,
+    fmu_type: c_int,
+    guid: FmiString,
+    _resource_location: FmiString,
+    functions: *const CallbackFunctions,
+    _visible: Boolean,
+    logging_on: Boolean,
+) -> Component {
+    if functions.is_null() {
+        return std::ptr::null_mut();
+    }
+    // SAFETY: non-NULL, and an importer passes a valid `fmi2CallbackFunctions`.
+    let functions = unsafe { *functions };
+    if functions.logger.is_none() {
+        return std::ptr::null_mut();
+    }
+    install_panic_hook();
+    // SAFETY: the importer passes NUL-terminated strings or NULL.
+    let (name_text, guid_text) = unsafe { (string(name), string(guid)) };
+    let outcome = catch_panic(|| {
+        let logger_named = |text: &str| {
+            Logger::new(
+                functions.logger,
+                functions.component_environment,
+                instance_name(text).unwrap_or_default(),
+                logging_on != FMI2_FALSE,
+            )
+        };
+        let refuse = |text: &str, message: String| {
+            logger_named(text).log(
+                Status::Error,
+                Category::StatusError,
+                &format!("fmi2Instantiate: {message}"),
+            );
+            std::ptr::null_mut()
+        };
+        let Some(name) = name_text.filter(|n| instance_name(n).is_some()) else {
+            return refuse(
+                "",
+                "instanceName must be a non-empty UTF-8 string".to_owned(),
+            );
+        };
+        if fmu_type != FMI2_CO_SIMULATION {
+            let asked = if fmu_type == FMI2_MODEL_EXCHANGE {
+                "Model Exchange (fmi2ModelExchange)".to_owned()
+            } else {
+                format!("fmuType {fmu_type}")
+            };
+            return refuse(
+                name,
+                format!(
+                    "{} is a Co-Simulation FMU only; {asked} was requested: instantiate it as fmi2CoSimulation",
+                    M::INFO.model_identifier
+                ),
+            );
+        }
+        let fmu: &'static Fmu<M> = fmu;
+        let expected = fmu.description.guid.as_str();
+        match guid_text {
+            Some(given) if given == expected => {}
+            given => {
+                return refuse(
+                    name,
+                    format!(
+                        "fmuGUID {given:?} does not match this binary's GUID {expected:?}: the modelDescription.xml and the \
+                         binary come from different builds; use the .fmu as built"
+                    ),
+                );
+            }
+        }
+        let instance = Box::new(Instance::new(&fmu.table, expected, logger_named(name)));
+        instance
+            .trace(|| format!("fmi2Instantiate(instanceName={name:?}, loggingOn={logging_on})"));
+        Box::into_raw(instance) as Component
+    });
+    outcome.unwrap_or(std::ptr::null_mut())
+}
+
+/// # Safety
+/// `c` as for [`instance`]; it must not be used afterwards.
+pub unsafe fn free_instance<M: Model>(fmu: &StaticFmu<M>, c: Component) {
+    // SAFETY: forwarded contract.
+    let Some(instance) = (unsafe { instance(fmu, c, "fmi2FreeInstance") }) else {
+        return;
+    };
+    let pointer: *mut Instance<M> = instance;
+    let _ = catch_panic(|| {
+        // SAFETY: live instance, only borrow.
+        let instance = unsafe { &mut *pointer };
+        if !masks::FREE_INSTANCE.contains(instance.phase()) {
+            instance.log_error(
+                "fmi2FreeInstance",
+                &format!("not allowed in state {}", instance.phase().name()),
+            );
+            return;
+        }
+        instance.trace(|| "fmi2FreeInstance()".to_owned());
+        instance.retire();
+        // SAFETY: made by `Box::into_raw` in `instantiate`; the importer gives it up here.
+        drop(unsafe { Box::from_raw(pointer) });
+    });
+}
+
+macro_rules! simple_call {
+    ($(#[$doc:meta])* $name:ident, $c_name:literal, $method:ident) => {
+        $(#[$doc])*
+        /// # Safety
+        /// `c` as an importer passes it.
+        pub unsafe fn $name<M: Model>(fmu: &StaticFmu<M>, c: Component) -> Status {
+            // SAFETY: forwarded contract.
+            unsafe { with_instance(fmu, c, $c_name, |i| i.$method()) }
+        }
+    };
+}
+
+simple_call!(
+    enter_initialization_mode,
+    "fmi2EnterInitializationMode",
+    enter_initialization_mode
+);
+simple_call!(
+    exit_initialization_mode,
+    "fmi2ExitInitializationMode",
+    exit_initialization_mode
+);
+simple_call!(terminate, "fmi2Terminate", terminate);
+simple_call!(reset, "fmi2Reset", reset);
+simple_call!(cancel_step, "fmi2CancelStep", cancel_step);
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn set_debug_logging<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    logging_on: Boolean,
+    count: usize,
+    categories: *const FmiString,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2SetDebugLogging", |instance| {
+            let Ok(pointers) = slice(categories, count) else {
+                return null_argument(instance, "fmi2SetDebugLogging", "categories", count);
+            };
+            let mut names = Vec::with_capacity(count);
+            for (i, &pointer) in pointers.iter().enumerate() {
+                match string(pointer) {
+                    Some(name) => names.push(name),
+                    None => {
+                        instance.log_error(
+                            "fmi2SetDebugLogging",
+                            &format!("categories[{i}] is NULL or not UTF-8"),
+                        );
+                        return Status::Error;
+                    }
+                }
+            }
+            instance.set_debug_logging(logging_on != FMI2_FALSE, &names)
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn setup_experiment<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    tolerance_defined: Boolean,
+    tolerance: Real,
+    start_time: Real,
+    stop_time_defined: Boolean,
+    stop_time: Real,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2SetupExperiment", |instance| {
+            instance.setup_experiment(
+                (tolerance_defined != FMI2_FALSE).then_some(tolerance),
+                start_time,
+                (stop_time_defined != FMI2_FALSE).then_some(stop_time),
+            )
+        })
+    }
+}
+
+macro_rules! get_values {
+    ($name:ident, $c_name:literal, $c_type:ty, $method:ident) => {
+        /// # Safety
+        /// Arguments as an importer passes them: `nvr` entries behind `vr` and `value`.
+        pub unsafe fn $name<M: Model>(
+            fmu: &StaticFmu<M>,
+            c: Component,
+            vr: *const ValueReference,
+            nvr: usize,
+            value: *mut $c_type,
+        ) -> Status {
+            // SAFETY: forwarded contract.
+            unsafe {
+                with_instance(fmu, c, $c_name, |instance| {
+                    let Ok(vr) = slice(vr, nvr) else {
+                        return null_argument(instance, $c_name, "vr", nvr);
+                    };
+                    let Ok(value) = slice_mut(value, nvr) else {
+                        return null_argument(instance, $c_name, "value", nvr);
+                    };
+                    instance.$method(vr, value)
+                })
+            }
+        }
+    };
+}
+
+get_values!(get_real, "fmi2GetReal", Real, get_real);
+get_values!(get_integer, "fmi2GetInteger", Integer, get_integer);
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_boolean<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    vr: *const ValueReference,
+    nvr: usize,
+    value: *mut Boolean,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2GetBoolean", |instance| {
+            let Ok(vr) = slice(vr, nvr) else {
+                return null_argument(instance, "fmi2GetBoolean", "vr", nvr);
+            };
+            let Ok(value) = slice_mut(value, nvr) else {
+                return null_argument(instance, "fmi2GetBoolean", "value", nvr);
+            };
+            let mut values = vec![false; nvr];
+            let status = instance.get_boolean(vr, &mut values);
+            if status <= Status::Warning {
+                for (out, v) in value.iter_mut().zip(values) {
+                    *out = if v { FMI2_TRUE } else { FMI2_FALSE };
+                }
+            }
+            status
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_string<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    vr: *const ValueReference,
+    nvr: usize,
+    value: *mut FmiString,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2GetString", |instance| {
+            let Ok(vr) = slice(vr, nvr) else {
+                return null_argument(instance, "fmi2GetString", "vr", nvr);
+            };
+            if slice_mut(value, nvr).is_err() {
+                return null_argument(instance, "fmi2GetString", "value", nvr);
+            }
+            instance.get_string(vr)
+        })
+    }
+}
+
+macro_rules! set_values {
+    ($name:ident, $c_name:literal, $c_type:ty, $method:ident) => {
+        /// # Safety
+        /// Arguments as an importer passes them: `nvr` entries behind `vr` and `value`.
+        pub unsafe fn $name<M: Model>(
+            fmu: &StaticFmu<M>,
+            c: Component,
+            vr: *const ValueReference,
+            nvr: usize,
+            value: *const $c_type,
+        ) -> Status {
+            // SAFETY: forwarded contract.
+            unsafe {
+                with_instance(fmu, c, $c_name, |instance| {
+                    let Ok(vr) = slice(vr, nvr) else {
+                        return null_argument(instance, $c_name, "vr", nvr);
+                    };
+                    let Ok(value) = slice(value, nvr) else {
+                        return null_argument(instance, $c_name, "value", nvr);
+                    };
+                    instance.$method(vr, value)
+                })
+            }
+        }
+    };
+}
+
+set_values!(set_real, "fmi2SetReal", Real, set_real);
+set_values!(set_integer, "fmi2SetInteger", Integer, set_integer);
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn set_boolean<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    vr: *const ValueReference,
+    nvr: usize,
+    value: *const Boolean,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2SetBoolean", |instance| {
+            let Ok(vr) = slice(vr, nvr) else {
+                return null_argument(instance, "fmi2SetBoolean", "vr", nvr);
+            };
+            let Ok(value) = slice(value, nvr) else {
+                return null_argument(instance, "fmi2SetBoolean", "value", nvr);
+            };
+            let mut values = Vec::with_capacity(nvr);
+            for (i, &v) in value.iter().enumerate() {
+                match v {
+                    FMI2_TRUE => values.push(true),
+                    FMI2_FALSE => values.push(false),
+                    other => {
+                        instance.log_error(
+                            "fmi2SetBoolean",
+                            &format!(
+                                "value[{i}] = {other} is neither fmi2True (1) nor fmi2False (0)"
+                            ),
+                        );
+                        return Status::Error;
+                    }
+                }
+            }
+            instance.set_boolean(vr, &values)
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn set_string<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    vr: *const ValueReference,
+    nvr: usize,
+    value: *const FmiString,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2SetString", |instance| {
+            let Ok(vr) = slice(vr, nvr) else {
+                return null_argument(instance, "fmi2SetString", "vr", nvr);
+            };
+            if slice(value, nvr).is_err() {
+                return null_argument(instance, "fmi2SetString", "value", nvr);
+            }
+            instance.set_string(vr)
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_fmu_state<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    state: *mut FmuStateHandle,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2GetFMUstate", |instance| {
+            if state.is_null() {
+                instance.log_error(
+                    "fmi2GetFMUstate",
+                    "FMUstate is NULL; pass a pointer to an fmi2FMUstate (NULL for a new one)",
+                );
+                return Status::Error;
+            }
+            match instance.get_fmu_state(*state as *const Snapshot<M>) {
+                Ok(handle) => {
+                    *state = handle as FmuStateHandle;
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn set_fmu_state<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    state: FmuStateHandle,
+) -> Status {
+    // SAFETY: forwarded contract; the handle is only compared, never dereferenced.
+    unsafe {
+        with_instance(fmu, c, "fmi2SetFMUstate", |instance| {
+            instance.set_fmu_state(state as *const Snapshot<M>)
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn free_fmu_state<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    state: *mut FmuStateHandle,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2FreeFMUstate", |instance| {
+            if state.is_null() {
+                return Status::Ok;
+            }
+            let status = instance.free_fmu_state(*state as *const Snapshot<M>);
+            if status == Status::Ok {
+                *state = std::ptr::null_mut();
+            }
+            status
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    state: FmuStateHandle,
+    size: *mut usize,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2SerializedFMUstateSize", |instance| {
+            if size.is_null() {
+                instance.log_error("fmi2SerializedFMUstateSize", "size is NULL");
+                return Status::Error;
+            }
+            match instance.serialized_fmu_state_size(state as *const Snapshot<M>) {
+                Ok(n) => {
+                    *size = n;
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them: `size` writable bytes behind `bytes`.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    state: FmuStateHandle,
+    bytes: *mut c_char,
+    size: usize,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2SerializeFMUstate", |instance| {
+            let Ok(buffer) = slice_mut(bytes.cast::<u8>(), size) else {
+                return null_argument(instance, "fmi2SerializeFMUstate", "serializedState", size);
+            };
+            match instance.serialize_fmu_state(state as *const Snapshot<M>, size) {
+                Ok(encoded) => {
+                    buffer[..encoded.len()].copy_from_slice(&encoded);
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them: `size` readable bytes behind `bytes`.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut FmuStateHandle,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2DeSerializeFMUstate", |instance| {
+            let Ok(bytes) = slice(bytes.cast::<u8>(), size) else {
+                return null_argument(instance, "fmi2DeSerializeFMUstate", "serializedState", size);
+            };
+            if state.is_null() {
+                instance.log_error(
+                    "fmi2DeSerializeFMUstate",
+                    "FMUstate is NULL; pass a pointer to an fmi2FMUstate",
+                );
+                return Status::Error;
+            }
+            match instance.deserialize_fmu_state(bytes, *state as *const Snapshot<M>) {
+                Ok(handle) => {
+                    *state = handle as FmuStateHandle;
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// `c` as an importer passes it; the other arguments are not read.
+pub unsafe fn get_directional_derivative<M: Model>(fmu: &StaticFmu<M>, c: Component) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2GetDirectionalDerivative", |instance| {
+            instance.unsupported(
+                "fmi2GetDirectionalDerivative",
+                masks::DIRECTIONAL_DERIVATIVE,
+                "providesDirectionalDerivative=\"false\"",
+            )
+        })
+    }
+}
+
+/// # Safety
+/// `c` as an importer passes it; the other arguments are not read.
+pub unsafe fn set_real_input_derivatives<M: Model>(fmu: &StaticFmu<M>, c: Component) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2SetRealInputDerivatives", |instance| {
+            instance.unsupported(
+                "fmi2SetRealInputDerivatives",
+                masks::SET_INPUT_DERIVATIVES,
+                "canInterpolateInputs=\"false\": inputs are held constant over a step",
+            )
+        })
+    }
+}
+
+/// # Safety
+/// `c` as an importer passes it; the other arguments are not read.
+pub unsafe fn get_real_output_derivatives<M: Model>(fmu: &StaticFmu<M>, c: Component) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2GetRealOutputDerivatives", |instance| {
+            instance.unsupported(
+                "fmi2GetRealOutputDerivatives",
+                masks::GET_OUTPUT_DERIVATIVES,
+                "maxOutputDerivativeOrder=\"0\"",
+            )
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn do_step<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    communication_point: Real,
+    step_size: Real,
+    _no_set_prior: Boolean,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, "fmi2DoStep", |instance| {
+            instance.do_step(communication_point, step_size)
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+unsafe fn status_query<M: Model, T>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    function: &'static str,
+    kind: c_int,
+    wanted: StatusType,
+    value: *mut T,
+    write: impl FnOnce(StatusValue) -> T,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, function, |instance| {
+            if value.is_null() {
+                instance.log_error(function, "value is NULL");
+                return Status::Error;
+            }
+            match instance.get_status(function, kind, wanted) {
+                Ok(result) => {
+                    *value = write(result);
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_status<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    kind: c_int,
+    value: *mut Status,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        status_query(
+            fmu,
+            c,
+            "fmi2GetStatus",
+            kind,
+            StatusType::Status,
+            value,
+            |_| Status::Ok,
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_real_status<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    kind: c_int,
+    value: *mut Real,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        status_query(
+            fmu,
+            c,
+            "fmi2GetRealStatus",
+            kind,
+            StatusType::Real,
+            value,
+            |v| match v {
+                StatusValue::LastSuccessfulTime(t) => t,
+                StatusValue::Terminated(_) => unreachable!("a Real status"),
+            },
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_integer_status<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    kind: c_int,
+    value: *mut Integer,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        status_query(
+            fmu,
+            c,
+            "fmi2GetIntegerStatus",
+            kind,
+            StatusType::Integer,
+            value,
+            |_| 0,
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_boolean_status<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    kind: c_int,
+    value: *mut Boolean,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        status_query(
+            fmu,
+            c,
+            "fmi2GetBooleanStatus",
+            kind,
+            StatusType::Boolean,
+            value,
+            |v| match v {
+                StatusValue::Terminated(true) => FMI2_TRUE,
+                _ => FMI2_FALSE,
+            },
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_string_status<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: Component,
+    kind: c_int,
+    value: *mut FmiString,
+) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        status_query(
+            fmu,
+            c,
+            "fmi2GetStringStatus",
+            kind,
+            StatusType::String,
+            value,
+            |_| std::ptr::null(),
+        )
+    }
+}

@@ -1,0 +1,144 @@
+//! Logging through the importer's callback, with FMI's standard categories.
+
+use std::ffi::CString;
+
+use crate::ffi::{CallbackLogger, ComponentEnvironment, Status};
+
+/// The log categories declared in `<LogCategories>`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    Events,
+    StatusWarning,
+    StatusDiscard,
+    StatusError,
+    StatusFatal,
+    All,
+}
+
+impl Category {
+    pub const ALL: [Category; 6] = [
+        Category::Events,
+        Category::StatusWarning,
+        Category::StatusDiscard,
+        Category::StatusError,
+        Category::StatusFatal,
+        Category::All,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Category::Events => "logEvents",
+            Category::StatusWarning => "logStatusWarning",
+            Category::StatusDiscard => "logStatusDiscard",
+            Category::StatusError => "logStatusError",
+            Category::StatusFatal => "logStatusFatal",
+            Category::All => "logAll",
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            Category::Events => "Initialization, steps that end early, state save and restore",
+            Category::StatusWarning => "Messages of calls that return fmi2Warning",
+            Category::StatusDiscard => "Messages of calls that return fmi2Discard",
+            Category::StatusError => "Messages of calls that return fmi2Error (always logged)",
+            Category::StatusFatal => "Messages of calls that return fmi2Fatal (always logged)",
+            Category::All => "Every FMI call with its arguments",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Category> {
+        Category::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The category of a message that explains a returned status.
+    pub fn for_status(status: Status) -> Category {
+        match status {
+            Status::Warning => Category::StatusWarning,
+            Status::Discard => Category::StatusDiscard,
+            Status::Error => Category::StatusError,
+            Status::Fatal => Category::StatusFatal,
+            Status::Ok | Status::Pending => Category::Events,
+        }
+    }
+}
+
+/// The importer's logger and which categories it asked for.
+pub struct Logger {
+    callback: CallbackLogger,
+    environment: ComponentEnvironment,
+    instance_name: CString,
+    enabled: [bool; 6],
+}
+
+impl Logger {
+    /// With `logging_on` every category is enabled; without it, only the messages that
+    /// explain a non-OK status (warnings, discards, errors).
+    pub fn new(
+        callback: CallbackLogger,
+        environment: ComponentEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        let mut logger = Logger {
+            callback,
+            environment,
+            instance_name,
+            enabled: [false; 6],
+        };
+        logger.set_all(logging_on);
+        if !logging_on {
+            for category in [Category::StatusWarning, Category::StatusDiscard] {
+                logger.enabled[category.index()] = true;
+            }
+        }
+        logger
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("<instance>")
+    }
+
+    pub fn set_all(&mut self, on: bool) {
+        self.enabled = [on; 6];
+    }
+
+    pub fn set(&mut self, category: Category, on: bool) {
+        self.enabled[category.index()] = on;
+    }
+
+    /// Errors and fatal errors are always logged: their reason must never be lost.
+    pub fn is_enabled(&self, category: Category) -> bool {
+        matches!(category, Category::StatusError | Category::StatusFatal)
+            || self.enabled[category.index()]
+    }
+
+    pub fn log(&self, status: Status, category: Category, message: &str) {
+        if !self.is_enabled(category) {
+            return;
+        }
+        let Some(callback) = self.callback else {
+            return;
+        };
+        // Interior NULs would cut the message short; show them instead.
+        let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+        let category = CString::new(category.name()).unwrap_or_default();
+        // SAFETY: `callback` is the importer's non-NULL logger, checked at instantiation; every
+        // pointer passed is a live NUL-terminated string owned here for the whole call, and the
+        // format "%s" consumes exactly the one string argument given after it.
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    }
+}

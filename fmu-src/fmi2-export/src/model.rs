@@ -1,0 +1,61 @@
+//! What a model supplies to the export layer: its identity, its variable table and its
+//! equations. Nothing here knows about C.
+
+use serde::{Serialize, de::DeserializeOwned};
+
+use crate::variables::VariableTable;
+
+/// `<DefaultExperiment>`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+/// The identity and documentation of an FMU.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelInfo {
+    /// `modelName` and `modelIdentifier` (the shared object's file name).
+    pub model_identifier: &'static str,
+    /// One-line `description`.
+    pub description: &'static str,
+    pub default_experiment: DefaultExperiment,
+    /// The body of `documentation/index.html` (an HTML fragment).
+    pub documentation_html: &'static str,
+}
+
+/// How a communication step ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepOutcome {
+    /// The step reached `currentCommunicationPoint + h`.
+    Complete,
+    /// The model could not go on: it stopped `elapsed` seconds into the step and keeps its
+    /// last good state. The importer is told `fmi2Discard` with `fmi2Terminated = true`.
+    Terminated { elapsed: f64, reason: String },
+}
+
+/// A model behind an FMU. The whole struct is the FMU state: `fmi2GetFMUstate` clones it,
+/// `fmi2SerializeFMUstate` serializes it.
+pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
+    const INFO: ModelInfo;
+
+    /// The model with every variable at its start value.
+    fn new() -> Self;
+
+    /// Declares every variable, in value-reference order.
+    fn declare_variables(table: &mut VariableTable<Self>);
+
+    /// Checks the parameters and sets up what depends on them, at
+    /// `fmi2ExitInitializationMode`. `Ok` carries warnings for the log (the call then
+    /// returns `fmi2Warning`); `Err` refuses initialization with a message that says what
+    /// is wrong and what to change.
+    fn exit_initialization_mode(&mut self, start_time: f64) -> Result<Vec<String>, String>;
+
+    /// Brings every calculated variable up to date with the inputs at `time`. Called
+    /// before any value is read after inputs or the state changed (direct feedthrough).
+    fn calculate_values(&mut self, time: f64) -> Result<(), String>;
+
+    /// Advances the model from `time` over `h > 0` with the inputs held.
+    fn do_step(&mut self, time: f64, h: f64) -> StepOutcome;
+}

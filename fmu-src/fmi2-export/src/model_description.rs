@@ -1,0 +1,266 @@
+//! Writes `modelDescription.xml` from a model's variable table, and derives the GUID from
+//! it: the GUID is a fingerprint of the interface, so any change to it gives a new GUID.
+
+use std::fmt::Write;
+
+use crate::logging::Category;
+use crate::model::Model;
+use crate::variables::{Access, Causality, Initial, Variable, VariableTable, format_real};
+
+/// SI base-unit exponents `(kg, m, s, rad)` of every unit an FMU of this layer may use.
+const UNITS: &[(&str, [i32; 4])] = &[
+    ("kg", [1, 0, 0, 0]),
+    ("m", [0, 1, 0, 0]),
+    ("s", [0, 0, 1, 0]),
+    ("rad", [0, 0, 0, 1]),
+    ("1/s", [0, 0, -1, 0]),
+    ("m/s", [0, 1, -1, 0]),
+    ("m/s2", [0, 1, -2, 0]),
+    ("rad/s", [0, 0, -1, 1]),
+    ("rad/s2", [0, 0, -2, 1]),
+    ("N", [1, 1, -2, 0]),
+    ("N.m", [1, 2, -2, 0]),
+    ("N/m", [1, 0, -2, 0]),
+    ("N.s/m", [1, 0, -1, 0]),
+    ("N.m.s", [1, 2, -1, 0]),
+    ("kg.m2", [1, 2, 0, 0]),
+];
+
+/// Whether the layer knows how to declare `unit` in `<UnitDefinitions>`.
+pub fn is_known_unit(unit: &str) -> bool {
+    UNITS.iter().any(|(name, _)| *name == unit)
+}
+
+/// Escapes text for an XML attribute value.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\n' => out.push_str("&#10;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
+
+/// FNV-1a, 64 bit, from a chosen offset basis.
+fn fnv1a(bytes: &[u8], basis: u64) -> u64 {
+    bytes.iter().fold(basis, |hash, &byte| {
+        (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01B3)
+    })
+}
+
+/// A 128-bit fingerprint of `text`, written as a GUID.
+fn fingerprint(text: &str) -> String {
+    let a = fnv1a(text.as_bytes(), 0xCBF2_9CE4_8422_2325);
+    let b = fnv1a(text.as_bytes(), 0x6C62_272E_07BB_0142);
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xFFFF,
+        a & 0xFFFF,
+        b >> 48,
+        b & 0xFFFF_FFFF_FFFF
+    )
+}
+
+/// The modelDescription.xml of `M` and its GUID.
+pub struct ModelDescription {
+    pub xml: String,
+    pub guid: String,
+}
+
+/// The generating tool, as written into the XML.
+pub const GENERATION_TOOL: &str = concat!("quadtool-fmu fmi2-export ", env!("CARGO_PKG_VERSION"));
+
+fn write_variable<M>(xml: &mut String, vr: usize, variable: &Variable<M>, defaults: &M) {
+    let _ = write!(
+        xml,
+        "    <ScalarVariable name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
+        escape(&variable.name),
+        escape(&variable.description),
+        variable.causality.name(),
+        variable.variability.name()
+    );
+    if let Some(initial) = variable.initial {
+        let _ = write!(xml, " initial=\"{}\"", initial.name());
+    }
+    xml.push_str(">\n      <");
+    xml.push_str(variable.base_type().name());
+    if let Some(unit) = variable.unit {
+        let _ = write!(xml, " unit=\"{}\"", escape(unit));
+    }
+    if let Some(min) = variable.min {
+        let _ = write!(xml, " min=\"{}\"", format_real(min));
+    }
+    if let Some(max) = variable.max {
+        let _ = write!(xml, " max=\"{}\"", format_real(max));
+    }
+    if variable.has_start() {
+        let _ = write!(xml, " start=\"{}\"", variable.start_text(defaults));
+    }
+    xml.push_str("/>\n    </ScalarVariable>\n");
+}
+
+fn write_unknown<M>(
+    xml: &mut String,
+    table: &VariableTable<M>,
+    index: usize,
+    with_dependencies: bool,
+) {
+    let _ = write!(xml, "      <Unknown index=\"{}\"", index + 1);
+    if with_dependencies {
+        let output = &table.variables()[index];
+        let dependencies: Vec<String> = table
+            .variables()
+            .iter()
+            .enumerate()
+            .filter(|(_, input)| table.depends_on(output, input))
+            .map(|(i, _)| (i + 1).to_string())
+            .collect();
+        let _ = write!(xml, " dependencies=\"{}\"", dependencies.join(" "));
+        if !dependencies.is_empty() {
+            let kinds = vec!["dependent"; dependencies.len()];
+            let _ = write!(xml, " dependenciesKind=\"{}\"", kinds.join(" "));
+        }
+    }
+    xml.push_str("/>\n");
+}
+
+/// Writes the modelDescription of `M` from its variable table.
+pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription {
+    let info = M::INFO;
+    let defaults = M::new();
+    let mut xml = String::with_capacity(64 * 1024);
+    let _ = write!(
+        xml,
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+<fmiModelDescription\n  fmiVersion=\"2.0\"\n  modelName=\"{id}\"\n  guid=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
+generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"0\">\n",
+        escape(info.description),
+        env!("CARGO_PKG_VERSION"),
+        id = info.model_identifier,
+    );
+    let _ = write!(
+        xml,
+        "  <CoSimulation\n    modelIdentifier=\"{}\"\n    canHandleVariableCommunicationStepSize=\"true\"\n    \
+canInterpolateInputs=\"false\"\n    maxOutputDerivativeOrder=\"0\"\n    canRunAsynchronuously=\"false\"\n    \
+canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
+canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"false\"/>\n",
+        info.model_identifier
+    );
+
+    let mut units: Vec<&str> = table.variables().iter().filter_map(|v| v.unit).collect();
+    units.sort_unstable();
+    units.dedup();
+    xml.push_str("  <UnitDefinitions>\n");
+    for unit in units {
+        let (_, [kg, m, s, rad]) = UNITS
+            .iter()
+            .find(|(name, _)| *name == unit)
+            .unwrap_or_else(|| panic!("unit {unit:?} is not in the export layer's unit table"));
+        let _ = write!(xml, "    <Unit name=\"{}\">\n      <BaseUnit", escape(unit));
+        for (exponent, symbol) in [(kg, "kg"), (m, "m"), (s, "s"), (rad, "rad")] {
+            if *exponent != 0 {
+                let _ = write!(xml, " {symbol}=\"{exponent}\"");
+            }
+        }
+        xml.push_str("/>\n    </Unit>\n");
+    }
+    xml.push_str("  </UnitDefinitions>\n");
+
+    xml.push_str("  <LogCategories>\n");
+    for category in Category::ALL {
+        let _ = writeln!(
+            xml,
+            "    <Category name=\"{}\" description=\"{}\"/>",
+            category.name(),
+            escape(category.description())
+        );
+    }
+    xml.push_str("  </LogCategories>\n");
+
+    let experiment = info.default_experiment;
+    let _ = writeln!(
+        xml,
+        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
+        format_real(experiment.start_time),
+        format_real(experiment.stop_time),
+        format_real(experiment.step_size)
+    );
+
+    xml.push_str("  <ModelVariables>\n");
+    for (vr, variable) in table.variables().iter().enumerate() {
+        let _ = writeln!(xml, "    <!-- {} -->", vr + 1);
+        write_variable(&mut xml, vr, variable, &defaults);
+    }
+    xml.push_str("  </ModelVariables>\n");
+
+    xml.push_str("  <ModelStructure>\n");
+    let outputs: Vec<usize> = (0..table.len())
+        .filter(|&i| table.variables()[i].causality == Causality::Output)
+        .collect();
+    if !outputs.is_empty() {
+        xml.push_str("    <Outputs>\n");
+        for &index in &outputs {
+            write_unknown(&mut xml, table, index, true);
+        }
+        xml.push_str("    </Outputs>\n");
+    }
+    // FMI 2.0, 2.2.8: outputs with initial approx/calculated and calculated parameters.
+    // Their dependencies are left out, meaning "may depend on every known".
+    let initial_unknowns: Vec<usize> = (0..table.len())
+        .filter(|&i| {
+            let v = &table.variables()[i];
+            (v.causality == Causality::Output
+                && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+                || v.causality == Causality::CalculatedParameter
+        })
+        .collect();
+    if !initial_unknowns.is_empty() {
+        xml.push_str("    <InitialUnknowns>\n");
+        for &index in &initial_unknowns {
+            write_unknown(&mut xml, table, index, false);
+        }
+        xml.push_str("    </InitialUnknowns>\n");
+    }
+    xml.push_str("  </ModelStructure>\n");
+    xml.push_str("</fmiModelDescription>\n");
+
+    let guid = fingerprint(&xml);
+    let xml = xml.replacen(GUID_PLACEHOLDER, &guid, 1);
+    ModelDescription { xml, guid }
+}
+
+/// Checks the table against FMI's rules that the builder cannot enforce by construction.
+pub fn check_table<M: Model>(table: &VariableTable<M>) -> Result<(), String> {
+    for variable in table.variables() {
+        if let Some(unit) = variable.unit
+            && !is_known_unit(unit)
+        {
+            return Err(format!(
+                "{}: unit {unit:?} is not in the export layer's unit table",
+                variable.name
+            ));
+        }
+        if variable.description.is_empty() {
+            return Err(format!(
+                "{}: every variable needs a description",
+                variable.name
+            ));
+        }
+        if !matches!(variable.access, Access::Real { .. }) && variable.unit.is_some() {
+            return Err(format!(
+                "{}: only Real variables carry a unit",
+                variable.name
+            ));
+        }
+    }
+    Ok(())
+}

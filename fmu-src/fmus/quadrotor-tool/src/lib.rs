@@ -1,0 +1,4 @@
+//! The `QuadrotorTool` FMU: the FMI 2.0 Co-Simulation functions over [`quadtool_fmus::plant::QuadrotorTool`].
+#![allow(non_snake_case)]
+
+fmi2_export::export_fmu!(quadtool_fmus::plant::QuadrotorTool);

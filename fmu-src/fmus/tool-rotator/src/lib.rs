@@ -1,0 +1,4 @@
+//! The `ToolRotator` FMU: the FMI 2.0 Co-Simulation functions over [`quadtool_fmus::rotator::ToolRotator`].
+#![allow(non_snake_case)]
+
+fmi2_export::export_fmu!(quadtool_fmus::rotator::ToolRotator);

@@ -1,0 +1,45 @@
+//! Model core of the tool-operating quadrotor of Lee & Ha, "Mechanics and control of
+//! quadrotors for tool operation": the plant (1), (2), (4), the tool-tip tracking law of
+//! Sec. 4.1, the tool-rotation laws of Sec. 4.2, reference trajectories and a spring-damper
+//! worksite.
+//!
+//! Frames follow the paper: the inertial frame {O} is North-East-Down (`e3` points down,
+//! gravity is `+g e3`), the body frame {B} is forward-right-down, `R` maps {B} to {O}, `w` is
+//! the body angular rate and `d` the tool-tip offset from the centre of mass, in {B}.
+//!
+//! Pure Rust: no I/O, no FFI, no allocation in the step and control-law functions. Every
+//! model function assumes parameters that passed their `validate`.
+
+use std::fmt;
+
+use serde::Serialize;
+
+pub mod plant;
+pub mod rotator;
+pub mod so3;
+pub mod tracker;
+pub mod trajectory;
+pub mod worksite;
+
+mod validate;
+
+#[cfg(test)]
+mod test_support;
+
+/// A parameter value that a model refuses.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct ParameterError {
+    /// FMI name of the offending variable (`"m"`, `"d[3]"`), or of its array (`"J"`) when the
+    /// fault is a property of the whole array, such as symmetry.
+    pub parameter: &'static str,
+    /// What was wrong: the value received and what is expected, as a sentence for the log.
+    pub message: String,
+}
+
+impl fmt::Display for ParameterError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ParameterError {}

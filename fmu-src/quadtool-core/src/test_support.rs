@@ -1,0 +1,59 @@
+//! Deterministic random inputs and comparisons for the unit tests.
+
+use nalgebra::{SMatrix, UnitQuaternion, Vector3};
+
+/// splitmix64: tiny, fast, and the same sequence on every machine.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [low, high).
+    pub fn uniform(&mut self, low: f64, high: f64) -> f64 {
+        // The top 53 bits fill an f64 mantissa exactly.
+        let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        low + (high - low) * unit
+    }
+
+    /// Each component uniform in [-scale, scale).
+    pub fn vector(&mut self, scale: f64) -> Vector3<f64> {
+        Vector3::new(
+            self.uniform(-scale, scale),
+            self.uniform(-scale, scale),
+            self.uniform(-scale, scale),
+        )
+    }
+
+    pub fn attitude(&mut self) -> UnitQuaternion<f64> {
+        UnitQuaternion::from_scaled_axis(self.vector(std::f64::consts::PI))
+    }
+}
+
+/// `‖actual − expected‖ ≤ tolerance · max(1, ‖expected‖)`: relative for large values,
+/// absolute near zero.
+#[track_caller]
+pub fn assert_close<const R: usize, const C: usize>(
+    actual: &SMatrix<f64, R, C>,
+    expected: &SMatrix<f64, R, C>,
+    tolerance: f64,
+) {
+    let error = (actual - expected).norm();
+    let scale = expected.norm().max(1.0);
+    assert!(
+        error <= tolerance * scale,
+        "|actual - expected| = {error:e} > {tolerance:e} * {scale}\nactual   = {actual}\nexpected = {expected}"
+    );
+}
+
+/// A change that spoils a valid parameter set, and the parameter that validation must blame.
+pub type Spoiled<P> = (&'static str, fn(&mut P));

@@ -1,0 +1,408 @@
+//! Tool-tip trajectory tracking, Sec. 4.1: the desired force (14), its allocation to thrust
+//! and angular acceleration through (8), and the attitude torque (15).
+
+use std::fmt;
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::ParameterError;
+use crate::validate;
+
+/// Smallest `|d3|`, m, that the allocation divides by; below it Prop. 1 refuses.
+pub const MIN_ABS_D3: f64 = 1e-3;
+
+/// The controller's model of the vehicle (its estimates) and its gains.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrackerParameters {
+    /// `m̂`, kg.
+    pub mass: f64,
+    /// `Ĵ`, body frame, kg m².
+    pub inertia: Matrix3<f64>,
+    /// `d̂`, m, in {B}.
+    pub tool_offset: Vector3<f64>,
+    /// `g`, m/s².
+    pub gravity: f64,
+    /// `k` of (14), N/m.
+    pub position_gain: f64,
+    /// `b` of (14), N s/m.
+    pub velocity_gain: f64,
+    /// `α` of (15), 1/s.
+    pub rate_gain: f64,
+    /// `β` of (15), N m s.
+    pub angular_damping: f64,
+    /// The measured contact force is `force_sensor_gain · f_e`.
+    pub force_sensor_gain: f64,
+    /// `ẇ3^d`, rad/s²: the yaw channel that (8) leaves free.
+    pub yaw_acceleration: f64,
+}
+
+impl Default for TrackerParameters {
+    fn default() -> Self {
+        Self {
+            mass: 1.0,
+            inertia: Matrix3::from_diagonal(&Vector3::new(0.02, 0.02, 0.04)),
+            tool_offset: Vector3::new(0.3, 0.0, -0.2),
+            gravity: 9.81,
+            position_gain: 4.0,
+            velocity_gain: 4.0,
+            rate_gain: 10.0,
+            angular_damping: 0.02,
+            force_sensor_gain: 1.0,
+            yaw_acceleration: 0.0,
+        }
+    }
+}
+
+/// A parameter set the law accepts but that will likely misbehave.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum TrackerWarning {
+    ToolBelowCentreOfMass { d3: f64 },
+}
+
+impl fmt::Display for TrackerWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::ToolBelowCentreOfMass { d3 } => write!(
+                f,
+                "d[3] = {d3} > 0 puts the tool tip below the centre of mass: by Prop. 2 the internal \
+                 dynamics of the tracking law are then unstable and the vehicle may escape in finite \
+                 time; mount the tool above the centre of mass (d3 < 0)"
+            ),
+        }
+    }
+}
+
+impl TrackerParameters {
+    /// Refuses what the law cannot run with; warns of what it runs badly with.
+    pub fn validate(&self) -> Result<Vec<TrackerWarning>, ParameterError> {
+        validate::vehicle(self.mass, &self.inertia, &self.tool_offset)?;
+        validate::non_negative(
+            "g",
+            self.gravity,
+            "gravitational acceleration along +D, in m/s^2",
+        )?;
+        validate::positive("k", self.position_gain, "the position gain of (14) in N/m")?;
+        validate::positive(
+            "b",
+            self.velocity_gain,
+            "the velocity gain of (14) in N s/m",
+        )?;
+        validate::positive(
+            "alpha",
+            self.rate_gain,
+            "the angular rate gain of (15) in 1/s",
+        )?;
+        validate::non_negative(
+            "beta",
+            self.angular_damping,
+            "the angular damping of (15) in N m s",
+        )?;
+        validate::finite(
+            "force_sensor_gain",
+            self.force_sensor_gain,
+            "the measured contact force is force_sensor_gain * f_e",
+        )?;
+        validate::finite(
+            "yaw_acceleration",
+            self.yaw_acceleration,
+            "the desired yaw acceleration in rad/s^2",
+        )?;
+
+        let d3 = self.tool_offset.z;
+        if d3.abs() < MIN_ABS_D3 {
+            return Err(validate::refuse(
+                "d[3]",
+                format!(
+                    "d[3] = {d3} m is too close to 0 (|d3| must be >= {MIN_ABS_D3} m): by Prop. 1, \
+                     with d3 = 0 the thrust and the angular accelerations cannot produce an arbitrary \
+                     tool-tip force u; mount the tool with a vertical offset from the centre of mass \
+                     (d3 < 0, above it, is recommended by Prop. 2)"
+                ),
+            ));
+        }
+        Ok(if d3 > 0.0 {
+            vec![TrackerWarning::ToolBelowCentreOfMass { d3 }]
+        } else {
+            Vec::new()
+        })
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrackerInputs {
+    /// `y`, m, in {O}.
+    pub tool_tip_position: Vector3<f64>,
+    /// `ẏ`, m/s, in {O}.
+    pub tool_tip_velocity: Vector3<f64>,
+    /// `R`, body to inertial.
+    pub rotation: Matrix3<f64>,
+    /// `w`, rad/s, in {B}.
+    pub angular_velocity: Vector3<f64>,
+    /// `y_d`, m.
+    pub reference_position: Vector3<f64>,
+    /// `ẏ_d`, m/s.
+    pub reference_velocity: Vector3<f64>,
+    /// `ÿ_d`, m/s².
+    pub reference_acceleration: Vector3<f64>,
+    /// `f_e`, N, in {O}, as the force sensor sees it before its gain.
+    pub contact_force: Vector3<f64>,
+}
+
+impl Default for TrackerInputs {
+    /// Level (`R = I`), everything else zero.
+    fn default() -> Self {
+        Self {
+            tool_tip_position: Vector3::zeros(),
+            tool_tip_velocity: Vector3::zeros(),
+            rotation: Matrix3::identity(),
+            angular_velocity: Vector3::zeros(),
+            reference_position: Vector3::zeros(),
+            reference_velocity: Vector3::zeros(),
+            reference_acceleration: Vector3::zeros(),
+            contact_force: Vector3::zeros(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TrackerOutputs {
+    /// `λ`, N.
+    pub thrust: f64,
+    /// `τ`, N m, in {B}.
+    pub torque: Vector3<f64>,
+    /// `ẇ^d`, rad/s², in {B}.
+    pub desired_angular_acceleration: Vector3<f64>,
+    /// `u` of (14), N, in {O}.
+    pub desired_force: Vector3<f64>,
+    /// `e = y − y_d`, m.
+    pub tracking_error: Vector3<f64>,
+}
+
+/// The tracking law. `desired_rate_integral` is `∫ ẇ^d dt` of (15), state that the caller owns
+/// and moves on with [`advance_rate_integral`]. Assumes parameters that passed `validate`.
+pub fn tracking_law(
+    p: &TrackerParameters,
+    input: &TrackerInputs,
+    desired_rate_integral: &Vector3<f64>,
+) -> TrackerOutputs {
+    let (m, d) = (p.mass, p.tool_offset);
+    let (r, w) = (&input.rotation, &input.angular_velocity);
+    let e3 = Vector3::z();
+
+    // The force sensor's reading f̂_e, cancelled in u so that m ÿ = u when the estimate is exact.
+    let measured_force = p.force_sensor_gain * input.contact_force;
+
+    // (14)
+    let tracking_error = input.tool_tip_position - input.reference_position;
+    let desired_force = m * input.reference_acceleration
+        - p.velocity_gain * (input.tool_tip_velocity - input.reference_velocity)
+        - p.position_gain * tracking_error
+        - measured_force;
+
+    // (8), in {B}: m S(d) ẇ + λ e3 = Rᵀ(−u + m g e3) + m S²(w) d =: v'
+    // (the paper's text has a stray R before S²(w); see DESIGN "Known slips").
+    let v = r.transpose() * (m * p.gravity * e3 - desired_force) + m * w.cross(&w.cross(&d));
+    // Rows of m S(d) ẇ: m(d2 ẇ3 − d3 ẇ2), m(d3 ẇ1 − d1 ẇ3), m(d1 ẇ2 − d2 ẇ1); ẇ3 is given.
+    let yaw_acceleration = p.yaw_acceleration;
+    let pitch_acceleration = (d.y * yaw_acceleration - v.x / m) / d.z;
+    let roll_acceleration = (v.y / m + d.x * yaw_acceleration) / d.z;
+    let thrust = v.z - m * (d.x * pitch_acceleration - d.y * roll_acceleration);
+    let desired_angular_acceleration =
+        Vector3::new(roll_acceleration, pitch_acceleration, yaw_acceleration);
+
+    // (15), plus the measured tool reaction d × Rᵀ f̂_e of (4): (15) neglects τ_c because
+    // f_e ≈ 0 in free flight, and subtracting the measurement keeps that true in contact.
+    // The tracker sees no contact torque τ_e, so none is compensated.
+    let measured_tool_torque = d.cross(&(r.transpose() * measured_force));
+    let rate_error = w - desired_rate_integral;
+    let torque = w.cross(&(p.inertia * w))
+        + p.inertia * (desired_angular_acceleration - p.rate_gain * rate_error)
+        - p.angular_damping * w
+        - measured_tool_torque;
+
+    TrackerOutputs {
+        thrust,
+        torque,
+        desired_angular_acceleration,
+        desired_force,
+        tracking_error,
+    }
+}
+
+/// `∫ ẇ^d dt` over one communication step of length `h`, with `ẇ^d` held over it.
+pub fn advance_rate_integral(
+    integral: &Vector3<f64>,
+    desired_angular_acceleration: &Vector3<f64>,
+    h: f64,
+) -> Vector3<f64> {
+    integral + desired_angular_acceleration * h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::so3::hat;
+    use crate::test_support::{Rng, Spoiled, assert_close};
+
+    fn random_inputs(rng: &mut Rng) -> TrackerInputs {
+        TrackerInputs {
+            tool_tip_position: rng.vector(2.0),
+            tool_tip_velocity: rng.vector(1.0),
+            rotation: rng.attitude().to_rotation_matrix().into_inner(),
+            angular_velocity: rng.vector(3.0),
+            reference_position: rng.vector(2.0),
+            reference_velocity: rng.vector(1.0),
+            reference_acceleration: rng.vector(2.0),
+            contact_force: rng.vector(5.0),
+        }
+    }
+
+    #[test]
+    fn allocation_produces_the_desired_force() {
+        let mut rng = Rng::new(11);
+        for case in 0..1000 {
+            let p = TrackerParameters {
+                mass: rng.uniform(0.5, 2.0),
+                tool_offset: Vector3::new(
+                    rng.uniform(-0.5, 0.5),
+                    if case % 2 == 0 {
+                        0.0
+                    } else {
+                        rng.uniform(-0.3, 0.3)
+                    },
+                    rng.uniform(-0.5, -0.05),
+                ),
+                force_sensor_gain: rng.uniform(0.9, 1.1),
+                yaw_acceleration: if case % 3 == 0 {
+                    0.0
+                } else {
+                    rng.uniform(-5.0, 5.0)
+                },
+                ..TrackerParameters::default()
+            };
+            let input = random_inputs(&mut rng);
+            let out = tracking_law(&p, &input, &rng.vector(1.0));
+            let (r, w, d) = (input.rotation, input.angular_velocity, p.tool_offset);
+            let w_dot = out.desired_angular_acceleration;
+            // (7): m R [S(ẇ^d) + S²(w)] d − λ R e3 + m g e3 = u
+            let produced = p.mass * r * (hat(&w_dot) + hat(&w) * hat(&w)) * d
+                - out.thrust * r * Vector3::z()
+                + p.mass * p.gravity * Vector3::z();
+            // Round-off of a few dozen products of terms of size m g; division by |d3| ≥ 0.05
+            // amplifies it by at most 20.
+            let scale = out.desired_force.norm().max(p.mass * p.gravity);
+            assert!(
+                (produced - out.desired_force).norm() <= 1e-12 * scale,
+                "case {case}"
+            );
+            assert_eq!(w_dot.z, p.yaw_acceleration);
+        }
+    }
+
+    #[test]
+    fn desired_force_and_torque_follow_14_and_15() {
+        let mut rng = Rng::new(12);
+        let p = TrackerParameters {
+            force_sensor_gain: 1.05,
+            angular_damping: 0.1,
+            ..TrackerParameters::default()
+        };
+        for _ in 0..100 {
+            let input = random_inputs(&mut rng);
+            let integral = rng.vector(1.0);
+            let out = tracking_law(&p, &input, &integral);
+            let e = input.tool_tip_position - input.reference_position;
+            let u = p.mass * input.reference_acceleration
+                - p.velocity_gain * (input.tool_tip_velocity - input.reference_velocity)
+                - p.position_gain * e
+                - p.force_sensor_gain * input.contact_force;
+            assert_eq!(out.tracking_error, e);
+            assert_close(&out.desired_force, &u, 1e-15);
+            let (w, j) = (input.angular_velocity, p.inertia);
+            let tool_torque = p
+                .tool_offset
+                .cross(&(input.rotation.transpose() * (1.05 * input.contact_force)));
+            let torque = w.cross(&(j * w))
+                + j * (out.desired_angular_acceleration - p.rate_gain * (w - integral))
+                - p.angular_damping * w
+                - tool_torque;
+            assert_close(&out.torque, &torque, 1e-14);
+        }
+    }
+
+    #[test]
+    fn hover_needs_m_g_and_no_torque() {
+        let p = TrackerParameters::default();
+        let out = tracking_law(&p, &TrackerInputs::default(), &Vector3::zeros());
+        assert_eq!(out.thrust, p.mass * p.gravity);
+        assert_eq!(out.torque, Vector3::zeros());
+        assert_eq!(out.desired_angular_acceleration, Vector3::zeros());
+    }
+
+    #[test]
+    fn rate_integral_moves_by_the_held_acceleration() {
+        let next = advance_rate_integral(
+            &Vector3::new(1.0, 2.0, 3.0),
+            &Vector3::new(10.0, -20.0, 0.0),
+            1e-3,
+        );
+        assert_close(&next, &Vector3::new(1.01, 1.98, 3.0), 1e-15);
+    }
+
+    #[test]
+    fn proposition_1_refuses_a_tool_level_with_the_centre_of_mass() {
+        for d3 in [0.0, 1e-4, -1e-4] {
+            let p = TrackerParameters {
+                tool_offset: Vector3::new(0.3, 0.0, d3),
+                ..TrackerParameters::default()
+            };
+            let error = p.validate().unwrap_err();
+            assert_eq!(error.parameter, "d[3]");
+            assert!(
+                error.message.contains("Prop. 1") && error.message.contains("d3 < 0"),
+                "{error}"
+            );
+        }
+    }
+
+    #[test]
+    fn proposition_2_warns_of_a_tool_below_the_centre_of_mass() {
+        assert_eq!(TrackerParameters::default().validate(), Ok(vec![]));
+        let p = TrackerParameters {
+            tool_offset: Vector3::new(0.3, 0.0, 0.2),
+            ..TrackerParameters::default()
+        };
+        let warnings = p.validate().unwrap();
+        assert_eq!(
+            warnings,
+            vec![TrackerWarning::ToolBelowCentreOfMass { d3: 0.2 }]
+        );
+        let text = warnings[0].to_string();
+        assert!(
+            text.contains("Prop. 2") && text.contains("finite time") && text.contains("d3 < 0"),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn validate_names_the_bad_parameter() {
+        let cases: [Spoiled<TrackerParameters>; 10] = [
+            ("m", |p| p.mass = 0.0),
+            ("J", |p| p.inertia[(2, 2)] = -1.0),
+            ("d[1]", |p| p.tool_offset.x = f64::NAN),
+            ("g", |p| p.gravity = f64::INFINITY),
+            ("k", |p| p.position_gain = 0.0),
+            ("b", |p| p.velocity_gain = -1.0),
+            ("alpha", |p| p.rate_gain = 0.0),
+            ("beta", |p| p.angular_damping = -0.01),
+            ("force_sensor_gain", |p| p.force_sensor_gain = f64::NAN),
+            ("yaw_acceleration", |p| p.yaw_acceleration = f64::INFINITY),
+        ];
+        for (parameter, spoil) in cases {
+            let mut p = TrackerParameters::default();
+            spoil(&mut p);
+            assert_eq!(p.validate().expect_err(parameter).parameter, parameter);
+        }
+    }
+}

@@ -1,0 +1,229 @@
+//! `QuadrotorTool`: the plant, a rigid body on SE(3) carrying the tool, (1), (2), (4).
+
+use fmi2_export::{
+    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
+    VariableTable,
+};
+use nalgebra::{Matrix3, Vector3};
+use quadtool_core::plant::{self, PlantInputs, PlantParameters, PlantState};
+use quadtool_core::so3;
+use serde::{Deserialize, Serialize};
+
+use crate::common::{MATRIX, PLANT_VEHICLE, VECTOR, element, refusal};
+
+/// What the plant reports besides its state, recomputed when the state changes.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct Outputs {
+    rotation: Matrix3<f64>,
+    tool_tip_position: Vector3<f64>,
+    tool_tip_velocity: Vector3<f64>,
+    roll: f64,
+    pitch: f64,
+    yaw: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct QuadrotorTool {
+    parameters: PlantParameters,
+    /// ZYX Euler angles of the initial attitude; they set `state.attitude` when written.
+    attitude_start: [f64; 3],
+    state: PlantState,
+    inputs: PlantInputs,
+    diverged: bool,
+    outputs: Outputs,
+}
+
+impl QuadrotorTool {
+    fn set_attitude_start(&mut self, axis: usize, angle: f64) {
+        self.attitude_start[axis] = angle;
+        let [roll, pitch, yaw] = self.attitude_start;
+        self.state.attitude = so3::attitude_from_euler_zyx(roll, pitch, yaw);
+    }
+}
+
+impl Model for QuadrotorTool {
+    const INFO: ModelInfo = ModelInfo {
+        model_identifier: "QuadrotorTool",
+        description: "Quadrotor with a rigidly attached tool (Lee & Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4",
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 10.0,
+            step_size: 1e-3,
+        },
+        documentation_html: include_str!("../doc/QuadrotorTool.html"),
+    };
+
+    fn new() -> Self {
+        let mut model = QuadrotorTool {
+            parameters: PlantParameters::default(),
+            attitude_start: [0.0; 3],
+            state: PlantState::default(),
+            inputs: PlantInputs::default(),
+            diverged: false,
+            outputs: Outputs::default(),
+        };
+        model.calculate_values(0.0).expect("the defaults are valid");
+        model
+    }
+
+    fn declare_variables(table: &mut VariableTable<Self>) {
+        declare_vehicle!(table, QuadrotorTool, parameters, PLANT_VEHICLE);
+        table
+            .add(
+                Declaration::real("roll_start", Shape::Scalar, "Initial roll angle (ZYX Euler)", |s: &Self, _| s.attitude_start[0])
+                    .parameter()
+                    .unit("rad")
+                    .set_real(|s, _, v| s.set_attitude_start(0, v)),
+            )
+            .add(
+                Declaration::real("pitch_start", Shape::Scalar, "Initial pitch angle (ZYX Euler)", |s: &Self, _| s.attitude_start[1])
+                    .parameter()
+                    .unit("rad")
+                    .set_real(|s, _, v| s.set_attitude_start(1, v)),
+            )
+            .add(
+                Declaration::real("yaw_start", Shape::Scalar, "Initial yaw angle (ZYX Euler)", |s: &Self, _| s.attitude_start[2])
+                    .parameter()
+                    .unit("rad")
+                    .set_real(|s, _, v| s.set_attitude_start(2, v)),
+            )
+            .add(
+                Declaration::real(
+                    "max_angular_rate",
+                    Shape::Scalar,
+                    "Escape threshold: |w| above it ends the simulation with fmi2Discard and diverged = true",
+                    |s: &Self, _| s.parameters.max_angular_rate,
+                )
+                .parameter()
+                .unit("rad/s")
+                .set_real(|s, _, v| s.parameters.max_angular_rate = v),
+            )
+            .add(
+                Declaration::real(
+                    "max_internal_step",
+                    Shape::Scalar,
+                    "Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this",
+                    |s: &Self, _| s.parameters.max_internal_step,
+                )
+                .parameter()
+                .unit("s")
+                .set_real(|s, _, v| s.parameters.max_internal_step = v),
+            )
+            .add(
+                Declaration::real("lambda", Shape::Scalar, "Thrust, along -D of {B}", |s: &Self, _| s.inputs.thrust)
+                    .input()
+                    .unit("N")
+                    .set_real(|s, _, v| s.inputs.thrust = v),
+            )
+            .add(
+                Declaration::real("tau", VECTOR, "Control torque, in {B}", |s: &Self, i| s.inputs.torque[i])
+                    .input()
+                    .unit("N.m")
+                    .set_real(|s, i, v| s.inputs.torque[i] = v),
+            )
+            .add(
+                Declaration::real("f_e", VECTOR, "Worksite force on the tool tip, in {O}", |s: &Self, i| s.inputs.contact_force[i])
+                    .input()
+                    .unit("N")
+                    .set_real(|s, i, v| s.inputs.contact_force[i] = v),
+            )
+            .add(
+                Declaration::real("tau_e", VECTOR, "Worksite torque on the tool, in {O}", |s: &Self, i| s.inputs.contact_torque[i])
+                    .input()
+                    .unit("N.m")
+                    .set_real(|s, i, v| s.inputs.contact_torque[i] = v),
+            )
+            .add(
+                Declaration::real("x", VECTOR, "Centre-of-mass position, in {O} (NED)", |s: &Self, i| s.state.position[i])
+                    .state_output()
+                    .unit("m")
+                    .set_real(|s, i, v| s.state.position[i] = v),
+            )
+            .add(
+                Declaration::real("v", VECTOR, "Centre-of-mass velocity, in {O}", |s: &Self, i| s.state.velocity[i])
+                    .state_output()
+                    .unit("m/s")
+                    .set_real(|s, i, v| s.state.velocity[i] = v),
+            )
+            .add(
+                Declaration::real("w", VECTOR, "Angular velocity of {B} relative to {O}, in {B}", |s: &Self, i| {
+                    s.state.angular_velocity[i]
+                })
+                .state_output()
+                .unit("rad/s")
+                .set_real(|s, i, v| s.state.angular_velocity[i] = v),
+            )
+            .add(
+                Declaration::real("R", MATRIX, "Rotation from {B} to {O}, row-major", |s: &Self, i| element(&s.outputs.rotation, i))
+                    .output(Dependencies::None),
+            )
+            .add(
+                Declaration::real("y", VECTOR, "Tool-tip position y = x + R d, in {O}", |s: &Self, i| s.outputs.tool_tip_position[i])
+                    .output(Dependencies::None)
+                    .unit("m"),
+            )
+            .add(
+                Declaration::real("y_dot", VECTOR, "Tool-tip velocity, in {O}", |s: &Self, i| s.outputs.tool_tip_velocity[i])
+                    .output(Dependencies::None)
+                    .unit("m/s"),
+            )
+            .add(
+                Declaration::real("roll", Shape::Scalar, "Roll angle (ZYX Euler) of R", |s: &Self, _| s.outputs.roll)
+                    .output(Dependencies::None)
+                    .unit("rad"),
+            )
+            .add(
+                Declaration::real("pitch", Shape::Scalar, "Pitch angle (ZYX Euler) of R", |s: &Self, _| s.outputs.pitch)
+                    .output(Dependencies::None)
+                    .unit("rad"),
+            )
+            .add(
+                Declaration::real("yaw", Shape::Scalar, "Yaw angle (ZYX Euler) of R", |s: &Self, _| s.outputs.yaw)
+                    .output(Dependencies::None)
+                    .unit("rad"),
+            )
+            .add(
+                Declaration::boolean(
+                    "diverged",
+                    "True once the motion escaped (non-finite state or |w| > max_angular_rate); the state is the last good one",
+                    |s: &Self| s.diverged,
+                )
+                .output(Dependencies::None),
+            );
+    }
+
+    fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
+        self.parameters.validate().map_err(refusal)?;
+        Ok(Vec::new())
+    }
+
+    fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
+        let d = &self.parameters.tool_offset;
+        let rotation = self.state.rotation();
+        let (roll, pitch, yaw) = so3::euler_zyx(&rotation);
+        self.outputs = Outputs {
+            rotation,
+            tool_tip_position: self.state.tool_tip_position(d),
+            tool_tip_velocity: self.state.tool_tip_velocity(d),
+            roll,
+            pitch,
+            yaw,
+        };
+        Ok(())
+    }
+
+    fn do_step(&mut self, _time: f64, h: f64) -> StepOutcome {
+        let advance = plant::advance(&self.parameters, &self.state, &self.inputs, h);
+        self.state = advance.state;
+        match advance.escape {
+            None => StepOutcome::Complete,
+            Some(escape) => {
+                self.diverged = true;
+                StepOutcome::Terminated {
+                    elapsed: advance.elapsed,
+                    reason: escape.to_string(),
+                }
+            }
+        }
+    }
+}

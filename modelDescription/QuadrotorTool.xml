@@ -1,0 +1,346 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="QuadrotorTool"
+  guid="{2d334760-237f-b87d-6543-7fbe2215e038}"
+  description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
+  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  version="0.1.0"
+  variableNamingConvention="structured"
+  numberOfEventIndicators="0">
+  <CoSimulation
+    modelIdentifier="QuadrotorTool"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, steps that end early, state save and restore"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error (always logged)"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal (always logged)"/>
+    <Category name="logAll" description="Every FMI call with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- 1 -->
+    <ScalarVariable name="m" valueReference="0" description="Mass of the vehicle with its tool" causality="parameter" variability="fixed">
+      <Real unit="kg" start="1"/>
+    </ScalarVariable>
+    <!-- 2 -->
+    <ScalarVariable name="J[1,1]" valueReference="1" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.02"/>
+    </ScalarVariable>
+    <!-- 3 -->
+    <ScalarVariable name="J[1,2]" valueReference="2" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="J[1,3]" valueReference="3" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 5 -->
+    <ScalarVariable name="J[2,1]" valueReference="4" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 6 -->
+    <ScalarVariable name="J[2,2]" valueReference="5" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.02"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="J[2,3]" valueReference="6" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 8 -->
+    <ScalarVariable name="J[3,1]" valueReference="7" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 9 -->
+    <ScalarVariable name="J[3,2]" valueReference="8" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 10 -->
+    <ScalarVariable name="J[3,3]" valueReference="9" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.04"/>
+    </ScalarVariable>
+    <!-- 11 -->
+    <ScalarVariable name="d[1]" valueReference="10" description="Tool-tip offset d from the centre of mass, in {B} (d3 &lt; 0: tool tip above the centre of mass)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.3"/>
+    </ScalarVariable>
+    <!-- 12 -->
+    <ScalarVariable name="d[2]" valueReference="11" description="Tool-tip offset d from the centre of mass, in {B} (d3 &lt; 0: tool tip above the centre of mass)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 13 -->
+    <ScalarVariable name="d[3]" valueReference="12" description="Tool-tip offset d from the centre of mass, in {B} (d3 &lt; 0: tool tip above the centre of mass)" causality="parameter" variability="fixed">
+      <Real unit="m" start="-0.2"/>
+    </ScalarVariable>
+    <!-- 14 -->
+    <ScalarVariable name="g" valueReference="13" description="Gravitational acceleration, along +D" causality="parameter" variability="fixed">
+      <Real unit="m/s2" start="9.81"/>
+    </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="roll_start" valueReference="14" description="Initial roll angle (ZYX Euler)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="pitch_start" valueReference="15" description="Initial pitch angle (ZYX Euler)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="yaw_start" valueReference="16" description="Initial yaw angle (ZYX Euler)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="max_angular_rate" valueReference="17" description="Escape threshold: |w| above it ends the simulation with fmi2Discard and diverged = true" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="50"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="max_internal_step" valueReference="18" description="Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.001"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="lambda" valueReference="19" description="Thrust, along -D of {B}" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="tau[1]" valueReference="20" description="Control torque, in {B}" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="tau[2]" valueReference="21" description="Control torque, in {B}" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="tau[3]" valueReference="22" description="Control torque, in {B}" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="f_e[1]" valueReference="23" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="f_e[2]" valueReference="24" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="f_e[3]" valueReference="25" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="tau_e[1]" valueReference="26" description="Worksite torque on the tool, in {O}" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="tau_e[2]" valueReference="27" description="Worksite torque on the tool, in {O}" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="tau_e[3]" valueReference="28" description="Worksite torque on the tool, in {O}" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="x[1]" valueReference="29" description="Centre-of-mass position, in {O} (NED)" causality="output" variability="continuous" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="x[2]" valueReference="30" description="Centre-of-mass position, in {O} (NED)" causality="output" variability="continuous" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="x[3]" valueReference="31" description="Centre-of-mass position, in {O} (NED)" causality="output" variability="continuous" initial="exact">
+      <Real unit="m" start="-1"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="v[1]" valueReference="32" description="Centre-of-mass velocity, in {O}" causality="output" variability="continuous" initial="exact">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="v[2]" valueReference="33" description="Centre-of-mass velocity, in {O}" causality="output" variability="continuous" initial="exact">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="v[3]" valueReference="34" description="Centre-of-mass velocity, in {O}" causality="output" variability="continuous" initial="exact">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="w[1]" valueReference="35" description="Angular velocity of {B} relative to {O}, in {B}" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 37 -->
+    <ScalarVariable name="w[2]" valueReference="36" description="Angular velocity of {B} relative to {O}, in {B}" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="w[3]" valueReference="37" description="Angular velocity of {B} relative to {O}, in {B}" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="R[1,1]" valueReference="38" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="R[1,2]" valueReference="39" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 41 -->
+    <ScalarVariable name="R[1,3]" valueReference="40" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 42 -->
+    <ScalarVariable name="R[2,1]" valueReference="41" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 43 -->
+    <ScalarVariable name="R[2,2]" valueReference="42" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 44 -->
+    <ScalarVariable name="R[2,3]" valueReference="43" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="R[3,1]" valueReference="44" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="R[3,2]" valueReference="45" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="R[3,3]" valueReference="46" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="y[1]" valueReference="47" description="Tool-tip position y = x + R d, in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="y[2]" valueReference="48" description="Tool-tip position y = x + R d, in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 50 -->
+    <ScalarVariable name="y[3]" valueReference="49" description="Tool-tip position y = x + R d, in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 51 -->
+    <ScalarVariable name="y_dot[1]" valueReference="50" description="Tool-tip velocity, in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 52 -->
+    <ScalarVariable name="y_dot[2]" valueReference="51" description="Tool-tip velocity, in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 53 -->
+    <ScalarVariable name="y_dot[3]" valueReference="52" description="Tool-tip velocity, in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 54 -->
+    <ScalarVariable name="roll" valueReference="53" description="Roll angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- 55 -->
+    <ScalarVariable name="pitch" valueReference="54" description="Pitch angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- 56 -->
+    <ScalarVariable name="yaw" valueReference="55" description="Yaw angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- 57 -->
+    <ScalarVariable name="diverged" valueReference="56" description="True once the motion escaped (non-finite state or |w| &gt; max_angular_rate); the state is the last good one" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
