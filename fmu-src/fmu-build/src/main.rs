@@ -14,6 +14,10 @@ use std::process::ExitCode;
 use fmi2_export::variables::Variable;
 use fmi2_export::{Fmu, Model};
 use quadtool_fmus::plant::QuadrotorTool;
+use quadtool_fmus::rotator::ToolRotator;
+use quadtool_fmus::tracker::ToolTipTracker;
+use quadtool_fmus::trajectory::ToolTipTrajectory;
+use quadtool_fmus::worksite::Worksite;
 use zip::write::SimpleFileOptions;
 
 /// One FMU of the workspace, type-erased for the packager.
@@ -34,7 +38,13 @@ fn entry<M: Model>() -> Entry {
 
 /// Every FMU this workspace builds.
 fn entries() -> Vec<Entry> {
-    vec![entry::<QuadrotorTool>()]
+    vec![
+        entry::<QuadrotorTool>(),
+        entry::<ToolTipTracker>(),
+        entry::<ToolRotator>(),
+        entry::<ToolTipTrajectory>(),
+        entry::<Worksite>(),
+    ]
 }
 
 fn escape(text: &str) -> String {

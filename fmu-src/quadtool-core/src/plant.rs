@@ -313,14 +313,12 @@ impl<'a> Dynamics<'a> {
         let (p, u) = (self.parameters, self.inputs);
         let e3 = Vector3::z();
         // R must be a rotation even at stages off the unit sphere.
-        let rotation = UnitQuaternion::new_normalize(point.attitude);
+        let r = UnitQuaternion::new_normalize(point.attitude).to_rotation_matrix();
+        let r_t = r.transpose();
         // (1): m ẍ = −λ R e3 + m g e3 + f_e
-        let acceleration = (u.contact_force - u.thrust * (rotation * e3)) / p.mass + p.gravity * e3;
+        let acceleration = (u.contact_force - u.thrust * (r * e3)) / p.mass + p.gravity * e3;
         // (4): τ_c = d × Rᵀ f_e + Rᵀ τ_e; f_e and τ_e are held in {O}, so τ_c turns with R.
-        let tool_torque = p
-            .tool_offset
-            .cross(&rotation.inverse_transform_vector(&u.contact_force))
-            + rotation.inverse_transform_vector(&u.contact_torque);
+        let tool_torque = p.tool_offset.cross(&(r_t * u.contact_force)) + r_t * u.contact_torque;
         // (2): J ẇ + w × J w = τ + τ_c
         let w = point.angular_velocity;
         let angular_acceleration =

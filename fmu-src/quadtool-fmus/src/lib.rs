@@ -7,3 +7,7 @@
 mod common;
 
 pub mod plant;
+pub mod rotator;
+pub mod tracker;
+pub mod trajectory;
+pub mod worksite;

@@ -1,0 +1,358 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="ToolTipTracker"
+  guid="{f381c350-4164-b926-d195-2a95bf36b69f}"
+  description="Tool-tip trajectory tracking law of Lee &amp; Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)"
+  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  version="0.1.0"
+  variableNamingConvention="structured"
+  numberOfEventIndicators="0">
+  <CoSimulation
+    modelIdentifier="ToolTipTracker"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m.s">
+      <BaseUnit kg="1" m="2" s="-1"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, steps that end early, state save and restore"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error (always logged)"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal (always logged)"/>
+    <Category name="logAll" description="Every FMI call with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- 1 -->
+    <ScalarVariable name="m" valueReference="0" description="The controller's estimate of the vehicle's mass" causality="parameter" variability="fixed">
+      <Real unit="kg" start="1"/>
+    </ScalarVariable>
+    <!-- 2 -->
+    <ScalarVariable name="J[1,1]" valueReference="1" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.02"/>
+    </ScalarVariable>
+    <!-- 3 -->
+    <ScalarVariable name="J[1,2]" valueReference="2" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="J[1,3]" valueReference="3" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 5 -->
+    <ScalarVariable name="J[2,1]" valueReference="4" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 6 -->
+    <ScalarVariable name="J[2,2]" valueReference="5" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.02"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="J[2,3]" valueReference="6" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 8 -->
+    <ScalarVariable name="J[3,1]" valueReference="7" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 9 -->
+    <ScalarVariable name="J[3,2]" valueReference="8" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0"/>
+    </ScalarVariable>
+    <!-- 10 -->
+    <ScalarVariable name="J[3,3]" valueReference="9" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.04"/>
+    </ScalarVariable>
+    <!-- 11 -->
+    <ScalarVariable name="d[1]" valueReference="10" description="The controller's estimate of the tool-tip offset d, in {B}" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.3"/>
+    </ScalarVariable>
+    <!-- 12 -->
+    <ScalarVariable name="d[2]" valueReference="11" description="The controller's estimate of the tool-tip offset d, in {B}" causality="parameter" variability="fixed">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 13 -->
+    <ScalarVariable name="d[3]" valueReference="12" description="The controller's estimate of the tool-tip offset d, in {B}" causality="parameter" variability="fixed">
+      <Real unit="m" start="-0.2"/>
+    </ScalarVariable>
+    <!-- 14 -->
+    <ScalarVariable name="g" valueReference="13" description="The controller's value of the gravitational acceleration" causality="parameter" variability="fixed">
+      <Real unit="m/s2" start="9.81"/>
+    </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="k" valueReference="14" description="Position gain of the desired force (14)" causality="parameter" variability="fixed">
+      <Real unit="N/m" start="4"/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="b" valueReference="15" description="Velocity gain of the desired force (14)" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" start="4"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="alpha" valueReference="16" description="Angular-rate gain alpha of the attitude torque (15)" causality="parameter" variability="fixed">
+      <Real unit="1/s" start="10"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="beta" valueReference="17" description="Angular damping beta of the attitude torque (15)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" start="0.02"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="force_sensor_gain" valueReference="18" description="The force sensor reads force_sensor_gain * f_e (1 = exact); the reading is cancelled in (14)" causality="parameter" variability="fixed">
+      <Real start="1"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="yaw_acceleration" valueReference="19" description="Desired yaw angular acceleration w_dot_d[3], kept in row 2 of the allocation (8)" causality="parameter" variability="fixed">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="y[1]" valueReference="20" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="y[2]" valueReference="21" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="y[3]" valueReference="22" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="y_dot[1]" valueReference="23" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="y_dot[2]" valueReference="24" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="y_dot[3]" valueReference="25" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="R[1,1]" valueReference="26" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="1"/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="R[1,2]" valueReference="27" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="R[1,3]" valueReference="28" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="R[2,1]" valueReference="29" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="R[2,2]" valueReference="30" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="1"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="R[2,3]" valueReference="31" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="R[3,1]" valueReference="32" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="R[3,2]" valueReference="33" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="R[3,3]" valueReference="34" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="1"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="w[1]" valueReference="35" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 37 -->
+    <ScalarVariable name="w[2]" valueReference="36" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="w[3]" valueReference="37" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="y_d[1]" valueReference="38" description="Desired tool-tip position, in {O}" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="y_d[2]" valueReference="39" description="Desired tool-tip position, in {O}" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 41 -->
+    <ScalarVariable name="y_d[3]" valueReference="40" description="Desired tool-tip position, in {O}" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 42 -->
+    <ScalarVariable name="y_d_dot[1]" valueReference="41" description="Desired tool-tip velocity, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 43 -->
+    <ScalarVariable name="y_d_dot[2]" valueReference="42" description="Desired tool-tip velocity, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 44 -->
+    <ScalarVariable name="y_d_dot[3]" valueReference="43" description="Desired tool-tip velocity, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="y_d_ddot[1]" valueReference="44" description="Desired tool-tip acceleration, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="y_d_ddot[2]" valueReference="45" description="Desired tool-tip acceleration, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="y_d_ddot[3]" valueReference="46" description="Desired tool-tip acceleration, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="f_e[1]" valueReference="47" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="f_e[2]" valueReference="48" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 50 -->
+    <ScalarVariable name="f_e[3]" valueReference="49" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 51 -->
+    <ScalarVariable name="lambda" valueReference="50" description="Thrust command, from (8)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 52 -->
+    <ScalarVariable name="tau[1]" valueReference="51" description="Torque command (15), in {B}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 53 -->
+    <ScalarVariable name="tau[2]" valueReference="52" description="Torque command (15), in {B}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 54 -->
+    <ScalarVariable name="tau[3]" valueReference="53" description="Torque command (15), in {B}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- 55 -->
+    <ScalarVariable name="w_dot_d[1]" valueReference="54" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- 56 -->
+    <ScalarVariable name="w_dot_d[2]" valueReference="55" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- 57 -->
+    <ScalarVariable name="w_dot_d[3]" valueReference="56" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- 58 -->
+    <ScalarVariable name="u[1]" valueReference="57" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 59 -->
+    <ScalarVariable name="u[2]" valueReference="58" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 60 -->
+    <ScalarVariable name="u[3]" valueReference="59" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 61 -->
+    <ScalarVariable name="e[1]" valueReference="60" description="Tracking error e = y - y_d, in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="e[2]" valueReference="61" description="Tracking error e = y - y_d, in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="e[3]" valueReference="62" description="Tracking error e = y - y_d, in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="51" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="52" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="53" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="54" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="55" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="56" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="57" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="58" dependencies="21 22 23 24 25 26 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="59" dependencies="21 22 23 24 25 26 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="60" dependencies="21 22 23 24 25 26 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="61" dependencies="21 22 23 39 40 41" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="62" dependencies="21 22 23 39 40 41" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="63" dependencies="21 22 23 39 40 41" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
