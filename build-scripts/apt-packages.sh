@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Installs the Debian packages the project needs, if they are missing.
+set -euo pipefail
+needed=()
+command -v cc >/dev/null || needed+=(gcc)
+command -v nm >/dev/null || needed+=(binutils)
+command -v unzip >/dev/null || needed+=(unzip)
+python3 -c 'import venv, ensurepip' 2>/dev/null || needed+=(python3-venv)
+if [ ${#needed[@]} -gt 0 ]; then
+  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq "${needed[@]}"
+fi

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The main job: build every FMU, then run the paper's scenarios, writing out/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./build-scripts/apt-packages.sh
+./build-scripts/python-env.sh
+./build-scripts/build-fmus.sh
+.venv/bin/python build-scripts/hover.py

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The whole test suite: formatting, lints, the Rust tests, the FMUs built and packaged,
+# then the FMPy/libcosim tests against them. Installs what it needs itself.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n== %s\n' "$*"; }
+
+step "Debian packages"
+./build-scripts/apt-packages.sh
+
+step "Python environment (.venv, pinned requirements.txt)"
+./build-scripts/python-env.sh
+
+step "cargo fmt --check"
+cargo fmt --all --check
+
+step "cargo clippy"
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
+step "cargo test"
+cargo test --workspace --locked --release
+
+step "build and package the FMUs"
+./build-scripts/build-fmus.sh
+git diff --exit-code -- modelDescription/ || {
+  echo "modelDescription/ changed when the FMUs were built: commit the regenerated files" >&2
+  exit 1
+}
+
+step "pytest (FMPy, libcosim)"
+.venv/bin/python -m pytest tests -q -p no:cacheprovider
