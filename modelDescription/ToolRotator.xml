@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolRotator"
-  guid="{c5180730-e7fd-1507-cd47-c0a7a7a5e990}"
+  guid="{444fc5a4-96d6-c38a-a983-cd5a1c9fcc4b}"
   description="Tool-rotation laws of Lee &amp; Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -22,6 +22,9 @@
   <UnitDefinitions>
     <Unit name="1/s">
       <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
     </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -132,7 +135,7 @@
     </ScalarVariable>
     <!-- 19 -->
     <ScalarVariable name="beta" valueReference="18" description="Angle gain of the attitude torque (19)" causality="parameter" variability="fixed">
-      <Real unit="1/s" start="100"/>
+      <Real unit="1/s2" start="100"/>
     </ScalarVariable>
     <!-- 20 -->
     <ScalarVariable name="force_sensor_gain" valueReference="19" description="The sensors read force_sensor_gain * f_e and * tau_e (1 = exact); the reaction tau_c (4) is compensated from the readings" causality="parameter" variability="fixed">

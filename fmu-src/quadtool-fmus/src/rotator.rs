@@ -101,7 +101,7 @@ impl Model for ToolRotator {
             .add(parameter(
                 "beta",
                 "Angle gain of the attitude torque (19)",
-                Some("1/s"),
+                Some("1/s2"),
                 |s, _| s.parameters.beta,
                 |s, _, v| s.parameters.beta = v,
             ))
