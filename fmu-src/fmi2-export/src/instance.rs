@@ -394,7 +394,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// Reads values of one base type into `values`, all or nothing.
+    /// Reads values of one base type into `values`; every value reference is checked first.
     fn get_values<T: Copy>(
         &mut self,
         function: &str,
@@ -407,6 +407,9 @@ impl<M: Model> Instance<M> {
         self.call(function, masks::GET_VALUES, |s| {
             if value_references.is_empty() {
                 return Ok(Status::Ok);
+            }
+            for &value_reference in value_references {
+                s.variable(value_reference, expected)?;
             }
             s.update_values()?;
             for (value_reference, value) in value_references.iter().zip(values.iter_mut()) {

@@ -67,7 +67,9 @@ impl Category {
     }
 }
 
-/// The importer's logger and which categories it asked for.
+/// The importer's logger and which categories it asked for. `repr(C)` because it is part of
+/// the instance header that every FMU of this layer reads the same way.
+#[repr(C)]
 pub struct Logger {
     callback: CallbackLogger,
     environment: ComponentEnvironment,

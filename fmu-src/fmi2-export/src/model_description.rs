@@ -48,7 +48,8 @@ pub fn escape(text: &str) -> String {
     out
 }
 
-const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
+/// Stands for the GUID in the text that is fingerprinted.
+pub const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
 
 /// FNV-1a, 64 bit, from a chosen offset basis.
 fn fnv1a(bytes: &[u8], basis: u64) -> u64 {
@@ -58,7 +59,7 @@ fn fnv1a(bytes: &[u8], basis: u64) -> u64 {
 }
 
 /// A 128-bit fingerprint of `text`, written as a GUID.
-fn fingerprint(text: &str) -> String {
+pub fn fingerprint(text: &str) -> String {
     let a = fnv1a(text.as_bytes(), 0xCBF2_9CE4_8422_2325);
     let b = fnv1a(text.as_bytes(), 0x6C62_272E_07BB_0142);
     format!(

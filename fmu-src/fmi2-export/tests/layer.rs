@@ -1,0 +1,453 @@
+//! The export layer on a small model, through its safe API: the variable table, the
+//! modelDescription writer, the state machine, value access and saved states.
+
+use std::sync::LazyLock;
+
+use fmi2_export::ffi::Status;
+use fmi2_export::instance::Instance;
+use fmi2_export::logging::Logger;
+use fmi2_export::state::{self, Phase, Snapshot};
+use fmi2_export::{
+    Declaration, DefaultExperiment, Dependencies, Fmu, Model, ModelInfo, Shape, StepOutcome,
+    VariableTable,
+};
+use serde::{Deserialize, Serialize};
+
+/// `x' = -p x + u`, integrated exactly over a step; `y = 2 x + u` has direct feedthrough.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Decay {
+    rate: f64,
+    input: f64,
+    state: [f64; 2],
+    output: f64,
+    mode: i32,
+    stopped: bool,
+}
+
+impl Model for Decay {
+    const INFO: ModelInfo = ModelInfo {
+        model_identifier: "Decay",
+        description: "First-order decay & \"test\" <model>",
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.1,
+        },
+        documentation_html: "<p>test</p>",
+    };
+
+    fn new() -> Self {
+        Decay {
+            rate: 0.5,
+            input: 0.0,
+            state: [1.0, -2.0],
+            output: 2.0,
+            mode: 1,
+            stopped: false,
+        }
+    }
+
+    fn declare_variables(table: &mut VariableTable<Self>) {
+        table
+            .add(
+                Declaration::real("p", Shape::Scalar, "decay rate", |s: &Self, _| s.rate)
+                    .parameter()
+                    .unit("1/s")
+                    .set_real(|s, _, v| s.rate = v),
+            )
+            .add(
+                Declaration::integer("mode", "a mode", |s: &Self| s.mode)
+                    .parameter()
+                    .set_integer(|s, v| s.mode = v),
+            )
+            .add(
+                Declaration::real("u", Shape::Scalar, "input", |s: &Self, _| s.input)
+                    .input()
+                    .set_real(|s, _, v| s.input = v),
+            )
+            .add(
+                Declaration::real("x", Shape::Vector(2), "state", |s: &Self, i| s.state[i])
+                    .state_output()
+                    .unit("m")
+                    .set_real(|s, i, v| s.state[i] = v),
+            )
+            .add(
+                Declaration::real("y", Shape::Scalar, "output", |s: &Self, _| s.output)
+                    .output(Dependencies::Inputs(&["u"]))
+                    .unit("m"),
+            )
+            .add(
+                Declaration::boolean("stopped", "stopped early", |s: &Self| s.stopped)
+                    .output(Dependencies::None),
+            );
+    }
+
+    fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
+        if self.rate < 0.0 {
+            return Err(format!("p = {} must be >= 0", self.rate));
+        }
+        Ok(if self.rate == 0.0 {
+            vec!["p = 0: nothing decays".into()]
+        } else {
+            vec![]
+        })
+    }
+
+    fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
+        self.output = 2.0 * self.state[0] + self.input;
+        Ok(())
+    }
+
+    fn do_step(&mut self, _time: f64, h: f64) -> StepOutcome {
+        if self.input > 100.0 {
+            self.stopped = true;
+            return StepOutcome::Terminated {
+                elapsed: h / 2.0,
+                reason: "input above 100".into(),
+            };
+        }
+        let decay = (-self.rate * h).exp();
+        for x in &mut self.state {
+            *x *= decay;
+        }
+        StepOutcome::Complete
+    }
+}
+
+static FMU: LazyLock<Fmu<Decay>> = LazyLock::new(Fmu::new);
+
+const P: u32 = 0;
+const MODE: u32 = 1;
+const U: u32 = 2;
+const X1: u32 = 3;
+const Y: u32 = 5;
+const STOPPED: u32 = 6;
+
+fn instance() -> Instance<Decay> {
+    Instance::new(
+        &FMU.table,
+        &FMU.description.guid,
+        Logger::new(None, std::ptr::null_mut(), c"decay".into(), false),
+    )
+}
+
+fn initialized() -> Instance<Decay> {
+    let mut i = instance();
+    assert_eq!(i.setup_experiment(None, 0.0, Some(1.0)), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    i
+}
+
+fn real(i: &mut Instance<Decay>, vr: u32) -> f64 {
+    let mut value = [f64::NAN];
+    assert_eq!(i.get_real(&[vr], &mut value), Status::Ok);
+    value[0]
+}
+
+#[test]
+fn structured_names_and_value_references_follow_the_declaration_order() {
+    let names: Vec<&str> = FMU
+        .table
+        .variables()
+        .iter()
+        .map(|v| v.name.as_str())
+        .collect();
+    assert_eq!(names, ["p", "mode", "u", "x[1]", "x[2]", "y", "stopped"]);
+    assert_eq!(FMU.table.value_reference("x[2]"), Some(4));
+}
+
+#[test]
+fn model_description_declares_starts_units_structure_and_escapes_text() {
+    let xml = &FMU.description.xml;
+    assert!(
+        xml.contains(r#"description="First-order decay &amp; &quot;test&quot; &lt;model&gt;""#)
+    );
+    assert!(xml.contains(r#"name="x[2]" valueReference="4""#));
+    assert!(
+        xml.contains(r#"<Real unit="m" start="-2"/>"#),
+        "exact-start outputs carry their start"
+    );
+    assert!(xml.contains(r#"<Unit name="1/s">"#) && xml.contains(r#"<BaseUnit s="-1"/>"#));
+    // y depends on u (index 3); stopped on no input; x has no dependencies on inputs.
+    assert!(xml.contains(r#"<Unknown index="6" dependencies="3" dependenciesKind="dependent"/>"#));
+    assert!(xml.contains(r#"<Unknown index="7" dependencies=""/>"#));
+    assert!(xml.contains(r#"<Unknown index="4" dependencies=""/>"#));
+    let initial_unknowns = xml
+        .split("<InitialUnknowns>")
+        .nth(1)
+        .expect("initial unknowns");
+    assert!(
+        initial_unknowns.contains(r#"index="6""#) && !initial_unknowns.contains(r#"index="4""#)
+    );
+    assert!(xml.contains(&format!(r#"guid="{}""#, FMU.description.guid)));
+}
+
+#[test]
+fn the_guid_is_a_fingerprint_of_the_interface() {
+    use fmi2_export::model_description::{GUID_PLACEHOLDER, fingerprint};
+    let description = &FMU.description;
+    let fingerprinted = description
+        .xml
+        .replacen(&description.guid, GUID_PLACEHOLDER, 1);
+    assert_eq!(fingerprint(&fingerprinted), description.guid);
+    assert_eq!(
+        Fmu::<Decay>::new().description.guid,
+        description.guid,
+        "deterministic"
+    );
+    let edited = fingerprinted.replacen("decay rate", "decay rate.", 1);
+    assert_ne!(
+        fingerprint(&edited),
+        description.guid,
+        "a changed description gives a new GUID"
+    );
+    assert_eq!(description.guid.len(), 38);
+}
+
+#[test]
+fn calls_in_the_wrong_state_are_refused_and_change_nothing() {
+    let mut i = instance();
+    assert_eq!(i.do_step(0.0, 0.1), Status::Error);
+    assert_eq!(i.exit_initialization_mode(), Status::Error);
+    assert_eq!(i.get_real(&[Y], &mut [0.0]), Status::Error);
+    assert_eq!(i.terminate(), Status::Error);
+    assert_eq!(i.phase(), Phase::Instantiated);
+    let mut i = initialized();
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Error);
+    assert_eq!(i.enter_initialization_mode(), Status::Error);
+    assert_eq!(i.cancel_step(), Status::Error);
+    assert_eq!(i.phase(), Phase::StepComplete);
+}
+
+#[test]
+fn values_are_checked_before_anything_is_written() {
+    let mut i = instance();
+    assert_eq!(
+        i.set_real(&[X1, U], &[3.0, 1.0]),
+        Status::Ok,
+        "exact-start outputs may be set before initialization"
+    );
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(
+        real(&mut i, Y),
+        7.0,
+        "direct feedthrough: y reflects u and x when read"
+    );
+    assert_eq!(
+        i.set_real(&[U, 99], &[5.0, 0.0]),
+        Status::Error,
+        "unknown vr"
+    );
+    assert_eq!(i.set_real(&[U, P], &[f64::NAN, 1.0]), Status::Error, "NaN");
+    assert_eq!(i.set_real(&[U], &[f64::INFINITY]), Status::Error, "Inf");
+    assert_eq!(i.set_real(&[Y], &[1.0]), Status::Error, "calculated output");
+    assert_eq!(i.set_real(&[MODE], &[1.0]), Status::Error, "wrong type");
+    assert_eq!(i.set_integer(&[U], &[1]), Status::Error, "wrong type");
+    assert_eq!(
+        real(&mut i, U),
+        1.0,
+        "refused calls leave the values as they were"
+    );
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(
+        i.set_real(&[P], &[1.0]),
+        Status::Error,
+        "fixed parameter after initialization"
+    );
+    assert_eq!(
+        i.set_integer(&[MODE], &[2]),
+        Status::Error,
+        "fixed parameter after initialization"
+    );
+    assert_eq!(
+        i.set_real(&[X1], &[1.0]),
+        Status::Error,
+        "output after initialization"
+    );
+    assert_eq!(i.set_real(&[U], &[2.0]), Status::Ok);
+    assert_eq!(real(&mut i, Y), 8.0);
+    assert_eq!(i.get_integer(&[Y], &mut [0]), Status::Error);
+    assert_eq!(i.get_string(&[Y]), Status::Error);
+}
+
+#[test]
+fn a_refused_initialization_stays_in_initialization_mode_and_can_be_fixed() {
+    let mut i = instance();
+    assert_eq!(i.set_real(&[P], &[-1.0]), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Error);
+    assert_eq!(i.phase(), Phase::InitializationMode);
+    assert_eq!(i.set_real(&[P], &[0.0]), Status::Ok);
+    assert_eq!(
+        i.exit_initialization_mode(),
+        Status::Warning,
+        "warnings come back as fmi2Warning"
+    );
+}
+
+#[test]
+fn steps_end_exactly_at_the_communication_point_plus_h() {
+    let mut i = initialized();
+    assert_eq!(i.do_step(0.0, 0.0), Status::Error);
+    assert_eq!(i.do_step(0.0, -0.1), Status::Error);
+    assert_eq!(i.do_step(0.0, f64::NAN), Status::Error);
+    assert_eq!(
+        i.do_step(0.05, 0.1),
+        Status::Error,
+        "communication point must match"
+    );
+    assert_eq!(i.do_step(0.0, 0.3), Status::Ok);
+    assert_eq!(i.time(), 0.3);
+    assert_eq!(i.do_step(0.3, 0.7 + 1e-9), Status::Error, "past stopTime");
+    assert_eq!(i.do_step(0.3, 0.7), Status::Ok);
+    assert_eq!(i.time(), 0.3 + 0.7);
+    assert_eq!(
+        real(&mut i, X1),
+        (-0.5f64 * 0.3).exp() * (-0.5f64 * 0.7).exp()
+    );
+}
+
+#[test]
+fn a_terminated_step_reports_the_last_good_time_and_allows_rollback() {
+    use fmi2_export::instance::{StatusType, StatusValue};
+    let mut i = initialized();
+    let saved = i.get_fmu_state(std::ptr::null()).expect("saved");
+    assert_eq!(i.set_real(&[U], &[101.0]), Status::Ok);
+    assert_eq!(i.do_step(0.0, 0.2), Status::Discard);
+    assert_eq!(i.phase(), Phase::StepFailed);
+    assert_eq!(
+        i.get_status("fmi2GetRealStatus", 2, StatusType::Real),
+        Ok(StatusValue::LastSuccessfulTime(0.1))
+    );
+    assert_eq!(
+        i.get_status("fmi2GetBooleanStatus", 3, StatusType::Boolean),
+        Ok(StatusValue::Terminated(true))
+    );
+    assert_eq!(
+        i.get_status("fmi2GetStatus", 0, StatusType::Status),
+        Err(Status::Discard)
+    );
+    assert_eq!(
+        i.get_status("fmi2GetRealStatus", 99, StatusType::Real),
+        Err(Status::Error)
+    );
+    let mut flag = [false];
+    assert_eq!(i.get_boolean(&[STOPPED], &mut flag), Status::Ok);
+    assert!(flag[0]);
+    assert_eq!(
+        i.do_step(0.1, 0.1),
+        Status::Error,
+        "no step after a terminating discard"
+    );
+    assert_eq!(i.set_fmu_state(saved), Status::Ok);
+    assert_eq!(i.phase(), Phase::StepComplete);
+    assert_eq!(
+        i.get_status("fmi2GetBooleanStatus", 3, StatusType::Boolean),
+        Ok(StatusValue::Terminated(false))
+    );
+    assert_eq!(i.do_step(0.0, 0.2), Status::Ok);
+    assert_eq!(i.free_fmu_state(saved), Status::Ok);
+    assert_eq!(
+        i.set_fmu_state(saved),
+        Status::Error,
+        "a freed state is refused"
+    );
+}
+
+#[test]
+fn saved_states_restore_bit_identically_and_serialize_round_trip() {
+    let mut i = initialized();
+    i.set_real(&[U], &[0.25]);
+    i.do_step(0.0, 0.1);
+    let saved = i.get_fmu_state(std::ptr::null()).expect("saved");
+    i.do_step(0.1, 0.2);
+    let first = real(&mut i, X1);
+    assert_eq!(i.set_fmu_state(saved), Status::Ok);
+    i.do_step(0.1, 0.2);
+    assert_eq!(real(&mut i, X1).to_bits(), first.to_bits());
+
+    let size = i.serialized_fmu_state_size(saved).expect("size");
+    assert_eq!(
+        i.serialize_fmu_state(saved, size - 1),
+        Err(Status::Error),
+        "buffer too small"
+    );
+    let bytes = i.serialize_fmu_state(saved, size).expect("bytes");
+    assert_eq!(bytes.len(), size);
+    let mut other = instance();
+    let restored = other
+        .deserialize_fmu_state(&bytes, std::ptr::null())
+        .expect("deserialized");
+    assert_eq!(other.set_fmu_state(restored), Status::Ok);
+    other.do_step(0.1, 0.2);
+    assert_eq!(real(&mut other, X1).to_bits(), first.to_bits());
+    assert_eq!(
+        other.set_fmu_state(saved),
+        Status::Error,
+        "another instance's handle is refused"
+    );
+}
+
+#[test]
+fn serialized_states_refuse_truncation_bit_flips_and_foreign_identity() {
+    let snapshot = Snapshot {
+        phase: Phase::StepComplete,
+        time: 0.5,
+        start_time: 0.0,
+        stop_time: None,
+        terminated: false,
+        values_dirty: true,
+        model: Decay::new(),
+    };
+    let guid = &FMU.description.guid;
+    let bytes = state::encode(&snapshot, guid);
+    assert!(state::decode::<Decay>(&bytes, guid).is_ok());
+    for length in 0..bytes.len() {
+        assert!(
+            state::decode::<Decay>(&bytes[..length], guid).is_err(),
+            "truncated to {length}"
+        );
+    }
+    for position in 0..bytes.len() {
+        for bit in 0..8 {
+            let mut flipped = bytes.clone();
+            flipped[position] ^= 1 << bit;
+            assert!(
+                state::decode::<Decay>(&flipped, guid).is_err(),
+                "bit {bit} of byte {position}"
+            );
+        }
+    }
+    let error = state::decode::<Decay>(&bytes, "{another}").expect_err("other GUID");
+    assert!(error.0.contains("GUID"), "{}", error.0);
+    let mut longer = bytes.clone();
+    longer.push(0);
+    assert!(
+        state::decode::<Decay>(&longer, guid).is_err(),
+        "trailing bytes"
+    );
+}
+
+#[test]
+fn reset_restores_the_start_values() {
+    let mut i = initialized();
+    i.set_real(&[U], &[3.0]);
+    i.do_step(0.0, 0.5);
+    assert_eq!(i.reset(), Status::Ok);
+    assert_eq!(i.phase(), Phase::Instantiated);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(real(&mut i, X1), 1.0);
+    assert_eq!(real(&mut i, U), 0.0);
+}
+
+#[test]
+fn debug_logging_categories_are_checked() {
+    let mut i = instance();
+    assert_eq!(
+        i.set_debug_logging(true, &["logAll", "logEvents"]),
+        Status::Ok
+    );
+    assert_eq!(i.set_debug_logging(true, &["logEverything"]), Status::Error);
+    assert_eq!(i.set_debug_logging(false, &[]), Status::Ok);
+}
