@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolTipTracker"
-  guid="{f381c350-4164-b926-d195-2a95bf36b69f}"
+  guid="{6cdaf1f7-4b8a-881a-1fbd-30eeadbf6207}"
   description="Tool-tip trajectory tracking law of Lee &amp; Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -151,196 +151,199 @@
       <Real unit="rad/s2" start="0"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="y[1]" valueReference="20" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
-      <Real unit="m" start="0"/>
+    <ScalarVariable name="swing_damping" valueReference="20" description="Swing damping c beyond the paper: adds c m (x_dot - y_dot) to the desired force (14), damping the centre of mass's swing about the tool tip; 0 = the paper's law" causality="parameter" variability="fixed">
+      <Real unit="1/s" start="0"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="y[2]" valueReference="21" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y[1]" valueReference="21" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="y[3]" valueReference="22" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y[2]" valueReference="22" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="y_dot[1]" valueReference="23" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
-      <Real unit="m/s" start="0"/>
+    <ScalarVariable name="y[3]" valueReference="23" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="y_dot[2]" valueReference="24" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_dot[1]" valueReference="24" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 26 -->
-    <ScalarVariable name="y_dot[3]" valueReference="25" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_dot[2]" valueReference="25" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 27 -->
-    <ScalarVariable name="R[1,1]" valueReference="26" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
-      <Real start="1"/>
+    <ScalarVariable name="y_dot[3]" valueReference="26" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 28 -->
-    <ScalarVariable name="R[1,2]" valueReference="27" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
-      <Real start="0"/>
+    <ScalarVariable name="R[1,1]" valueReference="27" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="1"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="R[1,3]" valueReference="28" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,2]" valueReference="28" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 30 -->
-    <ScalarVariable name="R[2,1]" valueReference="29" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,3]" valueReference="29" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 31 -->
-    <ScalarVariable name="R[2,2]" valueReference="30" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
-      <Real start="1"/>
-    </ScalarVariable>
-    <!-- 32 -->
-    <ScalarVariable name="R[2,3]" valueReference="31" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,1]" valueReference="30" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="R[2,2]" valueReference="31" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="1"/>
+    </ScalarVariable>
     <!-- 33 -->
-    <ScalarVariable name="R[3,1]" valueReference="32" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,3]" valueReference="32" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 34 -->
-    <ScalarVariable name="R[3,2]" valueReference="33" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,1]" valueReference="33" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 35 -->
-    <ScalarVariable name="R[3,3]" valueReference="34" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
-      <Real start="1"/>
+    <ScalarVariable name="R[3,2]" valueReference="34" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="0"/>
     </ScalarVariable>
     <!-- 36 -->
-    <ScalarVariable name="w[1]" valueReference="35" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
-      <Real unit="rad/s" start="0"/>
+    <ScalarVariable name="R[3,3]" valueReference="35" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+      <Real start="1"/>
     </ScalarVariable>
     <!-- 37 -->
-    <ScalarVariable name="w[2]" valueReference="36" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[1]" valueReference="36" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 38 -->
-    <ScalarVariable name="w[3]" valueReference="37" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[2]" valueReference="37" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 39 -->
-    <ScalarVariable name="y_d[1]" valueReference="38" description="Desired tool-tip position, in {O}" causality="input" variability="continuous">
-      <Real unit="m" start="0"/>
+    <ScalarVariable name="w[3]" valueReference="38" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 40 -->
-    <ScalarVariable name="y_d[2]" valueReference="39" description="Desired tool-tip position, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_d[1]" valueReference="39" description="Desired tool-tip position, in {O}" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 41 -->
-    <ScalarVariable name="y_d[3]" valueReference="40" description="Desired tool-tip position, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_d[2]" valueReference="40" description="Desired tool-tip position, in {O}" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 42 -->
-    <ScalarVariable name="y_d_dot[1]" valueReference="41" description="Desired tool-tip velocity, in {O}" causality="input" variability="continuous">
-      <Real unit="m/s" start="0"/>
+    <ScalarVariable name="y_d[3]" valueReference="41" description="Desired tool-tip position, in {O}" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 43 -->
-    <ScalarVariable name="y_d_dot[2]" valueReference="42" description="Desired tool-tip velocity, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_d_dot[1]" valueReference="42" description="Desired tool-tip velocity, in {O}" causality="input" variability="continuous">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 44 -->
-    <ScalarVariable name="y_d_dot[3]" valueReference="43" description="Desired tool-tip velocity, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_d_dot[2]" valueReference="43" description="Desired tool-tip velocity, in {O}" causality="input" variability="continuous">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 45 -->
-    <ScalarVariable name="y_d_ddot[1]" valueReference="44" description="Desired tool-tip acceleration, in {O}" causality="input" variability="continuous">
-      <Real unit="m/s2" start="0"/>
+    <ScalarVariable name="y_d_dot[3]" valueReference="44" description="Desired tool-tip velocity, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 46 -->
-    <ScalarVariable name="y_d_ddot[2]" valueReference="45" description="Desired tool-tip acceleration, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_d_ddot[1]" valueReference="45" description="Desired tool-tip acceleration, in {O}" causality="input" variability="continuous">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
     <!-- 47 -->
-    <ScalarVariable name="y_d_ddot[3]" valueReference="46" description="Desired tool-tip acceleration, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_d_ddot[2]" valueReference="46" description="Desired tool-tip acceleration, in {O}" causality="input" variability="continuous">
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
     <!-- 48 -->
-    <ScalarVariable name="f_e[1]" valueReference="47" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
-      <Real unit="N" start="0"/>
+    <ScalarVariable name="y_d_ddot[3]" valueReference="47" description="Desired tool-tip acceleration, in {O}" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0"/>
     </ScalarVariable>
     <!-- 49 -->
-    <ScalarVariable name="f_e[2]" valueReference="48" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[1]" valueReference="48" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 50 -->
-    <ScalarVariable name="f_e[3]" valueReference="49" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[2]" valueReference="49" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 51 -->
-    <ScalarVariable name="lambda" valueReference="50" description="Thrust command, from (8)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N"/>
+    <ScalarVariable name="f_e[3]" valueReference="50" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 52 -->
-    <ScalarVariable name="tau[1]" valueReference="51" description="Torque command (15), in {B}" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="lambda" valueReference="51" description="Thrust command, from (8)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- 53 -->
-    <ScalarVariable name="tau[2]" valueReference="52" description="Torque command (15), in {B}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau[1]" valueReference="52" description="Torque command (15), in {B}" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- 54 -->
-    <ScalarVariable name="tau[3]" valueReference="53" description="Torque command (15), in {B}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau[2]" valueReference="53" description="Torque command (15), in {B}" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- 55 -->
-    <ScalarVariable name="w_dot_d[1]" valueReference="54" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s2"/>
+    <ScalarVariable name="tau[3]" valueReference="54" description="Torque command (15), in {B}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- 56 -->
-    <ScalarVariable name="w_dot_d[2]" valueReference="55" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="w_dot_d[1]" valueReference="55" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- 57 -->
-    <ScalarVariable name="w_dot_d[3]" valueReference="56" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="w_dot_d[2]" valueReference="56" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- 58 -->
-    <ScalarVariable name="u[1]" valueReference="57" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N"/>
+    <ScalarVariable name="w_dot_d[3]" valueReference="57" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- 59 -->
-    <ScalarVariable name="u[2]" valueReference="58" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u[1]" valueReference="58" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 60 -->
-    <ScalarVariable name="u[3]" valueReference="59" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u[2]" valueReference="59" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 61 -->
-    <ScalarVariable name="e[1]" valueReference="60" description="Tracking error e = y - y_d, in {O}" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="u[3]" valueReference="60" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- 62 -->
-    <ScalarVariable name="e[2]" valueReference="61" description="Tracking error e = y - y_d, in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="e[1]" valueReference="61" description="Tracking error e = y - y_d, in {O}" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 63 -->
-    <ScalarVariable name="e[3]" valueReference="62" description="Tracking error e = y - y_d, in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="e[2]" valueReference="62" description="Tracking error e = y - y_d, in {O}" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="e[3]" valueReference="63" description="Tracking error e = y - y_d, in {O}" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="51" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="52" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="53" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="54" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="55" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="56" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="57" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="58" dependencies="21 22 23 24 25 26 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="59" dependencies="21 22 23 24 25 26 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="60" dependencies="21 22 23 24 25 26 39 40 41 42 43 44 45 46 47 48 49 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="61" dependencies="21 22 23 39 40 41" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="62" dependencies="21 22 23 39 40 41" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="63" dependencies="21 22 23 39 40 41" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="52" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="53" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="54" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="55" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="56" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="57" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="58" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="59" dependencies="22 23 24 25 26 27 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="60" dependencies="22 23 24 25 26 27 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="61" dependencies="22 23 24 25 26 27 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="62" dependencies="22 23 24 40 41 42" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="63" dependencies="22 23 24 40 41 42" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="64" dependencies="22 23 24 40 41 42" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="51"/>
       <Unknown index="52"/>
       <Unknown index="53"/>
       <Unknown index="54"/>
@@ -353,6 +356,7 @@
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
+      <Unknown index="64"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

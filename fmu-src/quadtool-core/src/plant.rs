@@ -38,6 +38,9 @@ impl Default for PlantParameters {
     }
 }
 
+/// The shortest `max_internal_step` accepted, s.
+pub const MIN_INTERNAL_STEP: f64 = 1e-7;
+
 impl PlantParameters {
     pub fn validate(&self) -> Result<(), ParameterError> {
         validate::vehicle(self.mass, &self.inertia, &self.tool_offset)?;
@@ -55,7 +58,20 @@ impl PlantParameters {
             "max_internal_step",
             self.max_internal_step,
             "the longest internal RK4 step in s",
-        )
+        )?;
+        // Below this RK4's truncation error is far under round-off, and a communication step
+        // would take billions of sub-steps: refuse instead of appearing to hang.
+        if self.max_internal_step < MIN_INTERNAL_STEP {
+            return Err(validate::refuse(
+                "max_internal_step",
+                format!(
+                    "max_internal_step = {} s is below {MIN_INTERNAL_STEP} s: RK4 gains nothing \
+                     from such steps and a communication step would take too long; use >= {MIN_INTERNAL_STEP} s",
+                    self.max_internal_step
+                ),
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -141,8 +157,8 @@ impl fmt::Display for Escape {
             } => write!(
                 f,
                 "the angular rate |w| = {angular_rate} rad/s exceeded max_angular_rate = {limit} rad/s: \
-                 the motion is taken as diverged (with the tool below the centre of mass, d3 > 0, \
-                 Prop. 2 predicts such a finite-time escape)"
+                 the motion is taken as diverged (a finite-time escape: Prop. 2 predicts one for \
+                 d3 > 0, and the undamped internal mode can be pumped into one)"
             ),
         }
     }
@@ -620,6 +636,7 @@ mod tests {
             ("max_internal_step", |p| p.max_internal_step = 0.0),
             ("max_internal_step", |p| p.max_internal_step = -1e-3),
             ("max_internal_step", |p| p.max_internal_step = f64::NAN),
+            ("max_internal_step", |p| p.max_internal_step = 1e-300),
         ];
         for (parameter, spoil) in cases {
             let mut p = PlantParameters::default();

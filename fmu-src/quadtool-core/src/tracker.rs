@@ -35,6 +35,8 @@ pub struct TrackerParameters {
     pub force_sensor_gain: f64,
     /// `ẇ3^d`, rad/s²: the yaw channel that (8) leaves free.
     pub yaw_acceleration: f64,
+    /// `c`, 1/s: swing damping added to (14), beyond the paper; 0 is exactly the paper's law.
+    pub swing_damping: f64,
 }
 
 impl Default for TrackerParameters {
@@ -50,6 +52,7 @@ impl Default for TrackerParameters {
             angular_damping: 0.02,
             force_sensor_gain: 1.0,
             yaw_acceleration: 0.0,
+            swing_damping: 0.0,
         }
     }
 }
@@ -58,6 +61,7 @@ impl Default for TrackerParameters {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum TrackerWarning {
     ToolBelowCentreOfMass { d3: f64 },
+    NegativeSwingDamping { swing_damping: f64 },
 }
 
 impl fmt::Display for TrackerWarning {
@@ -68,6 +72,11 @@ impl fmt::Display for TrackerWarning {
                 "d[3] = {d3} > 0 puts the tool tip below the centre of mass: by Prop. 2 the internal \
                  dynamics of the tracking law are then unstable and the vehicle may escape in finite \
                  time; mount the tool above the centre of mass (d3 < 0)"
+            ),
+            Self::NegativeSwingDamping { swing_damping } => write!(
+                f,
+                "swing_damping = {swing_damping} < 0 feeds energy into the centre of mass's swing \
+                 about the tool tip: the internal mode is destabilized; use c >= 0"
             ),
         }
     }
@@ -109,6 +118,12 @@ impl TrackerParameters {
             "the desired yaw acceleration in rad/s^2",
         )?;
 
+        validate::finite(
+            "swing_damping",
+            self.swing_damping,
+            "the swing damping c of the desired force, in 1/s",
+        )?;
+
         let d3 = self.tool_offset.z;
         if d3.abs() < MIN_ABS_D3 {
             return Err(validate::refuse(
@@ -121,11 +136,16 @@ impl TrackerParameters {
                 ),
             ));
         }
-        Ok(if d3 > 0.0 {
-            vec![TrackerWarning::ToolBelowCentreOfMass { d3 }]
-        } else {
-            Vec::new()
-        })
+        let mut warnings = Vec::new();
+        if d3 > 0.0 {
+            warnings.push(TrackerWarning::ToolBelowCentreOfMass { d3 });
+        }
+        if self.swing_damping < 0.0 {
+            warnings.push(TrackerWarning::NegativeSwingDamping {
+                swing_damping: self.swing_damping,
+            });
+        }
+        Ok(warnings)
     }
 }
 
@@ -195,10 +215,16 @@ pub fn tracking_law(
 
     // (14)
     let tracking_error = input.tool_tip_position - input.reference_position;
-    let desired_force = m * input.reference_acceleration
+    let mut desired_force = m * input.reference_acceleration
         - p.velocity_gain * (input.tool_tip_velocity - input.reference_velocity)
         - p.position_gain * tracking_error
         - measured_force;
+    // Beyond the paper: move the tool tip (the pivot) with the swing of the centre of mass
+    // (the load), as a crane trolley damps its load: + c m (ẋ − ẏ), ẋ − ẏ = −R S(w) d. Skipped
+    // at c = 0 so that the paper's law stays bit-identical.
+    if p.swing_damping != 0.0 {
+        desired_force -= p.swing_damping * m * (r * w.cross(&d));
+    }
 
     // (8), in {B}: m S(d) ẇ + λ e3 = Rᵀ(−u + m g e3) + m S²(w) d =: v'
     // (the paper's text has a stray R before S²(w); see DESIGN "Known slips").

@@ -87,6 +87,13 @@ impl Model for ToolTipTracker {
                 |s, _| s.parameters.yaw_acceleration,
                 |s, _, v| s.parameters.yaw_acceleration = v,
             ))
+            .add(gain(
+                "swing_damping",
+                "Swing damping c beyond the paper: adds c m (x_dot - y_dot) to the desired force (14), damping the centre of mass's swing about the tool tip; 0 = the paper's law",
+                "1/s",
+                |s, _| s.parameters.swing_damping,
+                |s, _, v| s.parameters.swing_damping = v,
+            ))
             .add(
                 Declaration::real("y", VECTOR, "Measured tool-tip position, in {O}", |s: &Self, i| s.inputs.tool_tip_position[i])
                     .input()
