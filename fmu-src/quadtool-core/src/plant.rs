@@ -622,7 +622,7 @@ mod tests {
     #[test]
     fn validate_names_the_bad_parameter() {
         assert_eq!(PlantParameters::default().validate(), Ok(()));
-        let cases: [Spoiled<PlantParameters>; 13] = [
+        let cases: [Spoiled<PlantParameters>; 14] = [
             ("m", |p| p.mass = 0.0),
             ("m", |p| p.mass = -1.0),
             ("m", |p| p.mass = f64::NAN),
