@@ -414,9 +414,13 @@ def test_a_refused_set_writes_nothing(fmu, new_instance):
 def test_a_boolean_that_is_neither_true_nor_false_is_refused(fmu, new_instance):
     instance = new_instance(fmu)
     bring_to(instance, "StepComplete")
-    vr = (fmu.select(type="Boolean") or fmu.md.modelVariables)[0].valueReference
+    booleans = fmu.select(type="Boolean")
+    vr = (booleans or fmu.md.modelVariables)[0].valueReference
     assert instance.call("fmi2SetBoolean", (c_uint * 1)(vr), 1, (c_int * 1)(2)) == ERROR
-    instance.log.expect("logStatusError", "fmi2SetBoolean", "value[0] = 2", "neither fmi2True")
+    if booleans:
+        instance.log.expect("logStatusError", "fmi2SetBoolean", "value[0]", "= 2 is neither fmi2True")
+    else:  # no Boolean variable at all: the type is refused first
+        instance.log.expect("logStatusError", "fmi2SetBoolean", f"value reference {vr}", "not Boolean")
 
 
 # --------------------------------------------------------------------------------------

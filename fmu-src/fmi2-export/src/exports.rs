@@ -443,36 +443,7 @@ macro_rules! get_values {
 
 get_values!(get_real, "fmi2GetReal", Real, get_real);
 get_values!(get_integer, "fmi2GetInteger", Integer, get_integer);
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_boolean<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    vr: *const ValueReference,
-    nvr: usize,
-    value: *mut Boolean,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2GetBoolean", |instance| {
-            let Ok(vr) = slice(vr, nvr) else {
-                return null_argument(instance, "fmi2GetBoolean", "vr", nvr);
-            };
-            let Ok(value) = slice_mut(value, nvr) else {
-                return null_argument(instance, "fmi2GetBoolean", "value", nvr);
-            };
-            let mut values = vec![false; nvr];
-            let status = instance.get_boolean(vr, &mut values);
-            if status <= Status::Warning {
-                for (out, v) in value.iter_mut().zip(values) {
-                    *out = if v { FMI2_TRUE } else { FMI2_FALSE };
-                }
-            }
-            status
-        })
-    }
-}
+get_values!(get_boolean, "fmi2GetBoolean", Boolean, get_boolean);
 
 /// # Safety
 /// Arguments as an importer passes them.
@@ -526,45 +497,7 @@ macro_rules! set_values {
 
 set_values!(set_real, "fmi2SetReal", Real, set_real);
 set_values!(set_integer, "fmi2SetInteger", Integer, set_integer);
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn set_boolean<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    vr: *const ValueReference,
-    nvr: usize,
-    value: *const Boolean,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2SetBoolean", |instance| {
-            let Ok(vr) = slice(vr, nvr) else {
-                return null_argument(instance, "fmi2SetBoolean", "vr", nvr);
-            };
-            let Ok(value) = slice(value, nvr) else {
-                return null_argument(instance, "fmi2SetBoolean", "value", nvr);
-            };
-            let mut values = Vec::with_capacity(nvr);
-            for (i, &v) in value.iter().enumerate() {
-                match v {
-                    FMI2_TRUE => values.push(true),
-                    FMI2_FALSE => values.push(false),
-                    other => {
-                        instance.log_error(
-                            "fmi2SetBoolean",
-                            &format!(
-                                "value[{i}] = {other} is neither fmi2True (1) nor fmi2False (0)"
-                            ),
-                        );
-                        return Status::Error;
-                    }
-                }
-            }
-            instance.set_boolean(vr, &values)
-        })
-    }
-}
+set_values!(set_boolean, "fmi2SetBoolean", Boolean, set_boolean);
 
 /// # Safety
 /// Arguments as an importer passes them.

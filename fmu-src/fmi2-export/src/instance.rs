@@ -459,7 +459,8 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    pub fn get_boolean(&mut self, value_references: &[u32], values: &mut [bool]) -> Status {
+    /// Reads Booleans as `fmi2Boolean` (1 or 0).
+    pub fn get_boolean(&mut self, value_references: &[u32], values: &mut [ffi::Boolean]) -> Status {
         self.get_values(
             "fmi2GetBoolean",
             BaseType::Boolean,
@@ -469,7 +470,11 @@ impl<M: Model> Instance<M> {
                 let Access::Boolean { get, .. } = variable.access else {
                     unreachable!("type checked")
                 };
-                Ok(get(model))
+                Ok(if get(model) {
+                    ffi::FMI2_TRUE
+                } else {
+                    ffi::FMI2_FALSE
+                })
             },
         )
     }
@@ -555,15 +560,15 @@ impl<M: Model> Instance<M> {
         write: impl Fn(&mut M, &Variable<M>, T),
     ) -> Status {
         self.call(function, masks::SET_VALUES, |s| {
-            for (&value_reference, &value) in value_references.iter().zip(values) {
+            for (i, (&value_reference, &value)) in value_references.iter().zip(values).enumerate() {
                 let variable = s.variable(value_reference, expected)?;
-                s.check_settable(value_reference, variable)?;
                 check(variable, value).map_err(|message| {
                     format!(
-                        "{} (value reference {value_reference}) {message}",
+                        "value[{i}]: {} (value reference {value_reference}) {message}",
                         variable.name
                     )
                 })?;
+                s.check_settable(value_reference, variable)?;
             }
             for (&value_reference, &value) in value_references.iter().zip(values) {
                 let variable = s.variable(value_reference, expected)?;
@@ -634,17 +639,23 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    pub fn set_boolean(&mut self, value_references: &[u32], values: &[bool]) -> Status {
+    /// Writes Booleans given as `fmi2Boolean`: anything but 1 or 0 is refused.
+    pub fn set_boolean(&mut self, value_references: &[u32], values: &[ffi::Boolean]) -> Status {
         self.trace(|| format!("fmi2SetBoolean(vr={value_references:?}, value={values:?})"));
         self.set_values(
             "fmi2SetBoolean",
             BaseType::Boolean,
             value_references,
             values,
-            |_, _| Ok(()),
+            |_, value| match value {
+                ffi::FMI2_TRUE | ffi::FMI2_FALSE => Ok(()),
+                other => Err(format!(
+                    "= {other} is neither fmi2True (1) nor fmi2False (0)"
+                )),
+            },
             |model, variable, value| {
                 if let Access::Boolean { set: Some(set), .. } = variable.access {
-                    set(model, value);
+                    set(model, value == ffi::FMI2_TRUE);
                 }
             },
         )

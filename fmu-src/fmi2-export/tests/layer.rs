@@ -332,9 +332,14 @@ fn a_terminated_step_reports_the_last_good_time_and_allows_rollback() {
         i.get_status("fmi2GetRealStatus", 99, StatusType::Real),
         Err(Status::Error)
     );
-    let mut flag = [false];
+    let mut flag = [0];
     assert_eq!(i.get_boolean(&[STOPPED], &mut flag), Status::Ok);
-    assert!(flag[0]);
+    assert_eq!(flag[0], 1, "fmi2True");
+    assert_eq!(
+        i.set_boolean(&[STOPPED], &[1]),
+        Status::Error,
+        "a calculated output"
+    );
     assert_eq!(
         i.do_step(0.1, 0.1),
         Status::Error,
