@@ -18,15 +18,15 @@ cargo fmt --all --check
 step "cargo clippy"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
-step "cargo test"
-cargo test --workspace --locked --release
-
 step "build and package the FMUs"
 ./build-scripts/build-fmus.sh
 git diff --exit-code -- modelDescription/ || {
   echo "modelDescription/ changed when the FMUs were built: commit the regenerated files" >&2
   exit 1
 }
+
+step "cargo test (the C-ABI tests load the shared objects just built)"
+cargo test --workspace --locked --release
 
 step "pytest (FMPy, libcosim)"
 .venv/bin/python -m pytest tests -q -p no:cacheprovider
