@@ -5,4 +5,4 @@ cd "$(dirname "$0")/.."
 ./build-scripts/apt-packages.sh
 ./build-scripts/python-env.sh
 ./build-scripts/build-fmus.sh
-.venv/bin/python build-scripts/hover.py
+.venv/bin/python build-scripts/run_scenarios.py

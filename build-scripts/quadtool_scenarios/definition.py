@@ -1,0 +1,194 @@
+"""The paper's scenarios, defined once: components, parameter values, connections.
+
+Everything else (the SSP files, the engine runs, the figures, the summary and the tests)
+is derived from `SCENARIOS`. Values are the paper's (Lee & Ha, Secs. 4.1-4.2, Figs. 3, 5-7)
+as fixed in DESIGN.md's "The paper's scenarios" table:
+
+- plant: m = 1 kg, J = diag(0.02, 0.02, 0.04) kg m^2, d = (0.3, 0, -0.2) m, g = 9.81;
+- every controller carries its own estimates: m^ = 1.03 m, J^ = 1.03 J (3 % model error)
+  and a force sensor that reads 1.05 f_e (5 % sensor error); d^ = d;
+- communication step 1 ms.
+
+Only values that differ from an FMU's own start value need to be listed here, but the
+paper's numbers are spelled out even where they equal the FMU defaults, so that this file
+alone says what is simulated. The SSP writer adds every other parameter of every FMU with
+its start value from the FMU's modelDescription, so the `.ssp` files hold every value.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+STEP_SIZE = 1e-3
+"""Communication step of every scenario, s."""
+
+G = 9.81
+MASS = 1.0
+INERTIA_DIAGONAL = (0.02, 0.02, 0.04)
+TOOL_OFFSET = (0.3, 0.0, -0.2)
+MODEL_ERROR = 1.03
+"""Controllers' estimates of m and J are 3 % high."""
+FORCE_SENSOR_GAIN = 1.05
+"""The controllers' force sensor reads 5 % high."""
+
+# Model identifiers of the five FMUs (dist/<id>.fmu).
+PLANT_FMU = "QuadrotorTool"
+TRACKER_FMU = "ToolTipTracker"
+ROTATOR_FMU = "ToolRotator"
+TRAJECTORY_FMU = "ToolTipTrajectory"
+WORKSITE_FMU = "Worksite"
+FMU_IDS = (PLANT_FMU, TRACKER_FMU, ROTATOR_FMU, TRAJECTORY_FMU, WORKSITE_FMU)
+
+# Signal shapes of Interface v1 (DESIGN.md): a vector is name[1..3], a matrix name[i,j].
+VECTORS = {"x", "v", "w", "y", "y_dot", "tau", "f_e", "tau_e", "y_d", "y_d_dot",
+           "y_d_ddot", "u", "e", "w_dot_d", "d", "center", "target", "y_s"}
+MATRICES = {"R", "J"}
+
+
+def expand(signal: str) -> list[str]:
+    """The FMI scalar names of an Interface-v1 signal: `y` -> `y[1]`, `y[2]`, `y[3]`."""
+    if signal in VECTORS:
+        return [f"{signal}[{i}]" for i in (1, 2, 3)]
+    if signal in MATRICES:
+        return [f"{signal}[{i},{j}]" for i in (1, 2, 3) for j in (1, 2, 3)]
+    return [signal]
+
+
+def vector(name: str, values) -> dict[str, float]:
+    return {f"{name}[{i + 1}]": float(v) for i, v in enumerate(values)}
+
+
+def diagonal(name: str, values) -> dict[str, float]:
+    return {f"{name}[{i},{j}]": (float(values[i - 1]) if i == j else 0.0)
+            for i in (1, 2, 3) for j in (1, 2, 3)}
+
+
+@dataclass(frozen=True)
+class Component:
+    """One FMU instance of a scenario."""
+
+    name: str
+    """Instance name in the SSD; parameter paths are `<name>.<variable>`."""
+    fmu: str
+    """Model identifier: the FMU is `dist/<fmu>.fmu`, `resources/<fmu>.fmu` in the SSP."""
+    values: dict[str, float | int] = field(default_factory=dict)
+    """Parameter and initial-state values set by the scenario (the rest keep their start)."""
+
+
+@dataclass(frozen=True)
+class Connection:
+    start_element: str
+    start_connector: str
+    end_element: str
+    end_connector: str
+
+
+@dataclass(frozen=True)
+class Scenario:
+    id: str
+    title: str
+    figure: str
+    """The paper figure (or proposition) the scenario reproduces."""
+    stop_time: float
+    components: tuple[Component, ...]
+    connections: tuple[Connection, ...]
+    expected: str = "complete"
+    """What the run must do: "complete", "escape" (plant's fmi2Discard) or "refused"."""
+    step_size: float = STEP_SIZE
+    description: str = ""
+
+    def component(self, name: str) -> Component:
+        return next(c for c in self.components if c.name == name)
+
+
+def connect(start: str, end: str, *signals: str) -> list[Connection]:
+    """Connections of same-named signals, expanded to FMI scalars (names are the contract)."""
+    return [Connection(start, s, end, s) for signal in signals for s in expand(signal)]
+
+
+def plant(d=TOOL_OFFSET, x0=None) -> Component:
+    """The plant with the paper's vehicle, at rest with R = I at `x0` (default y(0) = (0,0,-1))."""
+    if x0 is None:
+        x0 = (-d[0], -d[1], -1.0 - d[2])  # y(0) = x(0) + d = (0, 0, -1)
+    values: dict[str, float | int] = {"m": MASS, **diagonal("J", INERTIA_DIAGONAL), **vector("d", d), "g": G,
+                                      "roll_start": 0.0, "pitch_start": 0.0, "yaw_start": 0.0}
+    values.update(vector("x", x0))
+    values.update(vector("v", (0, 0, 0)))
+    values.update(vector("w", (0, 0, 0)))
+    return Component("plant", PLANT_FMU, values)
+
+
+def estimates(d=TOOL_OFFSET) -> dict[str, float]:
+    """A controller's model: 3 % high mass and inertia, 5 % high force sensor, exact d."""
+    return {"m": MODEL_ERROR * MASS,
+            **diagonal("J", [MODEL_ERROR * j for j in INERTIA_DIAGONAL]),
+            **vector("d", d), "g": G, "force_sensor_gain": FORCE_SENSOR_GAIN}
+
+
+def tracking_system(id: str, title: str, figure: str, d3: float, expected: str,
+                    description: str) -> Scenario:
+    d = (TOOL_OFFSET[0], TOOL_OFFSET[1], d3)
+    tracker = Component("tracker", TRACKER_FMU, {
+        **estimates(d), "k": 4.0, "b": 4.0, "alpha": 10.0, "beta": 0.02, "yaw_acceleration": 0.0})
+    trajectory = Component("trajectory", TRAJECTORY_FMU, {
+        "shape": 1, **vector("center", (0, 0, -1)), "radius": 0.5, "omega": 1.0, "amplitude": 0.2})
+    connections = (connect("plant", "tracker", "y", "y_dot", "R", "w")
+                   + connect("trajectory", "tracker", "y_d", "y_d_dot", "y_d_ddot")
+                   + connect("tracker", "plant", "lambda", "tau"))
+    return Scenario(id, title, figure, 20.0, (plant(d), tracker, trajectory), tuple(connections),
+                    expected, description=description)
+
+
+def rotation_system(tool: str, axis: int, theta_max: float, omega_ratio: float) -> Scenario:
+    label = "1" if omega_ratio == 1.0 else str(omega_ratio).replace(".", "")
+    figure = {1: "Fig. 6", 2: "Fig. 7"}[axis]
+    axis_name = {1: "N", 2: "E"}[axis]
+    rotator = Component("rotator", ROTATOR_FMU, {
+        "axis": axis, "theta_max": theta_max, "omega_ratio": omega_ratio,
+        **estimates(), "alpha": 20.0, "beta": 100.0})
+    worksite = Component("worksite", WORKSITE_FMU, {
+        "K": 500.0, "B": 20.0, **vector("y_s", (0, 0, 0)), "B_rot": 0.0})
+    connections = (connect("plant", "worksite", "y", "y_dot", "R", "w")
+                   + connect("worksite", "plant", "f_e", "tau_e")
+                   + connect("plant", "rotator", "R", "w")
+                   + connect("worksite", "rotator", "f_e", "tau_e")
+                   + connect("rotator", "plant", "lambda", "tau"))
+    x0 = tuple(-c for c in TOOL_OFFSET)  # y(0) = 0: the tool tip in the work site
+    return Scenario(
+        f"{tool}_w{label}",
+        f"{tool}: rotation about the {axis_name}-axis, theta_max = {math.degrees(theta_max):.0f} deg, "
+        f"omega = {omega_ratio:g} w_n",
+        figure, 10.0, (plant(x0=x0), rotator, worksite), tuple(connections),
+        description=f"Sec. 4.2, {'(17)-(19)' if axis == 1 else '(20)'}: tool tip held in the work site "
+                    f"(K = 500 N/m, B = 20 N s/m at the origin) while the vehicle rotates the tool "
+                    f"by theta_d = theta_max sin(omega t) about {axis_name}^O")
+
+
+SCENARIOS: tuple[Scenario, ...] = (
+    tracking_system(
+        "tracking", "tool-tip tracking of the saddle", "Fig. 5", TOOL_OFFSET[2], "complete",
+        "Sec. 4.1, (14), (8), (15): y_d = (r cos t, r sin t, -1 - a cos 2t), r = 0.5, a = 0.2; "
+        "start at rest with R = I and y(0) = (0, 0, -1)"),
+    tracking_system(
+        "escape", "finite-time escape with d3 = +0.2", "Fig. 3", +0.2, "escape",
+        "Prop. 2: as tracking, with the tool tip below the centre of mass (d3 = +0.2 in plant "
+        "and tracker); the internal dynamics escape in finite time, the plant returns fmi2Discard"),
+    tracking_system(
+        "singular", "d3 = 0 refused", "Prop. 1", 0.0, "refused",
+        "Prop. 1: as tracking with d3 = 0; the tracking law cannot produce an arbitrary u, "
+        "so the tracker refuses fmi2ExitInitializationMode"),
+    rotation_system("screwdriver", 1, math.pi / 6, 1.0),
+    rotation_system("screwdriver", 1, math.pi / 6, 0.5),
+    rotation_system("jack", 2, math.pi / 4, 0.5),
+    rotation_system("jack", 2, math.pi / 4, 1.0),
+)
+
+BY_ID = {s.id: s for s in SCENARIOS}
+
+
+def scenario(id: str) -> Scenario:
+    try:
+        return BY_ID[id]
+    except KeyError:
+        raise KeyError(f"unknown scenario {id!r}; known: {', '.join(BY_ID)}") from None

@@ -1,0 +1,392 @@
+"""Runs an `.ssp` unchanged in an existing co-simulation engine: FMPy or libcosim.
+
+Both runners read only the SSP file (plus the stop time) and return a `Run`: the recorded
+outputs (every output connector the SSD declares, named `<component>.<variable>`) at the
+communication points, and how the run ended: "complete", "escape" (a component returned
+fmi2Discard from fmi2DoStep: the plant's finite-time escape), "refused" (a component
+refused initialization, e.g. the tracker's Prop. 1 check) or "failed" (anything else).
+
+What each engine does, and how we read it (details and evidence in docs/scenarios.md):
+
+FMPy 0.3.32, `fmpy.ssp.simulation.simulate_ssp`
+  - ignores the SSD's ParameterBindings; it applies only the `parameter_set` argument (names
+    `<component>.<variable>`) after fmi2SetupExperiment. `fmpy_parameter_set` builds that set
+    from the SSD's own bindings, read with FMPy's `read_ssd`, so the values come from the
+    SSP file and nowhere else;
+  - starts every connector at 0.0 and does not propagate initial outputs: in the first step
+    every FMU sees zero inputs;
+  - per step, for each component in SSD order: set its inputs, fmi2DoStep, get its outputs;
+    then copy outputs to inputs (a Jacobi master, outputs exchanged after every component
+    has stepped). It records a row labelled with the step's *start* time holding the values
+    at its *end*; here the time axis is shifted by one step so values carry their own time;
+  - raises `FMICallException` for any status above fmi2Warning and discards the rows. On the
+    plant's fmi2Discard the runner takes the last good time from the plant's own log line
+    and runs the system again up to that time, so the result stops at the last good point.
+
+libcosim (libcosimpy 0.0.6), `CosimExecution.from_ssp_file`
+  - reads the component ParameterBindings but applies values only to variables of
+    causality parameter or input: the plant's initial state (x, v, w: outputs with
+    initial="exact") is dropped with a warning ("Non-input causality"). The runner applies
+    those values from the same SSV with `real_initial_value`, which libcosim sets before
+    fmi2SetupExperiment as the SSP intends;
+  - propagates initial values: in initialization mode it runs N rounds of "set inputs, get
+    outputs, transfer" (N = number of FMUs), then exits initialization and transfers again,
+    so the first step sees the consistent initial outputs;
+  - per step: each FMU sets its inputs, steps and gets its outputs (in a thread pool), then
+    all outputs are transferred: the same Jacobi exchange as FMPy's from the second step on;
+  - times are integer nanoseconds: t_n = n * 1e6 ns, passed to the FMU as t_n / 1e9, and
+    the step size is t_{n+1} - t_n computed in double;
+  - on fmi2Discard the step fails ("Step not complete"), time and observers stay at the last
+    good communication point; a failed initialization throws inside libcosim's thread pool
+    and aborts the process (std::terminate). Each libcosim run therefore runs in a child
+    Python process; the parent reads its results, its log (FMU messages on stderr) and, on
+    an abort, the exception text libcosim prints.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time as clock
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from lxml import etree
+
+from .ssp import NS
+
+ENGINES = ("libcosim", "fmpy")
+
+
+@dataclass
+class Run:
+    scenario: str
+    engine: str
+    status: str
+    """"complete", "escape", "refused" or "failed"."""
+    message: str
+    """Why the run ended early: the FMU's log line (or the engine's error), else ""."""
+    steps: np.ndarray
+    """Communication-point index n of each sample (t_n = n h)."""
+    time: np.ndarray
+    data: dict[str, np.ndarray]
+    step_size: float
+    last_time: float
+    """Last good communication point, s."""
+    log: list[str] = field(default_factory=list)
+    """Non-OK messages of the FMUs (warnings, discards, errors) and engine errors."""
+    wall_time: float = 0.0
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.data[name]
+
+    def vector(self, name: str) -> np.ndarray:
+        """`plant.y` -> (n, 3) array of plant.y[1..3]."""
+        return np.column_stack([self.data[f"{name}[{i}]"] for i in (1, 2, 3)])
+
+    def matrix(self, name: str) -> np.ndarray:
+        """`plant.R` -> (n, 3, 3) array."""
+        return np.stack([np.column_stack([self.data[f"{name}[{i},{j}]"] for j in (1, 2, 3)])
+                         for i in (1, 2, 3)], axis=1)
+
+    def write_csv(self, path: Path) -> None:
+        names = list(self.data)
+        table = np.column_stack([self.time] + [self.data[n].astype(float) for n in names])
+        header = ",".join(["time"] + names)
+        np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.17g")
+
+
+# -- the SSP as the runners read it -----------------------------------------------------
+
+@dataclass
+class SystemInfo:
+    name: str
+    stop_time: float
+    step_size: float
+    components: list[str]
+    outputs: list[tuple[str, str, str]]  # (component, variable, type)
+    bindings: dict[str, list[tuple[str, str, str]]]  # component -> [(name, type, value)]
+
+
+def read_system(ssp: Path) -> SystemInfo:
+    """What the runners need from an SSP: outputs to record, bindings, experiment."""
+    with zipfile.ZipFile(ssp) as z:
+        root = etree.fromstring(z.read("SystemStructure.ssd"))
+        components, outputs, bindings = [], [], {}
+        for c in root.iterfind("ssd:System/ssd:Elements/ssd:Component", NS):
+            name = c.get("name")
+            components.append(name)
+            for connector in c.iterfind("ssd:Connectors/ssd:Connector", NS):
+                if connector.get("kind") == "output":
+                    typed = etree.QName(connector[0]).localname
+                    outputs.append((name, connector.get("name"), typed))
+            values = []
+            for b in c.iterfind("ssd:ParameterBindings/ssd:ParameterBinding", NS):
+                ssv = etree.fromstring(z.read(b.get("source")))
+                for p in ssv.iterfind("ssv:Parameters/ssv:Parameter", NS):
+                    typed = p[0]
+                    values.append((p.get("name"), etree.QName(typed).localname, typed.get("value")))
+            bindings[name] = values
+        experiment = root.find("ssd:DefaultExperiment", NS)
+        algorithm = experiment.find(".//osp:FixedStepAlgorithm", NS)
+        return SystemInfo(root.get("name"), float(experiment.get("stopTime")),
+                          float(algorithm.get("baseStepSize")), components, outputs, bindings)
+
+
+# -- FMPy --------------------------------------------------------------------------------
+
+def fmpy_parameter_set(ssp: Path):
+    """The SSD's component ParameterBindings as the one parameter set `simulate_ssp` applies
+    (it ignores the bindings themselves): names `<component>.<variable>`."""
+    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+
+    ssd = read_ssd(str(ssp))  # validates the SSD and every SSV against the SSP 1.0 XSD
+    parameter_set = ParameterSet(name="bindings")
+    for component in ssd.system.elements:
+        for binding in component.parameterBindings:
+            for values in binding.parameterValues:
+                for p in values.parameters:
+                    parameter_set.parameters.append(
+                        Parameter(name=f"{component.name}.{p.name}", type=p.type, value=p.value, unit=p.unit))
+    return parameter_set
+
+
+_FMPY_LOG = re.compile(r"^\[(WARNING|DISCARD|ERROR|FATAL)\] (.*)$")
+_STOPPED_AT = re.compile(r"stopped at t = ([0-9.eE+-]+)")
+
+
+def run_fmpy(ssp: Path, stop_time: float | None = None, progress=None) -> Run:
+    from fmpy.fmi1 import FMICallException
+    from fmpy.ssp.simulation import simulate_ssp
+
+    info = read_system(ssp)
+    stop_time = info.stop_time if stop_time is None else stop_time
+    h = info.step_size
+    parameter_set = fmpy_parameter_set(ssp)
+    started = clock.perf_counter()
+
+    def simulate(until):
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):  # FMPy's default logger prints FMU messages
+            try:
+                return simulate_ssp(str(ssp), stop_time=until, step_size=h,
+                                    parameter_set=parameter_set), None, out.getvalue()
+            except FMICallException as e:
+                return None, e, out.getvalue()
+
+    result, error, text = simulate(stop_time)
+    log = [f"{m.group(1)}: {m.group(2)}" for line in text.splitlines() if (m := _FMPY_LOG.match(line))]
+    status, message, last_time = "complete", "", None
+    if error is not None:
+        reason = next((line.split(": ", 1)[1] for line in log if not line.startswith("WARNING")), str(error))
+        if error.function == "fmi2DoStep" and error.status == 2:
+            status, message = "escape", reason
+            stopped = _STOPPED_AT.search(reason)
+            last_time = float(stopped.group(1)) if stopped else None
+            if last_time is not None and last_time >= h:
+                # The rows of the failed run are lost: run again up to the last good point.
+                result, again, _ = simulate(last_time - 0.5 * h)
+                if again is not None:
+                    raise RuntimeError(f"FMPy re-run of {info.name} up to {last_time} s failed: {again}")
+        elif error.function in ("fmi2ExitInitializationMode", "fmi2EnterInitializationMode",
+                                "fmi2Instantiate", "fmi2SetupExperiment", "fmi2SetReal", "fmi2SetInteger"):
+            status, message = "refused", reason
+        else:
+            status, message = "failed", reason
+        log.append(f"engine: {error}")
+    if result is not None and len(result):
+        # simulate_ssp labels each row with the start of its step; the values are its end's.
+        # It loops `while time < stop_time` on an accumulated time, so it can take one step
+        # more than stop_time / h (10 000 x 0.001 sums to 9.999999999999897): keep the steps
+        # up to stop_time.
+        keep = min(len(result), int(round(stop_time / h)))
+        steps = np.arange(1, keep + 1)
+        names = [f"{c}.{v}" for c, v, _ in info.outputs]
+        data = {n: np.asarray(result[n][:keep]) for n in names}
+    else:
+        steps = np.zeros(0, dtype=int)
+        data = {f"{c}.{v}": np.zeros(0) for c, v, _ in info.outputs}
+    if last_time is None:
+        last_time = float(steps[-1] * h) if len(steps) else 0.0
+    return Run(info.name, "fmpy", status, message, steps, steps * h, data, h, last_time, log,
+               clock.perf_counter() - started)
+
+
+# -- libcosim ----------------------------------------------------------------------------
+
+_LIBCOSIM_FMI_LOG = re.compile(r"\[FMI status=(warning|discard|error|fatal), category=[^\]]*\] (.*)$")
+_TERMINATE = re.compile(r"what\(\):\s*(.*)$")
+
+
+def _libcosim_child(ssp: Path, stop_time: float, out: Path, chunk: int) -> None:
+    """Runs in a child process (see `run_libcosim`): writes `out` (.npz) and reports
+    progress on stdout as `@progress <t>` lines."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy._internal import get_last_error_message
+
+    # DEBUG: libcosim logs the FMUs' fmi2Discard messages at debug level (TRACE would also
+    # switch on the FMUs' logAll category).
+    log_output_level(CosimLogLevel.DEBUG)
+    info = read_system(ssp)
+    execution = CosimExecution.from_ssp_file(str(ssp))
+    index = {s.name.decode(): s.index for s in execution.slave_infos()}
+    variables = {name: {v.name.decode(): v for v in execution.slave_variables(i)} for name, i in index.items()}
+
+    # libcosim drops binding values of variables that are neither parameters nor inputs
+    # (the plant's initial state); apply them from the same SSV.
+    applied = []
+    for component, values in info.bindings.items():
+        for name, typed, value in values:
+            v = variables[component][name]
+            if v.causality not in (1, 0):  # CosimVariableCausality.PARAMETER, INPUT
+                assert typed == "Real", (component, name, typed)
+                if not execution.real_initial_value(index[component], v.reference, float(value)):
+                    raise RuntimeError(f"libcosim refused the initial value of {component}.{name}")
+                applied.append(f"{component}.{name}")
+    print("@applied " + json.dumps(applied), flush=True)
+
+    n_steps = int(round(stop_time / info.step_size))
+    observer = CosimObserver.create_time_series(buffer_size=n_steps + 2)
+    execution.add_observer(observer)
+    recorded = []
+    for component, name, typed in info.outputs:
+        kind = {"Real": CosimVariableType.REAL, "Integer": CosimVariableType.INTEGER}.get(typed)
+        if kind is None:
+            continue  # the time-series observer samples Real and Integer only
+        observer.start_time_series(index[component], variables[component][name].reference, kind)
+        recorded.append((component, name, kind))
+
+    done, ok = 0, True
+    while done < n_steps and ok:
+        k = min(chunk, n_steps - done)
+        ok = execution.step(k)
+        status = execution.status()
+        done = int(round(status.current_time * 1e-9 / info.step_size))
+        print(f"@progress {status.current_time * 1e-9!r}", flush=True)
+    error = "" if ok else get_last_error_message()
+    current = execution.status().current_time
+    n_done = int(round(current * 1e-9 / info.step_size))
+
+    arrays = {}
+    steps = times = None
+    for component, name, kind in recorded:
+        ref = variables[component][name].reference
+        read = observer.time_series_real_samples if kind == CosimVariableType.REAL else observer.time_series_integer_samples
+        # libcosimpy trims its sample arrays by counting entries whose step number is 0, so a
+        # read that starts at step 0 loses its last sample: read step 0 alone, then 1..n.
+        t0, s0, v0 = read(index[component], ref, 0, 2)
+        t, s, v = read(index[component], ref, 1, n_done) if n_done else ([], [], [])
+        step_numbers = np.array(list(s0[:1]) + list(s), dtype=np.int64)
+        if steps is None:
+            steps = step_numbers
+            times = np.array(list(t0[:1]) + list(t), dtype=np.int64)
+        elif not np.array_equal(steps, step_numbers):
+            raise RuntimeError(f"libcosim samples of {component}.{name} are not aligned")
+        arrays[f"{component}.{name}"] = np.array(list(v0[:1]) + list(v), dtype=float)
+    np.savez(out, __steps=steps, __time_ns=times, **arrays)
+    print("@done " + json.dumps({"ok": bool(ok), "error": error, "current_time_ns": int(current)}), flush=True)
+
+
+def run_libcosim(ssp: Path, stop_time: float | None = None, progress=None, chunk: int = 500) -> Run:
+    """Runs `ssp` in libcosim in a child process (libcosim aborts the whole process when an
+    FMU fails during initialization)."""
+    ssp = Path(ssp).resolve()
+    info = read_system(ssp)
+    stop_time = info.stop_time if stop_time is None else stop_time
+    h = info.step_size
+    started = clock.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="libcosim-run-") as tmp:
+        out = Path(tmp) / "result.npz"
+        stderr_path = Path(tmp) / "stderr.txt"
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join([str(Path(__file__).resolve().parent.parent)]
+                                            + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
+        with open(stderr_path, "w") as err:
+            child = subprocess.Popen(
+                [sys.executable, "-m", "quadtool_scenarios.engines", "libcosim-child", str(ssp),
+                 repr(float(stop_time)), str(out), str(chunk)],
+                stdout=subprocess.PIPE, stderr=err, text=True, env=env, cwd=tmp)
+            done, applied, console, stepped = None, [], [], False
+            for line in child.stdout:
+                if not line.startswith("@"):
+                    console.append(line.rstrip("\n"))  # libcosim's log goes to stdout
+                if line.startswith("@progress "):
+                    stepped = True  # libcosim initializes on the first step: that one passed
+                    if progress is not None:
+                        progress(float(line.split()[1]), stop_time)
+                elif line.startswith("@applied "):
+                    applied = json.loads(line[len("@applied "):])
+                elif line.startswith("@done "):
+                    done = json.loads(line[len("@done "):])
+            returncode = child.wait()
+        stderr = stderr_path.read_text(errors="replace")
+        log = [f"{m.group(1).upper()}: {m.group(2)}" for line in console + stderr.splitlines()
+               if (m := _LIBCOSIM_FMI_LOG.search(line))]
+        if done is None:
+            # The child died: libcosim aborts on an exception in its initialization.
+            what = [m.group(1) for line in stderr.splitlines() if (m := _TERMINATE.search(line))]
+            tail = "\n".join(stderr.strip().splitlines()[-5:])
+            reason = what[-1] if what else f"libcosim child exited with {returncode}: {tail}"
+            reason = re.sub(r"^Model error: ", "", reason)
+            errors = [line for line in log if line.startswith("ERROR")]
+            message = errors[-1][len("ERROR: "):] if errors else reason
+            log.append(f"engine: process aborted ({returncode}): {reason}")
+            # Died before its first step completed: in initialization, i.e. an FMU refused it.
+            status = "refused" if not stepped else "failed"
+            empty = {f"{c}.{v}": np.zeros(0) for c, v, typed in info.outputs if typed in ("Real", "Integer")}
+            return Run(info.name, "libcosim", status, message, np.zeros(0, dtype=int), np.zeros(0), empty, h, 0.0,
+                       log, clock.perf_counter() - started)
+        if returncode != 0:
+            raise RuntimeError(f"libcosim child exited with {returncode}:\n{stderr[-2000:]}")
+        result = np.load(out)
+        steps = result["__steps"]
+        data = {k: result[k] for k in result.files if not k.startswith("__")}
+        time_axis = result["__time_ns"] * 1e-9
+    status, message = "complete", ""
+    if not done["ok"]:
+        discards = [line for line in log if line.startswith("DISCARD")]
+        if discards:
+            status, message = "escape", discards[-1][len("DISCARD: "):]
+        else:
+            status, message = "failed", done["error"]
+        log.append(f"engine: {done['error'].strip()}")
+    if applied:
+        log.append("engine: applied from the SSV through the API (libcosim's SSP loader drops them): "
+                   + ", ".join(applied))
+    return Run(info.name, "libcosim", status, message, steps, time_axis, data, h,
+               done["current_time_ns"] * 1e-9, log, clock.perf_counter() - started)
+
+
+def run(engine: str, ssp: Path, stop_time: float | None = None, progress=None) -> Run:
+    if engine == "libcosim":
+        return run_libcosim(Path(ssp), stop_time, progress)
+    if engine == "fmpy":
+        return run_fmpy(Path(ssp), stop_time, progress)
+    raise ValueError(f"unknown engine {engine!r}; known: {', '.join(ENGINES)}")
+
+
+def compare(a: Run, b: Run, names=None) -> dict[str, float]:
+    """Largest absolute difference of each common output over the common steps."""
+    common, ia, ib = np.intersect1d(a.steps, b.steps, return_indices=True)
+    names = names or [n for n in a.data if n in b.data]
+    return {n: float(np.max(np.abs(a.data[n][ia].astype(float) - b.data[n][ib].astype(float))))
+            if len(common) else math.nan for n in names}
+
+
+if __name__ == "__main__":
+    if len(sys.argv) == 6 and sys.argv[1] == "libcosim-child":
+        _libcosim_child(Path(sys.argv[2]), float(sys.argv[3]), Path(sys.argv[4]), int(sys.argv[5]))
+    else:
+        sys.exit("usage: python -m quadtool_scenarios.engines libcosim-child SSP STOP_TIME OUT.npz CHUNK")

@@ -1,0 +1,146 @@
+"""out/summary.md: the scenarios' figures of merit and the engine comparison."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .analysis import ROTATION_TRANSIENT, TRACKING_TRANSIENT, Metrics
+from .definition import Scenario
+from .engines import Run
+
+
+def _range(r: tuple[float, float]) -> str:
+    return f"[{r[0]:.2f}, {r[1]:.2f}]"
+
+
+def _outcome(run: Run) -> str:
+    if run.status == "complete":
+        return f"complete, {run.last_time:g} s"
+    if run.status == "escape":
+        return f"**escape** at t = {run.last_time:.3f} s"
+    if run.status == "refused":
+        return "**refused** (Prop. 1)"
+    return f"**{run.status}**"
+
+
+def _short(message: str) -> str:
+    """An FMU log line without the FMI function prefix."""
+    for prefix in ("fmi2ExitInitializationMode: ", "fmi2GetReal: cannot compute the outputs: ", "fmi2DoStep: "):
+        if message.startswith(prefix):
+            return message[len(prefix):]
+    return message
+
+
+def scenario_table(rows: list[tuple[Scenario, Run, Metrics, Run | None]]) -> list[str]:
+    lines = [
+        "| scenario | paper | outcome (libcosim / FMPy) | tip error after transient, RMS / max [m] "
+        "| contact force max / steady (RMS) [N] | λ range [N] | τ₁ / τ₂ / τ₃ range [N m] "
+        "| x-circle radius [m] (expected) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for scenario, run, m, other in rows:
+        fig = m.figures
+        error = force = lam = tau = radius = "–"
+        if "rms_error" in fig:
+            error = f"{fig['rms_error']:.4f} / {fig['max_error']:.4f}"
+        if "steady_force" in fig:
+            force = (f"{fig['max_force']:.2f} (t = {fig['max_force_time']:.3f} s) / "
+                     f"{fig['steady_force']:.3f}")
+            radius = (f"{fig['circle_radius']:.4f} ± {fig['radius_deviation']:.4f} "
+                      f"({fig['expected_radius']:.4f})")
+        if "lambda" in m.ranges:
+            lam = _range(m.ranges["lambda"])
+            tau = " / ".join(_range(m.ranges[f"tau[{i}]"]) for i in (1, 2, 3))
+        if "escape_time" in fig:
+            error = f"escape; last good \\|w\\| = {fig['last_angular_rate']:.1f} rad/s"
+        outcome = _outcome(run) + (f" / {_outcome(other)}" if other is not None else "")
+        lines.append(f"| `{scenario.id}` | {scenario.figure} | {outcome} | {error} | {force} | {lam} | {tau} "
+                     f"| {radius} |")
+    return lines
+
+
+def engine_table(pairs: list[tuple[Scenario, Run, Run]]) -> list[str]:
+    lines = [
+        "| scenario | steps compared | max \\|Δy\\| [m] | max \\|Δx\\| [m] | max \\|Δw\\| [rad/s] "
+        "| max \\|Δλ\\| after step 2 [N] | end (libcosim / FMPy) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for scenario, lc, fp in pairs:
+        common, ia, ib = np.intersect1d(lc.steps, fp.steps, return_indices=True)
+        if not len(common):
+            lines.append(f"| `{scenario.id}` | 0 | – | – | – | – | {lc.status} / {fp.status} |")
+            continue
+
+        def worst(name):
+            return float(np.max(np.linalg.norm(lc.vector(name)[ia] - fp.vector(name)[ib], axis=1)))
+
+        lam_name = "tracker.lambda" if "tracker.lambda" in lc.data else "rotator.lambda"
+        late = common > 2
+        dl = float(np.max(np.abs(lc[lam_name][ia][late] - fp[lam_name][ib][late]))) if late.any() else math.nan
+        lines.append(f"| `{scenario.id}` | {len(common)} | {worst('plant.y'):.2e} | {worst('plant.x'):.2e} "
+                     f"| {worst('plant.w'):.2e} | {dl:.2e} | {lc.last_time:g} s / {fp.last_time:g} s |")
+    return lines
+
+
+def render(rows, pairs, step_size: float) -> str:
+    out = [
+        "# The paper's scenarios: summary",
+        "",
+        "Written by `build-scripts/run_scenarios.py` (the main job). Every scenario is an SSP 1.0 file "
+        "(`dist/ssp/<scenario>.ssp`) run unchanged in libcosim (figures, CSVs, the figures of merit "
+        "below) and in FMPy's `simulate_ssp` (cross-check); communication step "
+        f"{step_size * 1e3:g} ms. After the transient: t ≥ {TRACKING_TRANSIENT:g} s for tracking, "
+        f"t ≥ {ROTATION_TRANSIENT:g} s for the rotations. Tip error: \\|y − y_d\\|. Steady contact force: "
+        "RMS of \\|f_e\\| after the transient. x-circle radius: mean distance of x from the work site in the "
+        "rotation plane after the transient ± its largest deviation from the expected radius (\\|d3\\| about N, "
+        "√(d1² + d3²) about E).",
+        "",
+    ]
+    out += scenario_table(rows)
+    out.append("")
+    for scenario, run, m, other in rows:
+        if run.status == "escape":
+            out.append(f"- **{scenario.id}** ({scenario.figure}): the plant returned fmi2Discard; libcosim stopped "
+                       f"at the last good point t = {run.last_time:.3f} s"
+                       + (f" (FMPy: {other.last_time:.3f} s)" if other is not None else "")
+                       + f". Cause, as the plant logs it: “{_short(run.message)}”")
+        elif run.status == "refused":
+            message = other.message if other is not None and other.status == "refused" else run.message
+            out.append(f"- **{scenario.id}** ({scenario.figure}): the tracker refused to initialize "
+                       f"(fmi2Error). Its log line: “{_short(message)}”")
+        elif run.status != "complete":
+            out.append(f"- **{scenario.id}**: {run.status}: {run.message}")
+    tracking = next((m for s, r, m, o in rows if "rms_error" in m.figures), None)
+    if tracking is not None:
+        f = tracking.figures
+        out.append(f"- **tracking**: from an initial error of {f['initial_error']:.3f} m the tip settles within "
+                   f"{f['max_error']:.3f} m of the saddle; the residual is mostly vertical (mean e₃ = "
+                   f"{f['mean_vertical_error']:.4f} m, the 3 % mass error predicts −(m̂ − m) g / k = "
+                   f"{f['predicted_vertical_offset']:.4f} m), horizontal error ≤ {f['max_horizontal_error']:.4f} m.")
+    for scenario, run, m, other in rows:
+        f = m.figures
+        if "lambda_roughness" in f:
+            out.append(f"- **{scenario.id}**: max \\|f_e\\| after the transient {f['max_force_after']:.3f} N, tip within "
+                       f"{f['max_tip_displacement_after'] * 1e3:.2f} mm of the work site, λ roughness "
+                       f"(RMS dλ/dt) {f['lambda_roughness']:.1f} N/s, min λ {f['min_lambda']:.2f} N, arc "
+                       f"θ swing {np.degrees(f['arc_angle']):.1f}° (commanded {np.degrees(f['commanded_arc']):.0f}°), x swings "
+                       f"{np.degrees(f['x_arc_angle']):.1f}° about the work site.")
+    if pairs:
+        out += [
+            "",
+            "## libcosim against FMPy",
+            "",
+            "Both engines run the same Jacobi exchange (each FMU steps with the others' outputs of the previous "
+            "communication point). They differ in the start: libcosim propagates the initial outputs before the "
+            "first step; FMPy starts every connection at 0, so in its first step every FMU sees zero inputs (the "
+            "plant λ = 0, τ = 0) and in its second the controllers' commands are still the ones computed from "
+            "those zeros (the tracker's λ = 0, τ = 0; the rotator's law at R = 0). That O(h) start-up kick is "
+            "the whole difference (docs/scenarios.md; the tests pin each engine to a reference master bit for "
+            "bit and show the difference halves with h). Δλ: largest command difference from step 3 on.",
+            "",
+        ]
+        out += engine_table(pairs)
+    out.append("")
+    return "\n".join(out)
