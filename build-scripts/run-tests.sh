@@ -28,5 +28,8 @@ git diff --exit-code -- modelDescription/ || {
 step "cargo test (the C-ABI tests load the shared objects just built)"
 cargo test --workspace --locked --release
 
+step "robustness: a short fuzz run through the C ABI, valgrind memcheck"
+./build-scripts/robustness-tests.sh
+
 step "pytest (FMPy, libcosim)"
 .venv/bin/python -m pytest tests -q -p no:cacheprovider

@@ -27,6 +27,9 @@ use crate::variables::VariableTable;
 pub struct Fmu<M: Model> {
     pub table: VariableTable<M>,
     pub description: ModelDescription,
+    /// `guid_hash` of the GUID, which every call compares with the instance header's:
+    /// computed once here, not on every call.
+    pub guid_hash: u64,
 }
 
 impl<M: Model> Fmu<M> {
@@ -40,7 +43,12 @@ impl<M: Model> Fmu<M> {
             );
         }
         let description = model_description::<M>(&table);
-        Fmu { table, description }
+        let guid_hash = guid_hash(&description.guid);
+        Fmu {
+            table,
+            description,
+            guid_hash,
+        }
     }
 }
 
@@ -122,7 +130,7 @@ unsafe fn instance<'a, M: Model>(
     if header.magic != INSTANCE_MAGIC {
         return None;
     }
-    if header.guid_hash != guid_hash(&fmu.description.guid) {
+    if header.guid_hash != fmu.guid_hash {
         header.logger.log(
             Status::Error,
             Category::StatusError,

@@ -357,6 +357,27 @@ impl<M: Model> Instance<M> {
         })
     }
 
+    /// The variable behind `value_reference`, of type `expected`: an index into the table.
+    /// The message of a refusal is built out of line ([`Instance::variable`]), so that this
+    /// check stays a bounds and type test in the loops of the value functions.
+    #[inline(always)]
+    fn lookup(
+        &self,
+        value_reference: u32,
+        expected: BaseType,
+    ) -> Result<&'static Variable<M>, Refusal> {
+        let table = self.table;
+        match table.get(value_reference) {
+            Some(variable) if variable.base_type() == expected => Ok(variable),
+            _ => Err(self
+                .variable(value_reference, expected)
+                .err()
+                .unwrap_or_default()),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
     fn variable(
         &self,
         value_reference: u32,
@@ -409,11 +430,11 @@ impl<M: Model> Instance<M> {
                 return Ok(Status::Ok);
             }
             for &value_reference in value_references {
-                s.variable(value_reference, expected)?;
+                s.lookup(value_reference, expected)?;
             }
             s.update_values()?;
             for (value_reference, value) in value_references.iter().zip(values.iter_mut()) {
-                let variable = s.variable(*value_reference, expected)?;
+                let variable = s.lookup(*value_reference, expected)?;
                 *value = read(&s.model, variable)?;
             }
             Ok(Status::Ok)
@@ -517,7 +538,25 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Whether `variable` may be written now (FMI 2.0, 2.2.7 and 4.2.4).
+    /// Whether `variable` may be written now (FMI 2.0, 2.2.7 and 4.2.4): the test of
+    /// [`Instance::check_settable`] without the messages, for the loop of `set_values`.
+    #[inline(always)]
+    fn settable_now(&self, variable: &Variable<M>) -> bool {
+        let before_initialization =
+            matches!(self.phase, Phase::Instantiated | Phase::InitializationMode);
+        variable.variability != Variability::Constant
+            && match variable.causality {
+                Causality::Input => true,
+                Causality::Parameter => {
+                    variable.variability == Variability::Tunable || before_initialization
+                }
+                _ => variable.initial == Some(Initial::Exact) && before_initialization,
+            }
+    }
+
+    /// Whether `variable` may be written now (FMI 2.0, 2.2.7 and 4.2.4), with the reason if not.
+    #[cold]
+    #[inline(never)]
     fn check_settable(&self, value_reference: u32, variable: &Variable<M>) -> Result<(), Refusal> {
         let before_initialization =
             matches!(self.phase, Phase::Instantiated | Phase::InitializationMode);
@@ -561,17 +600,19 @@ impl<M: Model> Instance<M> {
     ) -> Status {
         self.call(function, masks::SET_VALUES, |s| {
             for (i, (&value_reference, &value)) in value_references.iter().zip(values).enumerate() {
-                let variable = s.variable(value_reference, expected)?;
+                let variable = s.lookup(value_reference, expected)?;
                 check(variable, value).map_err(|message| {
                     format!(
                         "value[{i}]: {} (value reference {value_reference}) {message}",
                         variable.name
                     )
                 })?;
-                s.check_settable(value_reference, variable)?;
+                if !s.settable_now(variable) {
+                    s.check_settable(value_reference, variable)?;
+                }
             }
             for (&value_reference, &value) in value_references.iter().zip(values) {
-                let variable = s.variable(value_reference, expected)?;
+                let variable = s.lookup(value_reference, expected)?;
                 write(&mut s.model, variable, value);
             }
             if !value_references.is_empty() {
@@ -923,6 +964,14 @@ impl<M: Model> Instance<M> {
         let mut handle = Err(Status::Error);
         let status = self.call("fmi2DeSerializeFMUstate", masks::FMU_STATE, |s| {
             let snapshot = state::decode::<M>(bytes, s.guid).map_err(|error| error.0)?;
+            // The checksum catches accidents, not edits: a state past initialization must hold
+            // parameters that initialization accepts (a forged max_internal_step of 1e-109 made
+            // the next fmi2DoStep run forever; found by fmi2-host's fuzzer).
+            if matches!(snapshot.phase, Phase::StepComplete | Phase::StepFailed | Phase::Terminated) {
+                snapshot.model.clone().exit_initialization_mode(snapshot.start_time).map_err(|message| {
+                    format!("the serialized state is past initialization, but its parameters are refused: {message}")
+                })?;
+            }
             if existing.is_null() {
                 s.saved_states.push(Box::new(snapshot));
                 handle = Ok(&**s.saved_states.last().expect("just pushed") as *const Snapshot<M>);

@@ -1,0 +1,216 @@
+//! The part of a modelDescription.xml an importer needs: identity and the variable table.
+
+use std::path::Path;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BaseType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+    Enumeration,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScalarVariable {
+    pub name: String,
+    pub value_reference: u32,
+    pub base_type: BaseType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    /// The `start` attribute as written.
+    pub start: Option<String>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+impl ScalarVariable {
+    pub fn start_real(&self) -> Option<f64> {
+        self.start.as_deref().and_then(|s| s.parse().ok())
+    }
+
+    /// Whether FMI 2.0 (2.2.7, 4.2.4) lets an importer set this variable before
+    /// `fmi2ExitInitializationMode` (`before_init`) or after it.
+    pub fn settable(&self, before_init: bool) -> bool {
+        if self.variability == Variability::Constant {
+            return false;
+        }
+        match self.causality {
+            Causality::Input => true,
+            Causality::Parameter => before_init || self.variability == Variability::Tunable,
+            _ => before_init && self.initial == Some(Initial::Exact),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct ModelDescription {
+    pub model_name: String,
+    pub model_identifier: String,
+    pub guid: String,
+    pub default_step_size: Option<f64>,
+    pub variables: Vec<ScalarVariable>,
+}
+
+fn attribute<'a>(node: roxmltree::Node<'a, '_>, name: &str) -> Result<&'a str, String> {
+    node.attribute(name)
+        .ok_or_else(|| format!("<{}> has no {name}", node.tag_name().name()))
+}
+
+impl ModelDescription {
+    pub fn from_file(path: &Path) -> Result<ModelDescription, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    pub fn parse(text: &str) -> Result<ModelDescription, String> {
+        let document = roxmltree::Document::parse(text).map_err(|e| e.to_string())?;
+        let root = document.root_element();
+        let co_simulation = root
+            .children()
+            .find(|n| n.has_tag_name("CoSimulation"))
+            .ok_or("no <CoSimulation>: not a Co-Simulation FMU")?;
+        let default_step_size = root
+            .children()
+            .find(|n| n.has_tag_name("DefaultExperiment"))
+            .and_then(|n| n.attribute("stepSize"))
+            .and_then(|s| s.parse().ok());
+        let mut variables = Vec::new();
+        let model_variables = root
+            .children()
+            .find(|n| n.has_tag_name("ModelVariables"))
+            .ok_or("no <ModelVariables>")?;
+        for node in model_variables
+            .children()
+            .filter(|n| n.has_tag_name("ScalarVariable"))
+        {
+            let name = attribute(node, "name")?.to_owned();
+            let value_reference = attribute(node, "valueReference")?
+                .parse()
+                .map_err(|e| format!("{name}: valueReference: {e}"))?;
+            let type_node = node
+                .children()
+                .find(|n| n.is_element())
+                .ok_or_else(|| format!("{name} has no type element"))?;
+            let base_type = match type_node.tag_name().name() {
+                "Real" => BaseType::Real,
+                "Integer" => BaseType::Integer,
+                "Boolean" => BaseType::Boolean,
+                "String" => BaseType::String,
+                "Enumeration" => BaseType::Enumeration,
+                other => return Err(format!("{name}: unknown type <{other}>")),
+            };
+            let causality = match node.attribute("causality").unwrap_or("local") {
+                "parameter" => Causality::Parameter,
+                "calculatedParameter" => Causality::CalculatedParameter,
+                "input" => Causality::Input,
+                "output" => Causality::Output,
+                "local" => Causality::Local,
+                "independent" => Causality::Independent,
+                other => return Err(format!("{name}: causality {other}")),
+            };
+            let variability = match node.attribute("variability").unwrap_or("continuous") {
+                "constant" => Variability::Constant,
+                "fixed" => Variability::Fixed,
+                "tunable" => Variability::Tunable,
+                "discrete" => Variability::Discrete,
+                "continuous" => Variability::Continuous,
+                other => return Err(format!("{name}: variability {other}")),
+            };
+            let initial = match node.attribute("initial") {
+                None => None,
+                Some("exact") => Some(Initial::Exact),
+                Some("approx") => Some(Initial::Approx),
+                Some("calculated") => Some(Initial::Calculated),
+                Some(other) => return Err(format!("{name}: initial {other}")),
+            };
+            // FMI 2.0, 2.2.7: parameters and inputs without `initial` are "exact".
+            let initial = initial.or(match causality {
+                Causality::Parameter | Causality::Input => Some(Initial::Exact),
+                _ => None,
+            });
+            let number = |a: &str| type_node.attribute(a).and_then(|s| s.parse().ok());
+            variables.push(ScalarVariable {
+                name,
+                value_reference,
+                base_type,
+                causality,
+                variability,
+                initial,
+                start: type_node.attribute("start").map(str::to_owned),
+                min: number("min"),
+                max: number("max"),
+            });
+        }
+        Ok(ModelDescription {
+            model_name: attribute(root, "modelName")?.to_owned(),
+            model_identifier: attribute(co_simulation, "modelIdentifier")?.to_owned(),
+            guid: attribute(root, "guid")?.to_owned(),
+            default_step_size,
+            variables,
+        })
+    }
+
+    pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The value reference of `name`; panics with the FMU's name if there is none (a test
+    /// that names a variable of the interface relies on it).
+    pub fn vr(&self, name: &str) -> u32 {
+        self.variable(name)
+            .unwrap_or_else(|| panic!("{} has no variable {name:?}", self.model_identifier))
+            .value_reference
+    }
+
+    pub fn vrs(&self, names: &[&str]) -> Vec<u32> {
+        names.iter().map(|n| self.vr(n)).collect()
+    }
+
+    pub fn by_vr(&self, vr: u32) -> Option<&ScalarVariable> {
+        self.variables.iter().find(|v| v.value_reference == vr)
+    }
+
+    pub fn of_type(&self, base_type: BaseType) -> impl Iterator<Item = &ScalarVariable> {
+        self.variables
+            .iter()
+            .filter(move |v| v.base_type == base_type)
+    }
+
+    /// One past the largest value reference.
+    pub fn vr_end(&self) -> u32 {
+        self.variables
+            .iter()
+            .map(|v| v.value_reference + 1)
+            .max()
+            .unwrap_or(0)
+    }
+}

@@ -1,0 +1,66 @@
+//! Regression tests for what the fuzzer found.
+
+mod common;
+
+use std::ptr;
+
+use common::*;
+use fmi2_host::fuzz::Phase;
+use fmi2_host::model_description::BaseType;
+use fmi2_host::state_bytes;
+use fmi2_host::{Instance, Status};
+
+/// Fuzzer, seed 1, call #734165 of QuadrotorTool: a serialized state with a valid checksum
+/// but an edited payload (max_internal_step = 1.09e-109, never accepted by
+/// fmi2ExitInitializationMode) was accepted by fmi2DeSerializeFMUstate, and the next
+/// fmi2DoStep(h = 1e-3) ran forever (~10^106 RK4 sub-steps). Now a state past
+/// initialization whose parameters initialization would refuse is itself refused. The same
+/// holds for every FMU's out-of-range parameter. (This test does not step such a state, so
+/// that a regression shows as a failure, not a hang.)
+#[test]
+fn a_forged_state_past_initialization_with_refused_parameters_is_refused() {
+    let cases: [(&str, &str, f64, &str); 6] = [
+        (
+            "QuadrotorTool",
+            "max_internal_step",
+            1.0900377190420866e-109,
+            "parameter max_internal_step refused",
+        ),
+        ("QuadrotorTool", "J[1,3]", 1e-3, "parameter J refused"),
+        ("ToolTipTracker", "d[3]", 0.0, "parameter d[3] refused"),
+        ("ToolRotator", "axis", 3.0, "parameter axis refused"),
+        ("ToolTipTrajectory", "shape", 0.0, "parameter shape refused"),
+        ("Worksite", "B_rot", -0.5, "parameter B_rot refused"),
+    ];
+    for (id, name, value, phrase) in cases {
+        let fmu = fmu(id);
+        let (mut i, _) = in_phase(&fmu, Phase::InitializationMode, "forged");
+        let v = fmu.description.variable(name).unwrap();
+        let s = match v.base_type {
+            BaseType::Integer => i.set_integer(&[v.value_reference], &[value as i32]),
+            _ => i.set_real(&[v.value_reference], &[value]),
+        };
+        assert_eq!(s, Status::Ok);
+        let (_, handle) = i.get_state(ptr::null_mut());
+        let bytes = i.serialize(handle).unwrap();
+        // In InitializationMode the state is fine (the parameter may still be changed).
+        let (s, _) = i.deserialize(&bytes, ptr::null_mut());
+        assert_eq!(s, Status::Ok, "{id}: {:?}", i.log());
+        for phase in [Phase::StepComplete, Phase::StepFailed, Phase::Terminated] {
+            let forged = state_bytes::with_phase(&bytes, phase as u8);
+            assert!(state_bytes::checksum_ok(&forged));
+            let mut j = Instance::expect(&fmu, "victim");
+            let (s, h) = j.deserialize(&forged, ptr::null_mut());
+            assert!(h.is_null());
+            assert_refused(
+                &format!("{id} {name} = {value} forged into {phase:?}"),
+                s,
+                &j.log(),
+                &[
+                    "fmi2DeSerializeFMUstate: the serialized state is past initialization, but its parameters are refused",
+                    phrase,
+                ],
+            );
+        }
+    }
+}
