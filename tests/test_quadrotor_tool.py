@@ -657,3 +657,15 @@ def test_reset_after_an_escape_gives_a_fresh_instance(plant, new_instance):
     assert instance.get_boolean(["diverged"]) == (OK, [False])
     assert instance.real(["tau[1]"] + W) == [0.0, 0.0, 0.0, 0.0]
     assert instance.do_step(0.0, 1.0) == OK
+
+
+def test_a_step_that_would_take_too_many_sub_steps_is_refused_and_changes_nothing(plant, new_instance):
+    # 1e5 s at max_internal_step = 1 ms is 1e8 RK4 sub-steps (~40 s of computing): refused
+    # with fmi2Error before anything moves, and the instance steps on normally afterwards.
+    instance = new_instance(plant)
+    instance.initialize({"lambda": 9.81})
+    before = instance.real(["x[3]"])
+    assert instance.do_step(0.0, 1e5) == ERROR
+    instance.log.expect("logStatusError", "fmi2DoStep", "RK4 sub-steps", "max_internal_step")
+    assert instance.real(["x[3]"]) == before
+    assert instance.do_step(0.0, 1e-3) == OK

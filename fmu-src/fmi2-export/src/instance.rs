@@ -735,6 +735,7 @@ impl<M: Model> Instance<M> {
                     s.values_dirty = true;
                     Ok(Status::Ok)
                 }
+                StepOutcome::Refused { reason } => Err(reason),
                 StepOutcome::Terminated { elapsed, reason } => {
                     s.time = start + elapsed.clamp(0.0, step_size);
                     s.values_dirty = true;

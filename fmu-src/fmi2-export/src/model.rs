@@ -33,6 +33,9 @@ pub enum StepOutcome {
     /// The model could not go on: it stopped `elapsed` seconds into the step and keeps its
     /// last good state. The importer is told `fmi2Discard` with `fmi2Terminated = true`.
     Terminated { elapsed: f64, reason: String },
+    /// The model refuses this step before doing anything (e.g. it would take too long):
+    /// the importer is told `fmi2Error` with the reason, and the instance is unchanged.
+    Refused { reason: String },
 }
 
 /// A model behind an FMU. The whole struct is the FMU state: `fmi2GetFMUstate` clones it,

@@ -65,8 +65,8 @@ impl PlantParameters {
             return Err(validate::refuse(
                 "max_internal_step",
                 format!(
-                    "max_internal_step = {} s is below {MIN_INTERNAL_STEP} s: RK4 gains nothing \
-                     from such steps and a communication step would take too long; use >= {MIN_INTERNAL_STEP} s",
+                    "max_internal_step = {:e} s is below {MIN_INTERNAL_STEP:e} s: RK4 gains nothing \
+                     from such steps and a communication step would take too long; use >= {MIN_INTERNAL_STEP:e} s",
                     self.max_internal_step
                 ),
             ));
@@ -216,8 +216,9 @@ pub fn advance(p: &PlantParameters, s: &PlantState, u: &PlantInputs, h: f64) -> 
     }
 }
 
-/// `ceil(h / max_step)`, forgiving a few ulps so that 10 ms at 1 ms is 10 sub-steps, not 11.
-fn sub_step_count(h: f64, max_step: f64) -> u64 {
+/// `ceil(h / max_step)`, forgiving a few ulps so that 10 ms at 1 ms is 10 sub-steps, not 11:
+/// the number of RK4 sub-steps [`advance`] takes for a step `h`.
+pub fn sub_step_count(h: f64, max_step: f64) -> u64 {
     let ratio = h / max_step * (1.0 - 4.0 * f64::EPSILON);
     ratio.ceil().max(1.0) as u64
 }
@@ -243,13 +244,14 @@ struct Point {
     angular_velocity: Vector3<f64>,
 }
 
-/// Time derivative of a [`Point`], field by field.
-#[derive(Clone, Copy)]
-struct Rate {
-    position: Vector3<f64>,
-    velocity: Vector3<f64>,
-    attitude: Quaternion<f64>,
-    angular_velocity: Vector3<f64>,
+/// Time derivative of the plant's state, field by field: `ẋ`, `v̇`, `q̇` (of the attitude
+/// quaternion) and `ẇ`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rate {
+    pub position: Vector3<f64>,
+    pub velocity: Vector3<f64>,
+    pub attitude: Quaternion<f64>,
+    pub angular_velocity: Vector3<f64>,
 }
 
 impl From<&PlantState> for Point {
@@ -304,15 +306,16 @@ impl Rate {
     }
 }
 
-/// The right-hand side of (1), (2), (4) for one set of held inputs.
-struct Dynamics<'a> {
+/// The right-hand side of (1), (2), (4) for one set of held inputs. [`advance`] is the API
+/// that integrates it; [`Dynamics::state_rate`] evaluates it (for checks and benchmarks).
+pub struct Dynamics<'a> {
     parameters: &'a PlantParameters,
     inputs: &'a PlantInputs,
     inverse_inertia: Matrix3<f64>,
 }
 
 impl<'a> Dynamics<'a> {
-    fn new(parameters: &'a PlantParameters, inputs: &'a PlantInputs) -> Self {
+    pub fn new(parameters: &'a PlantParameters, inputs: &'a PlantInputs) -> Self {
         // A J that failed validation makes the motion NaN, which advance reports.
         let inverse_inertia = parameters
             .inertia
@@ -323,6 +326,11 @@ impl<'a> Dynamics<'a> {
             inputs,
             inverse_inertia,
         }
+    }
+
+    /// The time derivative of the state `s`.
+    pub fn state_rate(&self, s: &PlantState) -> Rate {
+        self.rate(&Point::from(s))
     }
 
     fn rate(&self, point: &Point) -> Rate {

@@ -11,6 +11,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::common::{MATRIX, PLANT_VEHICLE, VECTOR, element, refusal};
 
+/// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
+const MAX_SUB_STEPS: u64 = 10_000_000;
+
 /// What the plant reports besides its state, recomputed when the state changes.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 struct Outputs {
@@ -213,6 +216,17 @@ impl Model for QuadrotorTool {
     }
 
     fn do_step(&mut self, _time: f64, h: f64) -> StepOutcome {
+        let sub_steps = plant::sub_step_count(h, self.parameters.max_internal_step);
+        if sub_steps > MAX_SUB_STEPS {
+            return StepOutcome::Refused {
+                reason: format!(
+                    "a step of h = {h} s takes {sub_steps} RK4 sub-steps of at most max_internal_step = {} s, \
+                     more than {MAX_SUB_STEPS} (seconds of computing in one call): use shorter communication \
+                     steps or a larger max_internal_step",
+                    self.parameters.max_internal_step
+                ),
+            };
+        }
         let advance = plant::advance(&self.parameters, &self.state, &self.inputs, h);
         self.state = advance.state;
         match advance.escape {
