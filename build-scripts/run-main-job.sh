@@ -6,3 +6,4 @@ cd "$(dirname "$0")/.."
 ./build-scripts/python-env.sh
 ./build-scripts/build-fmus.sh
 .venv/bin/python build-scripts/run_scenarios.py
+.venv/bin/python build-scripts/stability_map.py --small --no-progress

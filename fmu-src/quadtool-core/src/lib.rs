@@ -14,6 +14,7 @@ use std::fmt;
 
 use serde::Serialize;
 
+pub mod analysis;
 pub mod plant;
 pub mod rotator;
 pub mod so3;

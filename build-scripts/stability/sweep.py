@@ -1,0 +1,96 @@
+"""The sweep on Dask: a LocalCluster by default, a user's cluster given its scheduler address.
+
+Every point is one `task.run_point` future; the FMU bytes are scattered once to every worker.
+With a user's scheduler the Python code of the sweep (this package and `quadtool_scenarios`) is
+shipped to the workers with `Client.upload_file`; the workers need the project's Python
+requirements (requirements.txt: FMPy, libcosimpy, numpy, lxml, dask[distributed]) installed.
+"""
+
+from __future__ import annotations
+
+import csv
+import logging
+import math
+import os
+import tempfile
+import zipfile
+from contextlib import contextmanager
+from pathlib import Path
+
+from .grid import Point
+from .task import read_fmus, run_point
+
+COLUMNS = ("law", "k", "b", "c", "d3", "status", "flipped", "escape_time", "last_time", "late_rms_error",
+           "late_max_error", "late_swing", "late_max_relative_speed", "least_thrust", "late_least_thrust",
+           "final_up", "engine", "stop_time", "late_window", "wall_time")
+
+PACKAGES = ("stability", "quadtool_scenarios")
+"""Shipped to a user's workers (they live beside each other in build-scripts/)."""
+
+
+def code_archive(directory: Path) -> Path:
+    """A zip of `PACKAGES` (their .py files) for `Client.upload_file`."""
+    root = Path(__file__).resolve().parent.parent
+    path = directory / "quadtool_stability_code.zip"
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        for package in PACKAGES:
+            for source in sorted((root / package).rglob("*.py")):
+                z.write(source, source.relative_to(root).as_posix())
+    return path
+
+
+@contextmanager
+def dask_client(scheduler: str | None = None, workers: int | None = None):
+    """A Dask client: of a new LocalCluster (one single-threaded worker process per core, or
+    `workers`), or of the cluster whose scheduler is at `scheduler` (e.g. tcp://host:8786), to
+    which the sweep's code is uploaded."""
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        with Client(scheduler) as client, tempfile.TemporaryDirectory() as tmp:
+            client.upload_file(str(code_archive(Path(tmp))))
+            yield client
+        return
+    n = workers or os.cpu_count() or 1
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        yield client
+
+
+def run_sweep(client, points: list[Point], fmu_dir: Path, engine: str = "libcosim",
+              stop_time: float = 60.0, late_window: float = 20.0, progress: bool = True) -> list[dict]:
+    """Runs every point on the client's cluster; returns the results in the order of `points`."""
+    from distributed import as_completed
+    from tqdm import tqdm
+
+    fmus = client.scatter(read_fmus(fmu_dir), broadcast=True)
+    futures = [client.submit(run_point, p, fmus, engine, stop_time, late_window, pure=False,
+                             key=f"stability-{p.id}-{engine}-{stop_time:g}-{os.getpid()}-{i}")
+               for i, p in enumerate(points)]
+    index = {f.key: i for i, f in enumerate(futures)}
+    results: list[dict | None] = [None] * len(points)
+    with tqdm(total=len(points), unit="run", desc=f"stability map ({engine}, {stop_time:g} s)",
+              disable=not progress, dynamic_ncols=True) as bar:
+        for future in as_completed(futures):
+            result = future.result()
+            results[index[future.key]] = result
+            bar.set_postfix_str(f"{result['law']} k={result['k']:g} d3={result['d3']:+g}: {result['status']}")
+            bar.update()
+    return results  # type: ignore[return-value]
+
+
+def write_csv(results: list[dict], path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+        writer.writeheader()
+        for r in results:
+            writer.writerow({k: (repr(v) if isinstance(v, float) and not math.isnan(v) else
+                                 ("" if isinstance(v, float) else v)) for k, v in r.items()})
+
+
+def read_csv(path: Path) -> list[dict]:
+    numeric = set(COLUMNS) - {"law", "status", "engine"}
+    with path.open() as f:
+        return [{k: (float(v) if v != "" else math.nan) if k in numeric else v for k, v in row.items()}
+                for row in csv.DictReader(f)]
