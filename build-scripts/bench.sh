@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The benchmark command (not part of the tests): builds the FMUs and the no-work fixture FMUs,
+# runs the criterion benches of the model core, the native C-ABI driver, the FMPy timing, a
+# perf profile and the allocation check, prints one table and writes it to docs/benchmarks.md.
+#
+#   ./build-scripts/bench.sh            the full run (about 2 minutes on 2 cores once built)
+#   ./build-scripts/bench.sh --quick    fewer and shorter runs (a smoke test of the command)
+#
+# The fixtures go to target/bench/fmus/ (under $CARGO_TARGET_DIR if set), never to dist/.
+# Run it on an otherwise idle machine: the table records the load average.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+quick=""
+case "${1:-}" in
+  --quick) quick="--quick" ;;
+  "") ;;
+  *) echo "usage: $0 [--quick]" >&2; exit 2 ;;
+esac
+
+step() { printf '\n== %s\n' "$*" >&2; }
+target=${CARGO_TARGET_DIR:-target}
+out=$target/bench
+mkdir -p "$out"
+load_at_start=$(cut -d' ' -f1-3 /proc/loadavg)
+
+step "Python environment (.venv)"
+./build-scripts/python-env.sh
+
+step "build the FMUs (dist/) and the no-work fixtures (target/bench/fmus/)"
+./build-scripts/build-fmus.sh >&2
+fixtures=(no-work-quadrotor-tool-fmu no-work-tool-tip-tracker-fmu no-work-tool-rotator-fmu
+          no-work-tool-tip-trajectory-fmu no-work-worksite-fmu)
+cargo build --release --locked -p quadtool-bench $(printf -- '-p %s ' "${fixtures[@]}") >&2
+"$target/release/quadtool-bench" pack "$target/release" "$out/fmus" >&2
+
+step "criterion benches of the model core"
+if [ -n "$quick" ]; then
+  criterion_args=(--warm-up-time 0.5 --measurement-time 1)
+else
+  criterion_args=(--warm-up-time 1 --measurement-time 3)
+fi
+rm -rf "$target/criterion"
+cargo bench --locked -p quadtool-bench --bench model_core -- "${criterion_args[@]}" >&2
+
+step "native driver (C ABI)"
+"$target/release/quadtool-bench" native "$out/native.json" $quick
+
+step "FMPy: the tracking scenario"
+if [ -n "$quick" ]; then
+  .venv/bin/python build-scripts/bench/fmpy_bench.py --fixtures "$out/fmus" --out "$out/fmpy.json" --runs 2 --ssp-runs 1
+else
+  .venv/bin/python build-scripts/bench/fmpy_bench.py --fixtures "$out/fmus" --out "$out/fmpy.json"
+fi
+
+step "profile of the tracking scenario (perf)"
+.venv/bin/python build-scripts/bench/profile.py --driver "$target/release/quadtool-bench" --out "$out/profile.json"
+
+step "allocations per step in the built shared objects (valgrind)"
+if ! command -v valgrind >/dev/null && command -v apt-get >/dev/null; then
+  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
+  { $sudo apt-get update -qq && $sudo apt-get install -y -qq valgrind; } >&2 || true
+fi
+if command -v valgrind >/dev/null; then
+  for steps in 1000 5000; do
+    valgrind --tool=memcheck --leak-check=no "$target/release/quadtool-bench" alloc-check "$steps" \
+      2>&1 | grep -E 'total heap usage' | sed "s/^/$steps /"
+  done > "$out/valgrind.txt"
+  cat "$out/valgrind.txt" >&2
+else
+  echo "valgrind not installed: skipped (apt-get install valgrind)" > "$out/valgrind.txt"
+fi
+
+step "report"
+.venv/bin/python build-scripts/bench/report.py --dir "$out" --criterion "$target/criterion" \
+  --load "$load_at_start" --out docs/benchmarks.md $quick

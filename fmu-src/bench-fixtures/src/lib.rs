@@ -1,0 +1,371 @@
+//! No-work fixture models for the benchmarks.
+//!
+//! Each fixture is one of the project's models with its equations taken out: the same data
+//! (a `#[repr(transparent)]` wrapper of the real model struct), the same variable table (the
+//! real table's entries, with the real accessor functions, so value references, names,
+//! attributes and the cost of every get and set are the real ones) and a [`Model`] impl whose
+//! `exit_initialization_mode`, `calculate_values` and `do_step` do nothing. Exported by the
+//! same layer (`fmi2_export::export_fmu!`) under another model identifier (`NoWork<Id>`), a
+//! fixture's `fmi2DoStep`/`fmi2GetReal`/`fmi2SetReal` cost only the export layer's work: the
+//! floor against which the benchmarks put each FMU's cost.
+//!
+//! The fixtures are benchmark-only: `build-scripts/bench.sh` packages them into
+//! `target/bench/fmus/`, never into `dist/`.
+
+use fmi2_export::variables::{Access, Causality, Initial, Variability, Variable};
+use fmi2_export::{Declaration, Model, ModelInfo, Shape, StepOutcome, VariableTable};
+use quadtool_fmus::plant::QuadrotorTool;
+use quadtool_fmus::rotator::ToolRotator;
+use quadtool_fmus::tracker::ToolTipTracker;
+use quadtool_fmus::trajectory::ToolTipTrajectory;
+use quadtool_fmus::worksite::Worksite;
+
+/// A fixture type: a `#[repr(transparent)]` wrapper of a real model.
+///
+/// # Safety
+/// `Self` must be `#[repr(transparent)]` over `Self::Real` (its only field), so that a
+/// `&Self` is a `&Self::Real` at the same address: [`mirror`] calls the real model's accessor
+/// functions on it.
+pub unsafe trait Fixture: Model {
+    type Real: Model;
+}
+
+/// A `'static` copy of a string of the real table (declarations take `&'static str`). The
+/// table is built once per loaded binary, so this leaks a few kilobytes once.
+fn leak(text: &str) -> &'static str {
+    Box::leak(text.to_owned().into_boxed_str())
+}
+
+/// `"J[2,3]"` -> `("J", Some((2, Some(3))))`, `"m"` -> `("m", None)`.
+fn split_name(name: &str) -> (&str, Option<(usize, Option<usize>)>) {
+    let Some(open) = name.find('[') else {
+        return (name, None);
+    };
+    let indices = name[open + 1..].trim_end_matches(']');
+    let mut parts = indices
+        .split(',')
+        .map(|p| p.parse::<usize>().expect("1-based index"));
+    let first = parts.next().expect("an index");
+    (&name[..open], Some((first, parts.next())))
+}
+
+/// Re-types an accessor of the real model as one of the fixture.
+///
+/// # Safety
+/// `F` and `G` must be function-pointer types that differ only in `&R`/`&mut R` versus
+/// `&W`/`&mut W` with `W` `#[repr(transparent)]` over `R`: such pointers are ABI-compatible
+/// (the std documentation of `fn`, "ABI compatibility"), and the callee receives a reference
+/// to a valid `R`.
+unsafe fn retype<F: Copy, G: Copy>(f: F) -> G {
+    assert_eq!(size_of::<F>(), size_of::<G>());
+    // SAFETY: by the contract above.
+    unsafe { std::mem::transmute_copy(&f) }
+}
+
+/// The access of a real variable, re-typed for the fixture.
+fn mirror_access<W: Fixture>(access: Access<W::Real>) -> Access<W> {
+    // SAFETY (every `retype` below): `W: Fixture` is `#[repr(transparent)]` over `W::Real`,
+    // and each pair of types differs only in the model reference.
+    unsafe {
+        match access {
+            Access::Real { get, set } => Access::Real {
+                get: retype(get),
+                set: set.map(|s| retype(s)),
+            },
+            Access::Integer { get, set } => Access::Integer {
+                get: retype(get),
+                set: set.map(|s| retype(s)),
+            },
+            Access::Boolean { get, set } => Access::Boolean {
+                get: retype(get),
+                set: set.map(|s| retype(s)),
+            },
+        }
+    }
+}
+
+fn same_access<A, B>(a: &Access<A>, b: &Access<B>) -> bool {
+    fn address<T: Copy>(f: T) -> usize {
+        // SAFETY: a function pointer (or `Option` of one) read as its address bits.
+        unsafe { std::mem::transmute_copy::<T, usize>(&f) }
+    }
+    match (a, b) {
+        (Access::Real { get: g1, set: s1 }, Access::Real { get: g2, set: s2 }) => {
+            address(*g1) == address(*g2) && s1.map(address) == s2.map(address)
+        }
+        (Access::Integer { get: g1, set: s1 }, Access::Integer { get: g2, set: s2 }) => {
+            address(*g1) == address(*g2) && s1.map(address) == s2.map(address)
+        }
+        (Access::Boolean { get: g1, set: s1 }, Access::Boolean { get: g2, set: s2 }) => {
+            address(*g1) == address(*g2) && s1.map(address) == s2.map(address)
+        }
+        _ => false,
+    }
+}
+
+/// One declaration of the real table: a run of scalar variables from the same array.
+fn declaration<W: Fixture>(run: &[Variable<W::Real>]) -> Declaration<W> {
+    let first = &run[0];
+    let (base, index) = split_name(&first.name);
+    let shape = match index {
+        None => Shape::Scalar,
+        Some((_, None)) => Shape::Vector(run.len()),
+        Some((_, Some(_))) => {
+            let (rows, cols) = run
+                .iter()
+                .map(|v| match split_name(&v.name).1 {
+                    Some((r, Some(c))) => (r, c),
+                    _ => unreachable!("a matrix run"),
+                })
+                .fold((0, 0), |(r, c), (i, j)| (r.max(i), c.max(j)));
+            Shape::Matrix(rows, cols)
+        }
+    };
+    let (name, description) = (leak(base), leak(&first.description));
+    let mut d = match mirror_access::<W>(first.access) {
+        Access::Real { get, set } => {
+            let d = Declaration::real(name, shape, description, get);
+            match set {
+                Some(set) => d.set_real(set),
+                None => d,
+            }
+        }
+        Access::Integer { get, set } => {
+            let d = Declaration::integer(name, description, get);
+            match set {
+                Some(set) => d.set_integer(set),
+                None => d,
+            }
+        }
+        Access::Boolean { get, set } => {
+            let d = Declaration::boolean(name, description, get);
+            match set {
+                Some(set) => d.set_boolean(set),
+                None => d,
+            }
+        }
+    };
+    d = match (first.causality, first.variability, first.initial) {
+        (Causality::Parameter, Variability::Fixed, _) => d.parameter(),
+        (Causality::Parameter, Variability::Tunable, _) => d.tunable_parameter(),
+        (Causality::Input, _, _) => d.input(),
+        (Causality::Output, _, Some(Initial::Exact)) => d.state_output(),
+        (Causality::Output, _, Some(Initial::Calculated)) => d.output(first.dependencies.clone()),
+        other => panic!(
+            "{}: the fixture cannot mirror a variable of {other:?}",
+            first.name
+        ),
+    };
+    if let Some(unit) = first.unit {
+        d = d.unit(unit);
+    }
+    if let Some(min) = first.min {
+        d = d.min(min);
+    }
+    if let Some(max) = first.max {
+        d = d.max(max);
+    }
+    d
+}
+
+/// Fills `table` with the real model's variable table, entry for entry.
+pub fn mirror<W: Fixture>(table: &mut VariableTable<W>) {
+    let mut real = VariableTable::<W::Real>::default();
+    W::Real::declare_variables(&mut real);
+    let variables = real.variables();
+    let mut start = 0;
+    while start < variables.len() {
+        let base = split_name(&variables[start].name).0;
+        let mut end = start + 1;
+        while end < variables.len()
+            && split_name(&variables[end].name).0 == base
+            && variables[end].name.contains('[')
+            && variables[end].element == end - start
+            && same_access(&variables[end].access, &variables[start].access)
+        {
+            end += 1;
+        }
+        table.add(declaration::<W>(&variables[start..end]));
+        start = end;
+    }
+    // The copy must be the table itself: same order, names and attributes.
+    assert_eq!(table.len(), real.len(), "{}", W::INFO.model_identifier);
+    for (copy, original) in table.variables().iter().zip(variables) {
+        assert!(
+            copy.name == original.name
+                && copy.description == original.description
+                && copy.causality == original.causality
+                && copy.variability == original.variability
+                && copy.initial == original.initial
+                && copy.unit == original.unit
+                && copy.min == original.min
+                && copy.max == original.max
+                && copy.dependencies == original.dependencies
+                && copy.element == original.element
+                && same_access(&copy.access, &original.access),
+            "{}: the fixture's copy of {} differs from the real table",
+            W::INFO.model_identifier,
+            original.name
+        );
+    }
+}
+
+macro_rules! fixture {
+    ($fixture:ident, $real:ty, $id:literal) => {
+        #[doc = concat!("The no-work fixture of `", stringify!($real), "`, model identifier `", $id, "`.")]
+        #[derive(Clone, serde::Serialize, serde::Deserialize)]
+        #[serde(transparent)]
+        #[repr(transparent)]
+        pub struct $fixture(pub $real);
+
+        // SAFETY: `#[repr(transparent)]` over `$real`, its only field.
+        unsafe impl Fixture for $fixture {
+            type Real = $real;
+        }
+
+        impl Model for $fixture {
+            const INFO: ModelInfo = ModelInfo {
+                model_identifier: $id,
+                description: concat!(
+                    "Benchmark fixture: the variable table of ",
+                    stringify!($real),
+                    " with no equations (initialization, calculate_values and do_step do nothing)"
+                ),
+                default_experiment: <$real as Model>::INFO.default_experiment,
+                documentation_html: concat!(
+                    "<p>A benchmark fixture, not a model: the variables of ",
+                    stringify!($real),
+                    " and none of its equations. It measures the FMI export layer's own cost.</p>"
+                ),
+            };
+
+            fn new() -> Self {
+                $fixture(<$real as Model>::new())
+            }
+
+            fn declare_variables(table: &mut VariableTable<Self>) {
+                mirror::<Self>(table);
+            }
+
+            fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
+                Ok(Vec::new())
+            }
+
+            fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
+                Ok(())
+            }
+
+            fn do_step(&mut self, _time: f64, _h: f64) -> StepOutcome {
+                StepOutcome::Complete
+            }
+        }
+    };
+}
+
+fixture!(NoWorkQuadrotorTool, QuadrotorTool, "NoWorkQuadrotorTool");
+fixture!(NoWorkToolTipTracker, ToolTipTracker, "NoWorkToolTipTracker");
+fixture!(NoWorkToolRotator, ToolRotator, "NoWorkToolRotator");
+fixture!(
+    NoWorkToolTipTrajectory,
+    ToolTipTrajectory,
+    "NoWorkToolTipTrajectory"
+);
+fixture!(NoWorkWorksite, Worksite, "NoWorkWorksite");
+
+/// `(fixture, real)` model identifiers.
+pub const FIXTURES: [(&str, &str); 5] = [
+    ("NoWorkQuadrotorTool", "QuadrotorTool"),
+    ("NoWorkToolTipTracker", "ToolTipTracker"),
+    ("NoWorkToolRotator", "ToolRotator"),
+    ("NoWorkToolTipTrajectory", "ToolTipTrajectory"),
+    ("NoWorkWorksite", "Worksite"),
+];
+
+/// The modelDescription.xml of each fixture, by model identifier.
+pub fn model_descriptions() -> Vec<(&'static str, String)> {
+    fn xml<M: Model>() -> (&'static str, String) {
+        (
+            M::INFO.model_identifier,
+            fmi2_export::Fmu::<M>::new().description.xml,
+        )
+    }
+    vec![
+        xml::<NoWorkQuadrotorTool>(),
+        xml::<NoWorkToolTipTracker>(),
+        xml::<NoWorkToolRotator>(),
+        xml::<NoWorkToolTipTrajectory>(),
+        xml::<NoWorkWorksite>(),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `<ModelVariables>` through `</ModelStructure>`: the interface without the identity.
+    fn interface(xml: &str) -> &str {
+        let start = xml.find("<ModelVariables>").expect("ModelVariables");
+        let end = xml.find("</ModelStructure>").expect("ModelStructure");
+        &xml[start..end]
+    }
+
+    fn same_interface<F: Fixture>() {
+        let fixture = fmi2_export::Fmu::<F>::new();
+        let real = fmi2_export::Fmu::<F::Real>::new();
+        assert_eq!(
+            interface(&fixture.description.xml),
+            interface(&real.description.xml),
+            "{}",
+            F::INFO.model_identifier
+        );
+        assert!(
+            fixture
+                .description
+                .xml
+                .contains(&format!("modelIdentifier=\"{}\"", F::INFO.model_identifier))
+        );
+        assert_ne!(fixture.description.guid, real.description.guid);
+    }
+
+    #[test]
+    fn every_fixture_has_the_real_interface() {
+        same_interface::<NoWorkQuadrotorTool>();
+        same_interface::<NoWorkToolTipTracker>();
+        same_interface::<NoWorkToolRotator>();
+        same_interface::<NoWorkToolTipTrajectory>();
+        same_interface::<NoWorkWorksite>();
+    }
+
+    #[test]
+    fn the_accessors_are_the_real_ones() {
+        // Reading a fixture reads the wrapped real model: the start values agree.
+        let fixture = fmi2_export::Fmu::<NoWorkQuadrotorTool>::new();
+        let model = NoWorkQuadrotorTool::new();
+        let real = fmi2_export::Fmu::<QuadrotorTool>::new();
+        for variable in fixture.table.variables() {
+            if let Access::Real { get, .. } = variable.access {
+                let vr = real
+                    .table
+                    .value_reference(&variable.name)
+                    .expect("same name");
+                let Access::Real { get: real_get, .. } = real.table.get(vr).expect("vr").access
+                else {
+                    panic!("type")
+                };
+                assert_eq!(
+                    get(&model, variable.element).to_bits(),
+                    real_get(&model.0, variable.element).to_bits(),
+                    "{}",
+                    variable.name
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn names_split() {
+        assert_eq!(split_name("m"), ("m", None));
+        assert_eq!(split_name("x[3]"), ("x", Some((3, None))));
+        assert_eq!(split_name("J[2,3]"), ("J", Some((2, Some(3)))));
+    }
+}
