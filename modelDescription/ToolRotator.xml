@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolRotator"
-  guid="{444fc5a4-96d6-c38a-a983-cd5a1c9fcc4b}"
+  guid="{d2239870-c190-dd00-d312-b328e52f35b3}"
   description="Tool-rotation laws of Lee &amp; Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -142,63 +142,63 @@
       <Real start="1"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="R[1,1]" valueReference="20" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,1]" valueReference="20" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="R[1,2]" valueReference="21" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,2]" valueReference="21" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="R[1,3]" valueReference="22" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,3]" valueReference="22" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="R[2,1]" valueReference="23" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,1]" valueReference="23" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="R[2,2]" valueReference="24" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,2]" valueReference="24" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 26 -->
-    <ScalarVariable name="R[2,3]" valueReference="25" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,3]" valueReference="25" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 27 -->
-    <ScalarVariable name="R[3,1]" valueReference="26" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,1]" valueReference="26" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 28 -->
-    <ScalarVariable name="R[3,2]" valueReference="27" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,2]" valueReference="27" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="R[3,3]" valueReference="28" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,3]" valueReference="28" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 30 -->
-    <ScalarVariable name="w[1]" valueReference="29" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[1]" valueReference="29" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 31 -->
-    <ScalarVariable name="w[2]" valueReference="30" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[2]" valueReference="30" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 32 -->
-    <ScalarVariable name="w[3]" valueReference="31" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[3]" valueReference="31" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 33 -->
-    <ScalarVariable name="f_e[1]" valueReference="32" description="Worksite force on the tool tip, in {O}, before the sensor gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[1]" valueReference="32" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 34 -->
-    <ScalarVariable name="f_e[2]" valueReference="33" description="Worksite force on the tool tip, in {O}, before the sensor gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[2]" valueReference="33" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 35 -->
-    <ScalarVariable name="f_e[3]" valueReference="34" description="Worksite force on the tool tip, in {O}, before the sensor gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[3]" valueReference="34" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 36 -->

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolTipTracker"
-  guid="{6cdaf1f7-4b8a-881a-1fbd-30eeadbf6207}"
+  guid="{c8768fd1-3a20-109a-dcdf-9b1e4f905293}"
   description="Tool-tip trajectory tracking law of Lee &amp; Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -179,51 +179,51 @@
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 28 -->
-    <ScalarVariable name="R[1,1]" valueReference="27" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,1]" valueReference="27" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="R[1,2]" valueReference="28" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,2]" valueReference="28" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 30 -->
-    <ScalarVariable name="R[1,3]" valueReference="29" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,3]" valueReference="29" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 31 -->
-    <ScalarVariable name="R[2,1]" valueReference="30" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,1]" valueReference="30" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 32 -->
-    <ScalarVariable name="R[2,2]" valueReference="31" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,2]" valueReference="31" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 33 -->
-    <ScalarVariable name="R[2,3]" valueReference="32" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,3]" valueReference="32" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 34 -->
-    <ScalarVariable name="R[3,1]" valueReference="33" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,1]" valueReference="33" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 35 -->
-    <ScalarVariable name="R[3,2]" valueReference="34" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,2]" valueReference="34" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 36 -->
-    <ScalarVariable name="R[3,3]" valueReference="35" description="Measured rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,3]" valueReference="35" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 37 -->
-    <ScalarVariable name="w[1]" valueReference="36" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[1]" valueReference="36" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 38 -->
-    <ScalarVariable name="w[2]" valueReference="37" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[2]" valueReference="37" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 39 -->
-    <ScalarVariable name="w[3]" valueReference="38" description="Measured angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[3]" valueReference="38" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 40 -->
@@ -263,15 +263,15 @@
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
     <!-- 49 -->
-    <ScalarVariable name="f_e[1]" valueReference="48" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[1]" valueReference="48" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 50 -->
-    <ScalarVariable name="f_e[2]" valueReference="49" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[2]" valueReference="49" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 51 -->
-    <ScalarVariable name="f_e[3]" valueReference="50" description="Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[3]" valueReference="50" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 52 -->

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Worksite"
-  guid="{350fc55c-3621-83d9-fdfe-8c63268559d4}"
+  guid="{85c098af-c9cb-9cc2-d883-29157eee669d}"
   description="Worksite contact of Lee &amp; Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -104,51 +104,51 @@
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 13 -->
-    <ScalarVariable name="R[1,1]" valueReference="12" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,1]" valueReference="12" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 14 -->
-    <ScalarVariable name="R[1,2]" valueReference="13" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,2]" valueReference="13" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 15 -->
-    <ScalarVariable name="R[1,3]" valueReference="14" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,3]" valueReference="14" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 16 -->
-    <ScalarVariable name="R[2,1]" valueReference="15" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,1]" valueReference="15" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 17 -->
-    <ScalarVariable name="R[2,2]" valueReference="16" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,2]" valueReference="16" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 18 -->
-    <ScalarVariable name="R[2,3]" valueReference="17" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,3]" valueReference="17" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 19 -->
-    <ScalarVariable name="R[3,1]" valueReference="18" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,1]" valueReference="18" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 20 -->
-    <ScalarVariable name="R[3,2]" valueReference="19" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,2]" valueReference="19" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="R[3,3]" valueReference="20" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,3]" valueReference="20" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="w[1]" valueReference="21" description="Angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[1]" valueReference="21" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="w[2]" valueReference="22" description="Angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[2]" valueReference="22" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="w[3]" valueReference="23" description="Angular velocity, in {B}" causality="input" variability="continuous">
+    <ScalarVariable name="w[3]" valueReference="23" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 25 -->

@@ -73,3 +73,49 @@ macro_rules! declare_vehicle {
             );
     }};
 }
+
+/// The measured rotation `R` (input), for a model with `inputs.rotation`: one declaration,
+/// so every FMU that reads `R` describes it alike.
+macro_rules! rotation_input {
+    ($model:ty) => {
+        fmi2_export::Declaration::real(
+            "R",
+            $crate::common::MATRIX,
+            "Rotation from {B} to {O}, row-major (as measured)",
+            |s: &$model, i| $crate::common::element(&s.inputs.rotation, i),
+        )
+        .input()
+        .set_real(|s, i, v| $crate::common::set_element(&mut s.inputs.rotation, i, v))
+    };
+}
+
+/// The measured angular velocity `w` (input), for a model with `inputs.angular_velocity`.
+macro_rules! angular_velocity_input {
+    ($model:ty) => {
+        fmi2_export::Declaration::real(
+            "w",
+            $crate::common::VECTOR,
+            "Angular velocity of {B} relative to {O}, in {B} (as measured)",
+            |s: &$model, i| s.inputs.angular_velocity[i],
+        )
+        .input()
+        .unit("rad/s")
+        .set_real(|s, i, v| s.inputs.angular_velocity[i] = v)
+    };
+}
+
+/// The worksite's force on the tool tip `f_e` (input of a controller that reads it through
+/// its force sensor), for a model with `inputs.contact_force`.
+macro_rules! contact_force_input {
+    ($model:ty) => {
+        fmi2_export::Declaration::real(
+            "f_e",
+            $crate::common::VECTOR,
+            "Worksite force on the tool tip, in {O}, before the force sensor's gain",
+            |s: &$model, i| s.inputs.contact_force[i],
+        )
+        .input()
+        .unit("N")
+        .set_real(|s, i, v| s.inputs.contact_force[i] = v)
+    };
+}

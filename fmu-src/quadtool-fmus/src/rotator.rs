@@ -9,7 +9,7 @@ use quadtool_core::rotator::{
 };
 use serde::{Deserialize, Serialize};
 
-use crate::common::{CONTROLLER_VEHICLE, MATRIX, VECTOR, element, refusal, set_element};
+use crate::common::{CONTROLLER_VEHICLE, VECTOR, refusal};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ToolRotator {
@@ -112,25 +112,9 @@ impl Model for ToolRotator {
                 |s, _| s.parameters.force_sensor_gain,
                 |s, _, v| s.parameters.force_sensor_gain = v,
             ))
-            .add(
-                Declaration::real("R", MATRIX, "Measured rotation from {B} to {O}, row-major", |s: &Self, i| element(&s.inputs.rotation, i))
-                    .input()
-                    .set_real(|s, i, v| set_element(&mut s.inputs.rotation, i, v)),
-            )
-            .add(
-                Declaration::real("w", VECTOR, "Measured angular velocity, in {B}", |s: &Self, i| s.inputs.angular_velocity[i])
-                    .input()
-                    .unit("rad/s")
-                    .set_real(|s, i, v| s.inputs.angular_velocity[i] = v),
-            )
-            .add(
-                Declaration::real("f_e", VECTOR, "Worksite force on the tool tip, in {O}, before the sensor gain", |s: &Self, i| {
-                    s.inputs.contact_force[i]
-                })
-                .input()
-                .unit("N")
-                .set_real(|s, i, v| s.inputs.contact_force[i] = v),
-            )
+            .add(rotation_input!(Self))
+            .add(angular_velocity_input!(Self))
+            .add(contact_force_input!(Self))
             .add(
                 Declaration::real("tau_e", VECTOR, "Worksite torque on the tool, in {O}, before the sensor gain", |s: &Self, i| {
                     s.inputs.contact_torque[i]

@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use quadtool_core::tracker::{self, TrackerInputs, TrackerOutputs, TrackerParameters};
 use serde::{Deserialize, Serialize};
 
-use crate::common::{CONTROLLER_VEHICLE, MATRIX, VECTOR, element, refusal, set_element};
+use crate::common::{CONTROLLER_VEHICLE, VECTOR, refusal};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ToolTipTracker {
@@ -106,17 +106,8 @@ impl Model for ToolTipTracker {
                     .unit("m/s")
                     .set_real(|s, i, v| s.inputs.tool_tip_velocity[i] = v),
             )
-            .add(
-                Declaration::real("R", MATRIX, "Measured rotation from {B} to {O}, row-major", |s: &Self, i| element(&s.inputs.rotation, i))
-                    .input()
-                    .set_real(|s, i, v| set_element(&mut s.inputs.rotation, i, v)),
-            )
-            .add(
-                Declaration::real("w", VECTOR, "Measured angular velocity, in {B}", |s: &Self, i| s.inputs.angular_velocity[i])
-                    .input()
-                    .unit("rad/s")
-                    .set_real(|s, i, v| s.inputs.angular_velocity[i] = v),
-            )
+            .add(rotation_input!(Self))
+            .add(angular_velocity_input!(Self))
             .add(
                 Declaration::real("y_d", VECTOR, "Desired tool-tip position, in {O}", |s: &Self, i| s.inputs.reference_position[i])
                     .input()
@@ -137,14 +128,7 @@ impl Model for ToolTipTracker {
                 .unit("m/s2")
                 .set_real(|s, i, v| s.inputs.reference_acceleration[i] = v),
             )
-            .add(
-                Declaration::real("f_e", VECTOR, "Worksite force on the tool tip, in {O}, as the force sensor sees it before its gain", |s: &Self, i| {
-                    s.inputs.contact_force[i]
-                })
-                .input()
-                .unit("N")
-                .set_real(|s, i, v| s.inputs.contact_force[i] = v),
-            )
+            .add(contact_force_input!(Self))
             .add(
                 Declaration::real("lambda", Shape::Scalar, "Thrust command, from (8)", |s: &Self, _| s.outputs.thrust)
                     .output(Dependencies::AllInputs)

@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 use quadtool_core::worksite::{self, Contact, WorksiteParameters};
 use serde::{Deserialize, Serialize};
 
-use crate::common::{MATRIX, VECTOR, element, refusal, set_element};
+use crate::common::{VECTOR, refusal};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Inputs {
@@ -116,24 +116,8 @@ impl Model for Worksite {
                 .unit("m/s")
                 .set_real(|s, i, v| s.inputs.tool_tip_velocity[i] = v),
             )
-            .add(
-                Declaration::real(
-                    "R",
-                    MATRIX,
-                    "Rotation from {B} to {O}, row-major",
-                    |s: &Self, i| element(&s.inputs.rotation, i),
-                )
-                .input()
-                .set_real(|s, i, v| set_element(&mut s.inputs.rotation, i, v)),
-            )
-            .add(
-                Declaration::real("w", VECTOR, "Angular velocity, in {B}", |s: &Self, i| {
-                    s.inputs.angular_velocity[i]
-                })
-                .input()
-                .unit("rad/s")
-                .set_real(|s, i, v| s.inputs.angular_velocity[i] = v),
-            )
+            .add(rotation_input!(Self))
+            .add(angular_velocity_input!(Self))
             .add(
                 Declaration::real(
                     "f_e",
