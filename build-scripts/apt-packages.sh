@@ -6,6 +6,8 @@ command -v cc >/dev/null || needed+=(gcc)
 command -v nm >/dev/null || needed+=(binutils)
 command -v unzip >/dev/null || needed+=(unzip)
 python3 -c 'import venv, ensurepip' 2>/dev/null || needed+=(python3-venv)
+# libclang: fmi-sys (fmu-src/fmi-crate-tests) runs bindgen on the FMI headers.
+dpkg-query -W -f='${Status}' libclang-dev 2>/dev/null | grep -q 'ok installed' || needed+=(libclang-dev)
 if [ ${#needed[@]} -gt 0 ]; then
   sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
   $sudo apt-get update -qq

@@ -1,0 +1,236 @@
+//! The export layer's C ABI proven against the official FMI 2.0 headers, as `fmi-sys`'s
+//! bindgen translates them (`fmi2Functions.h`, `fmi2FunctionTypes.h`, `fmi2TypesPlatform.h`).
+//!
+//! The proof is the compilation of this file: `export_fmu!` instantiates the 34 functions
+//! here for the plant, exactly as in the shipped `QuadrotorTool` cdylib, and each one must
+//! coerce to the header's `fmi2…TYPE`; every typedef of `fmi2_export::ffi` must be the
+//! header's type; the callback struct must have the header's fields, size, alignment and
+//! offsets; the status and kind enums the header's values. The `const` items fail the build
+//! on any difference. The macro is instantiated in this test binary, never in a shipped
+//! library: `fmi-sys` would add its exported `callback_log` symbol to it.
+
+use std::ffi::{CStr, c_char, c_int, c_uint, c_void};
+use std::mem::{align_of, offset_of, size_of};
+
+use fmi_sys::fmi2 as header;
+use fmi2_export::ffi;
+
+fmi2_export::export_fmu!(quadtool_fmus::plant::QuadrotorTool);
+
+/// `Self` is passed, returned and stored exactly like the header's `H`.
+trait SameAbi<H> {}
+
+macro_rules! identical {
+    ($($t:ty),*) => { $(impl SameAbi<$t> for $t {})* };
+}
+identical!(c_int, c_uint, f64, usize, c_char, c_void, ());
+
+impl<A: SameAbi<B>, B> SameAbi<*const B> for *const A {}
+impl<A: SameAbi<B>, B> SameAbi<*mut B> for *mut A {}
+impl<A: SameAbi<B>, B> SameAbi<Option<B>> for Option<A> {}
+
+/// `fmi2Status` is a C enum, which bindgen gives as `c_uint`; `ffi::Status` is its
+/// `#[repr(C)]` twin, whose size and values are asserted below.
+impl SameAbi<header::fmi2Status> for ffi::Status {}
+
+/// The incoming C enums `fmi2Type` and `fmi2StatusKind` (bindgen: `c_uint`) are taken as
+/// `c_int`, so that any value an importer passes is representable and refused by value: the
+/// same size, alignment and register class. Every typedef is checked for identity below, so
+/// this pair cannot hide a signedness change of `fmi2ValueReference` or `fmi2Integer`.
+impl SameAbi<c_uint> for c_int {}
+
+/// C function pointers of the same arity whose arguments and result have the same ABI.
+macro_rules! same_abi_functions {
+    ($(($($a:ident $b:ident),*))*) => {$(
+        impl<R: SameAbi<S>, S, $($a: SameAbi<$b>, $b),*> SameAbi<unsafe extern "C" fn($($b),*) -> S>
+            for unsafe extern "C" fn($($a),*) -> R {}
+    )*};
+}
+same_abi_functions! {
+    ()
+    (A1 B1)
+    (A1 B1, A2 B2)
+    (A1 B1, A2 B2, A3 B3)
+    (A1 B1, A2 B2, A3 B3, A4 B4)
+    (A1 B1, A2 B2, A3 B3, A4 B4, A5 B5)
+    (A1 B1, A2 B2, A3 B3, A4 B4, A5 B5, A6 B6)
+    (A1 B1, A2 B2, A3 B3, A4 B4, A5 B5, A6 B6, A7 B7)
+}
+
+/// The logger, the one variadic function type of the API.
+impl<A1, B1, A2, B2, A3, B3, A4, B4, A5, B5> SameAbi<unsafe extern "C" fn(B1, B2, B3, B4, B5, ...)>
+    for unsafe extern "C" fn(A1, A2, A3, A4, A5, ...)
+where
+    A1: SameAbi<B1>,
+    A2: SameAbi<B2>,
+    A3: SameAbi<B3>,
+    A4: SameAbi<B4>,
+    A5: SameAbi<B5>,
+{
+}
+
+/// Compiles only if `Ours` has the ABI of `Header`.
+const fn same_abi<Ours: SameAbi<Header>, Header>(_: &Ours) {}
+
+/// `A` and `B` are the same type.
+trait Is<T> {}
+impl<T> Is<T> for T {}
+const fn same_type<A: Is<B>, B>() {}
+
+// Every typedef of ffi.rs is the header's own.
+const _: () = {
+    same_type::<ffi::Component, header::fmi2Component>();
+    same_type::<ffi::ComponentEnvironment, header::fmi2ComponentEnvironment>();
+    same_type::<ffi::FmuStateHandle, header::fmi2FMUstate>();
+    same_type::<ffi::ValueReference, header::fmi2ValueReference>();
+    same_type::<ffi::Real, header::fmi2Real>();
+    same_type::<ffi::Integer, header::fmi2Integer>();
+    same_type::<ffi::Boolean, header::fmi2Boolean>();
+    same_type::<ffi::FmiString, header::fmi2String>();
+    same_type::<ffi::Byte, header::fmi2Byte>();
+};
+
+/// Proves each listed export against its header type and lists the names proven.
+macro_rules! exports_match_header {
+    ($($function:ident: $header_type:ident($($argument:tt),*);)*) => {
+        $(
+            const _: () = same_abi::<_, header::$header_type>(&Some(
+                fmi2_functions::$function as unsafe extern "C" fn($($argument),*) -> _,
+            ));
+        )*
+        /// The exports whose signatures are proven above, in the header's order.
+        const PROVEN_EXPORTS: &[&str] = &[$(stringify!($function)),*];
+    };
+}
+
+exports_match_header! {
+    fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE();
+    fmi2GetVersion: fmi2GetVersionTYPE();
+    fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE(_, _, _, _);
+    fmi2Instantiate: fmi2InstantiateTYPE(_, _, _, _, _, _, _);
+    fmi2FreeInstance: fmi2FreeInstanceTYPE(_);
+    fmi2SetupExperiment: fmi2SetupExperimentTYPE(_, _, _, _, _, _);
+    fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE(_);
+    fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE(_);
+    fmi2Terminate: fmi2TerminateTYPE(_);
+    fmi2Reset: fmi2ResetTYPE(_);
+    fmi2GetReal: fmi2GetRealTYPE(_, _, _, _);
+    fmi2GetInteger: fmi2GetIntegerTYPE(_, _, _, _);
+    fmi2GetBoolean: fmi2GetBooleanTYPE(_, _, _, _);
+    fmi2GetString: fmi2GetStringTYPE(_, _, _, _);
+    fmi2SetReal: fmi2SetRealTYPE(_, _, _, _);
+    fmi2SetInteger: fmi2SetIntegerTYPE(_, _, _, _);
+    fmi2SetBoolean: fmi2SetBooleanTYPE(_, _, _, _);
+    fmi2SetString: fmi2SetStringTYPE(_, _, _, _);
+    fmi2GetFMUstate: fmi2GetFMUstateTYPE(_, _);
+    fmi2SetFMUstate: fmi2SetFMUstateTYPE(_, _);
+    fmi2FreeFMUstate: fmi2FreeFMUstateTYPE(_, _);
+    fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE(_, _, _);
+    fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE(_, _, _, _);
+    fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE(_, _, _, _);
+    fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE(_, _, _, _, _, _, _);
+    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE(_, _, _, _, _);
+    fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE(_, _, _, _, _);
+    fmi2DoStep: fmi2DoStepTYPE(_, _, _, _);
+    fmi2CancelStep: fmi2CancelStepTYPE(_);
+    fmi2GetStatus: fmi2GetStatusTYPE(_, _, _);
+    fmi2GetRealStatus: fmi2GetRealStatusTYPE(_, _, _);
+    fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE(_, _, _);
+    fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE(_, _, _);
+    fmi2GetStringStatus: fmi2GetStringStatusTYPE(_, _, _);
+}
+
+/// `fmi2Instantiate` takes a pointer to the callback struct, proven field by field below.
+impl SameAbi<header::fmi2CallbackFunctions> for ffi::CallbackFunctions {}
+
+// fmi2CallbackFunctions: the same five fields, in the same order, of the same types, at the
+// same offsets. The destructuring patterns are exhaustive: a field more on either side fails.
+const _: () = {
+    type Ours = ffi::CallbackFunctions;
+    type Theirs = header::fmi2CallbackFunctions;
+    assert!(size_of::<Ours>() == size_of::<Theirs>());
+    assert!(align_of::<Ours>() == align_of::<Theirs>());
+    assert!(offset_of!(Ours, logger) == offset_of!(Theirs, logger));
+    assert!(offset_of!(Ours, allocate_memory) == offset_of!(Theirs, allocateMemory));
+    assert!(offset_of!(Ours, free_memory) == offset_of!(Theirs, freeMemory));
+    assert!(offset_of!(Ours, step_finished) == offset_of!(Theirs, stepFinished));
+    assert!(offset_of!(Ours, component_environment) == offset_of!(Theirs, componentEnvironment));
+};
+
+const fn callback_fields_match(ours: &ffi::CallbackFunctions) {
+    let ffi::CallbackFunctions {
+        logger,
+        allocate_memory,
+        free_memory,
+        step_finished,
+        component_environment,
+    } = ours;
+    same_abi::<_, header::fmi2CallbackLogger>(logger);
+    same_abi::<_, header::fmi2CallbackAllocateMemory>(allocate_memory);
+    same_abi::<_, header::fmi2CallbackFreeMemory>(free_memory);
+    same_abi::<_, header::fmi2StepFinished>(step_finished);
+    same_abi::<_, header::fmi2ComponentEnvironment>(component_environment);
+}
+
+const fn header_has_these_callback_fields(theirs: &header::fmi2CallbackFunctions) {
+    let header::fmi2CallbackFunctions {
+        logger: _,
+        allocateMemory: _,
+        freeMemory: _,
+        stepFinished: _,
+        componentEnvironment: _,
+    } = theirs;
+}
+
+const _: [for<'a> fn(&'a ffi::CallbackFunctions); 1] = [callback_fields_match];
+const _: [for<'a> fn(&'a header::fmi2CallbackFunctions); 1] = [header_has_these_callback_fields];
+
+// fmi2Status, fmi2Boolean, fmi2Type and fmi2StatusKind: the header's sizes and values.
+const _: () = {
+    assert!(size_of::<ffi::Status>() == size_of::<header::fmi2Status>());
+    assert!(align_of::<ffi::Status>() == align_of::<header::fmi2Status>());
+    assert!(ffi::Status::Ok as header::fmi2Status == header::fmi2Status_fmi2OK);
+    assert!(ffi::Status::Warning as header::fmi2Status == header::fmi2Status_fmi2Warning);
+    assert!(ffi::Status::Discard as header::fmi2Status == header::fmi2Status_fmi2Discard);
+    assert!(ffi::Status::Error as header::fmi2Status == header::fmi2Status_fmi2Error);
+    assert!(ffi::Status::Fatal as header::fmi2Status == header::fmi2Status_fmi2Fatal);
+    assert!(ffi::Status::Pending as header::fmi2Status == header::fmi2Status_fmi2Pending);
+
+    assert!(ffi::FMI2_TRUE as i64 == header::fmi2True as i64);
+    assert!(ffi::FMI2_FALSE as i64 == header::fmi2False as i64);
+
+    assert!(size_of::<c_int>() == size_of::<header::fmi2Type>());
+    assert!(ffi::FMI2_MODEL_EXCHANGE as i64 == header::fmi2Type_fmi2ModelExchange as i64);
+    assert!(ffi::FMI2_CO_SIMULATION as i64 == header::fmi2Type_fmi2CoSimulation as i64);
+
+    assert!(size_of::<c_int>() == size_of::<header::fmi2StatusKind>());
+    assert!(ffi::FMI2_DO_STEP_STATUS as i64 == header::fmi2StatusKind_fmi2DoStepStatus as i64);
+    assert!(ffi::FMI2_PENDING_STATUS as i64 == header::fmi2StatusKind_fmi2PendingStatus as i64);
+    assert!(
+        ffi::FMI2_LAST_SUCCESSFUL_TIME as i64
+            == header::fmi2StatusKind_fmi2LastSuccessfulTime as i64
+    );
+    assert!(ffi::FMI2_TERMINATED as i64 == header::fmi2StatusKind_fmi2Terminated as i64);
+};
+
+#[test]
+fn the_proven_exports_are_the_34_cs_functions_the_fmus_ship() {
+    // The nm test of tests/fmi_import.rs checks each dist/*.fmu against the same list.
+    assert_eq!(PROVEN_EXPORTS, fmi2_host::library::FUNCTION_NAMES);
+}
+
+#[test]
+fn types_platform_and_version_are_the_header_macros() {
+    // fmi2TypesPlatform.h: #define fmi2TypesPlatform "default"; fmi2Functions.h: fmi2Version "2.0".
+    let platform = CStr::from_bytes_with_nul(header::fmi2TypesPlatform).unwrap();
+    let version = CStr::from_bytes_with_nul(header::fmi2Version).unwrap();
+    // SAFETY: both return pointers to static NUL-terminated strings.
+    let (ours_platform, ours_version) = unsafe {
+        (
+            CStr::from_ptr(fmi2_functions::fmi2GetTypesPlatform()),
+            CStr::from_ptr(fmi2_functions::fmi2GetVersion()),
+        )
+    };
+    assert_eq!(ours_platform, platform);
+    assert_eq!(ours_version, version);
+}
