@@ -2,8 +2,11 @@
 //!
 //! Written out here instead of taken from `fmi-sys`: that crate needs bindgen and libclang
 //! at build time and leaks an exported `callback_log` symbol into every cdylib, while an FMU
-//! must export the FMI functions and nothing else. The layout is tested against the header's
-//! sizes in `tests/`.
+//! must export the FMI functions and nothing else. They are proven against the official
+//! headers, as fmi-sys's bindgen reads them, at compile time in a test crate that ships
+//! nothing: `fmu-src/fmi-crate-tests/tests/c_abi.rs` checks every typedef, the signature of
+//! each of the 34 exports, `fmi2CallbackFunctions`' fields, size, alignment and offsets, and
+//! the values of the enums and `fmi2True`/`fmi2False`.
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
@@ -56,6 +59,8 @@ impl Status {
 }
 
 /// `fmi2Type` values. Incoming enums arrive as plain integers: an importer may pass anything.
+/// The header's C enums are `unsigned int` under gcc and clang, `int` under MSVC: the same size
+/// and argument passing as `c_int`.
 pub const FMI2_MODEL_EXCHANGE: c_int = 0;
 pub const FMI2_CO_SIMULATION: c_int = 1;
 
