@@ -182,8 +182,9 @@ const fn header_has_these_callback_fields(theirs: &header::fmi2CallbackFunctions
     } = theirs;
 }
 
-const _: [for<'a> fn(&'a ffi::CallbackFunctions); 1] = [callback_fields_match];
-const _: [for<'a> fn(&'a header::fmi2CallbackFunctions); 1] = [header_has_these_callback_fields];
+// The compiler checks both functions; these references keep them from being dead code.
+const _: fn(&ffi::CallbackFunctions) = callback_fields_match;
+const _: fn(&header::fmi2CallbackFunctions) = header_has_these_callback_fields;
 
 // fmi2Status, fmi2Boolean, fmi2Type and fmi2StatusKind: the header's sizes and values.
 const _: () = {
