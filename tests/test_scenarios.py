@@ -71,10 +71,13 @@ def test_ssp_is_valid_ssp_1_0_and_fmpy_reads_it(ssps, scenario_id):
     assert [c.name for c in parsed.system.elements] == [c.name for c in definition.scenario(scenario_id).components]
     with zipfile.ZipFile(path) as z:
         names = set(z.namelist())
-        for component in definition.scenario(scenario_id).components:
+        scenario = definition.scenario(scenario_id)
+        for component in scenario.components:
             assert f"resources/{component.fmu}.fmu" in names
-            assert f"resources/{component.name}.ssv" in names
-            read_ssv(str(path), resource=f"resources/{component.name}.ssv", validate=True)
+            assert ssp.ssv_path(scenario, component) in names
+            parameter_set = read_ssv(str(path), resource=ssp.ssv_path(scenario, component), validate=True)
+            # one name for every set of the scenario: Ecos applies one named ParameterSet
+            assert parameter_set.name == scenario_id
 
 
 def test_the_xsd_check_catches_a_broken_ssd(ssps, tmp_path):
@@ -97,7 +100,7 @@ def test_ssp_holds_every_parameter_and_every_connection(ssps, scenario_id):
         for component in scenario.components:
             fmu = ssp.read_interface(DIST / f"{component.fmu}.fmu")
             bound = {}
-            for p in etree.fromstring(z.read(f"resources/{component.name}.ssv")).iterfind("ssv:Parameters/ssv:Parameter", ssp.NS):
+            for p in etree.fromstring(z.read(ssp.ssv_path(scenario, component))).iterfind("ssv:Parameters/ssv:Parameter", ssp.NS):
                 bound[p.get("name")] = p[0].get("value")
             # every parameter of the FMU has its value in the SSP ...
             assert {v.name for v in fmu.of("parameter")} <= set(bound)
@@ -128,13 +131,13 @@ def test_the_ssps_come_from_the_definition(ssps, tmp_path):
     scenario = definition.scenario("screwdriver_w1")
     again = ssp.write_ssp(scenario, DIST, tmp_path)
     with zipfile.ZipFile(ssps[scenario.id]) as a, zipfile.ZipFile(again) as b:
-        for name in ("SystemStructure.ssd", "resources/plant.ssv", "resources/rotator.ssv", "resources/worksite.ssv"):
+        for name in ["SystemStructure.ssd"] + [ssp.ssv_path(scenario, c) for c in scenario.components]:
             assert a.read(name) == b.read(name)
     stiffer = dataclasses.replace(scenario, components=tuple(
         dataclasses.replace(c, values={**c.values, "K": 750.0}) if c.name == "worksite" else c
         for c in scenario.components))
     with zipfile.ZipFile(ssp.write_ssp(stiffer, DIST, tmp_path / "stiffer")) as z:
-        assert b'name="K">\n      <ssv:Real value="750.0"' in z.read("resources/worksite.ssv")
+        assert b'name="K">\n      <ssv:Real value="750.0"' in z.read(ssp.ssv_path(stiffer, stiffer.component("worksite")))
 
 
 # -- both engines -----------------------------------------------------------------------

@@ -1,5 +1,5 @@
 """Writes one SSP 1.0 package per scenario: SystemStructure.ssd, one .ssv per component,
-the FMUs under resources/.
+the FMUs under resources/. The FMUs' interfaces come from FMPy's modelDescription reader.
 
 What each reader needs, and where this file puts it:
 
@@ -7,11 +7,13 @@ What each reader needs, and where this file puts it:
   components (libcosim accepts no connection through a system connector), connectors typed
   with `ssc:Real`/`ssc:Integer`/`ssc:Boolean` (libcosim refuses an untyped connector and an
   `ssc:Enumeration`);
-- parameter values: one `ParameterBinding source="resources/<component>.ssv"` per component
-  holding every parameter of that FMU (the scenario's value, else the FMU's start value)
-  and the plant's initial state `x`, `v`, `w` (outputs with `initial="exact"`). libcosim and
-  OMSimulator read these bindings; FMPy's `simulate_ssp` ignores them and takes a parameter
-  set argument instead (see `engines.fmpy_parameter_set`);
+- parameter values: one `ParameterBinding source="resources/<scenario>.<component>.ssv"` per
+  component holding every parameter of that FMU (the scenario's value, else the FMU's start
+  value) and the plant's initial state `x`, `v`, `w` (outputs with `initial="exact"`). Every
+  SSV's ParameterSet is named after the scenario, so one name applies them all. libcosim and
+  OMSimulator read every binding; Ecos applies the one set named in `init` (see
+  `engines.run_ecos`); FMPy's `simulate_ssp` ignores them and takes a parameter set argument
+  instead (see `engines.fmpy_parameter_set`);
 - libcosim: the literal prefixes `ssd:`, `ssc:`, `ssv:`, `osp:` (its parser is not
   namespace-aware) and the `osp:FixedStepAlgorithm` annotation of the DefaultExperiment, which
   gives `CosimExecution.from_ssp_file` its step size;
@@ -29,6 +31,8 @@ import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from fmpy import read_model_description
+from fmpy.model_description import ScalarVariable
 from lxml import etree
 
 from .definition import Scenario
@@ -48,44 +52,53 @@ def q(prefix: str, tag: str) -> str:
 
 
 @dataclass(frozen=True)
-class Variable:
-    name: str
-    type: str  # Real, Integer, Boolean
-    causality: str
-    variability: str
-    initial: str | None
-    start: str | None
-    unit: str | None
-    description: str | None
-
-
-@dataclass(frozen=True)
 class FmuInterface:
+    """An FMU's modelDescription, as FMPy reads it (`fmpy.read_model_description`)."""
+
     id: str
     path: Path
     guid: str
-    variables: dict[str, Variable]
-    units: dict[str, dict[str, str]]  # unit name -> BaseUnit attributes
+    variables: dict[str, ScalarVariable]
+    units: dict[str, dict[str, str]]
+    """Unit name -> the BaseUnit attributes that differ from their defaults, as XML text."""
 
-    def of(self, causality: str) -> list[Variable]:
+    def of(self, causality: str) -> list[ScalarVariable]:
         return [v for v in self.variables.values() if v.causality == causality]
+
+
+def unit(var: ScalarVariable) -> str | None:
+    """A Real's unit: its own, else its declared type's."""
+    if var.type != "Real":
+        return None
+    return var.unit or (var.declaredType.unit if var.declaredType is not None else None)
+
+
+_BASE_UNIT_DEFAULTS = {"kg": 0, "m": 0, "s": 0, "A": 0, "K": 0, "mol": 0, "cd": 0, "rad": 0,
+                       "factor": 1.0, "offset": 0.0}
 
 
 def read_interface(fmu: Path) -> FmuInterface:
     """The variables and units of an FMU, from its modelDescription.xml."""
-    with zipfile.ZipFile(fmu) as z:
-        root = etree.fromstring(z.read("modelDescription.xml"))
+    md = read_model_description(str(fmu))
     units = {}
-    for unit in root.iterfind("UnitDefinitions/Unit"):
-        base = unit.find("BaseUnit")
-        units[unit.get("name")] = dict(base.attrib) if base is not None else {}
-    variables = {}
-    for sv in root.iterfind("ModelVariables/ScalarVariable"):
-        typed = next(e for e in sv if isinstance(e.tag, str) and e.tag in ("Real", "Integer", "Boolean", "String", "Enumeration"))
-        variables[sv.get("name")] = Variable(
-            sv.get("name"), typed.tag, sv.get("causality", "local"), sv.get("variability", "continuous"),
-            sv.get("initial"), typed.get("start"), typed.get("unit"), sv.get("description"))
-    return FmuInterface(root.get("modelName"), fmu, root.get("guid"), variables, units)
+    for u in md.unitDefinitions:
+        base = u.baseUnit
+        units[u.name] = {} if base is None else {
+            name: (str(value) if isinstance(value, int) else repr(value))
+            for name, default in _BASE_UNIT_DEFAULTS.items()
+            if (value := getattr(base, name)) != default}
+    return FmuInterface(md.modelName, fmu, md.guid, {v.name: v for v in md.modelVariables}, units)
+
+
+def parameter_set_name(scenario: Scenario) -> str:
+    """The one name of every parameter set of `scenario`'s SSP: its id. An engine that applies
+    one named set (Ecos) applies them all under it; FMPy and libcosim apply every binding."""
+    return scenario.id
+
+
+def ssv_path(scenario: Scenario, component) -> str:
+    """Where `component`'s values are in the SSP."""
+    return f"resources/{scenario.id}.{component.name}.ssv"
 
 
 def _number(value) -> str:
@@ -96,7 +109,7 @@ def _number(value) -> str:
     return repr(float(value))  # shortest string that round-trips the double
 
 
-def parameter_values(scenario: Scenario, component, fmu: FmuInterface) -> list[tuple[Variable, str]]:
+def parameter_values(scenario: Scenario, component, fmu: FmuInterface) -> list[tuple[ScalarVariable, str]]:
     """Every value the SSP binds for `component`: each parameter of the FMU (the scenario's
     value or else the FMU's start value), then the scenario's initial state values."""
     unknown = [n for n in component.values if n not in fmu.variables]
@@ -129,25 +142,25 @@ def _units(parent, names, definitions: dict[str, dict[str, str]], prefix: str) -
         etree.SubElement(u, q("ssc", "BaseUnit"), definitions.get(name, {}))
 
 
-def _ssv(name: str, values: list[tuple[Variable, str]], definitions: dict[str, dict[str, str]]) -> bytes:
+def _ssv(name: str, values: list[tuple[ScalarVariable, str]], definitions: dict[str, dict[str, str]]) -> bytes:
     root = etree.Element(q("ssv", "ParameterSet"), nsmap={"ssv": NS["ssv"], "ssc": NS["ssc"]},
                          version="1.0", name=name, generationTool=GENERATION_TOOL)
     parameters = etree.SubElement(root, q("ssv", "Parameters"))
     for var, text in values:
         p = etree.SubElement(parameters, q("ssv", "Parameter"), name=var.name)
         attrib = {"value": text}
-        if var.type == "Real" and var.unit:
-            attrib["unit"] = var.unit
+        if unit(var):
+            attrib["unit"] = unit(var)
         etree.SubElement(p, q("ssv", var.type), attrib)
-    units = {var.unit for var, _ in values if var.type == "Real" and var.unit}
+    units = {unit(var) for var, _ in values if unit(var)}
     if units:
         _units(root, units, definitions, "ssv")
     return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
 
 
-def _connector(parent, var: Variable, kind: str) -> None:
+def _connector(parent, var: ScalarVariable, kind: str) -> None:
     c = etree.SubElement(parent, q("ssd", "Connector"), name=var.name, kind=kind)
-    attrib = {"unit": var.unit} if var.type == "Real" and var.unit else {}
+    attrib = {"unit": unit(var)} if unit(var) else {}
     etree.SubElement(c, q("ssc", var.type), attrib)
 
 
@@ -194,13 +207,13 @@ def system_structure(scenario: Scenario, fmus: dict[str, FmuInterface]) -> tuple
                 _connector(connectors, var, "parameter")
             else:
                 continue
-            if var.type == "Real" and var.unit:
-                units.add(var.unit)
+            if unit(var):
+                units.add(unit(var))
         values = parameter_values(scenario, component, fmu)
-        ssv_path = f"resources/{component.name}.ssv"
-        ssvs[ssv_path] = _ssv(component.name, values, fmu.units)
+        path = ssv_path(scenario, component)
+        ssvs[path] = _ssv(parameter_set_name(scenario), values, fmu.units)
         bindings = etree.SubElement(e, q("ssd", "ParameterBindings"))
-        etree.SubElement(bindings, q("ssd", "ParameterBinding"), source=ssv_path)
+        etree.SubElement(bindings, q("ssd", "ParameterBinding"), source=path)
 
     connections = etree.SubElement(system, q("ssd", "Connections"))
     for c in scenario.connections:
