@@ -6,6 +6,7 @@ command -v cc >/dev/null || needed+=(gcc)
 command -v nm >/dev/null || needed+=(binutils)
 command -v unzip >/dev/null || needed+=(unzip)
 python3 -c 'import venv, ensurepip' 2>/dev/null || needed+=(python3-venv)
+ldconfig -p | grep -q 'libtbb\.so\.12 ' || needed+=(libtbb12)  # Ecos (ecospy)
 if [ ${#needed[@]} -gt 0 ]; then
   sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
   $sudo apt-get update -qq

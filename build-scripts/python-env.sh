@@ -12,3 +12,6 @@ if [ "$(cat "$stamp" 2>/dev/null)" != "$wanted" ]; then
   .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
   echo "$wanted" > "$stamp"
 fi
+# ecospy ships its executables without the exec bit; Ecos starts proxyfmu for a model it runs
+# out of process.
+find .venv/lib -path '*/site-packages/ecospy/binaries/*' \( -name proxyfmu -o -name ecos \) -exec chmod +x {} +

@@ -1,17 +1,20 @@
-"""What FMPy's `simulate_ssp` and libcosim do with our SSP systems, pinned down exactly.
+"""What FMPy's `simulate_ssp`, libcosim and Ecos do with our SSP systems, pinned down exactly.
 
 A reference master of a few lines (FMPy's FMU2Slave, nothing else) runs the SSP's FMUs,
-bindings and connections as a Jacobi scheme, with two switches:
+bindings and connections as a Jacobi scheme, with three switches:
 
 - start: "zero" (every connection starts at 0, as FMPy does) or "propagated" (libcosim's
   N rounds of set-inputs/get-outputs in initialization mode, then exit and transfer);
 - clock: "accumulated" (t += h, h constant: FMPy) or "nanoseconds" (t_n = n * 1e6 ns / 1e9,
-  h_n = t_{n+1} - t_n: libcosim).
+  h_n = t_{n+1} - t_n: libcosim);
+- record: "stepped" (outputs read after the step and the transfer) or "inputs set" (read
+  after the transferred inputs are set too: Ecos).
 
-FMPy equals reference(zero, accumulated) and libcosim equals reference(propagated,
-nanoseconds) bit for bit; the clock alone changes results only at round-off level. So the
-only semantic difference between the engines is the start, and that difference is O(h):
-it halves when the step is halved.
+FMPy equals reference(zero, accumulated), libcosim reference(propagated, nanoseconds) and
+Ecos reference(propagated, accumulated, inputs set) bit for bit; the clock alone changes
+results only at round-off level, and the record switch only what a direct-feedthrough
+output shows, not what its reader gets. So the only semantic difference between the engines
+is FMPy's start, and that difference is O(h): it halves when the step is halved.
 """
 
 from __future__ import annotations
@@ -55,8 +58,12 @@ def write(ssp_dir: Path, scenario_id: str, step_size: float | None = None) -> Pa
     return ssp.write_ssp(scenario, DIST, ssp_dir)
 
 
-def reference_master(path: Path, n_steps: int, start: str, clock: str) -> dict[str, np.ndarray]:
-    """The SSP's system as a Jacobi master: returns each output connector at steps 1..n."""
+def reference_master(path: Path, n_steps: int, start: str, clock: str,
+                     record: str = "stepped") -> dict[str, np.ndarray]:
+    """The SSP's system as a Jacobi master: returns each output connector at steps 1..n,
+    as read after the step and the transfer ("stepped": FMPy, libcosim) or after the
+    transferred inputs are set too ("inputs set": Ecos; a direct-feedthrough output then
+    holds its value for the new inputs)."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
@@ -124,7 +131,7 @@ def reference_master(path: Path, n_steps: int, start: str, clock: str) -> dict[s
         if start == "propagated":
             inputs = transfer()
 
-        record = {f"{c}.{v}": [] for c, v, _ in info.outputs}
+        recorded = {f"{c}.{v}": [] for c, v, _ in info.outputs}
         t = 0.0
         for n in range(n_steps):
             if clock == "nanoseconds":
@@ -136,11 +143,14 @@ def reference_master(path: Path, n_steps: int, start: str, clock: str) -> dict[s
                 set_inputs(name, inputs)
                 slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             inputs = transfer()
-            for key in record:
-                record[key].append(get_value(*key.split(".", 1)))
+            if record == "inputs set":
+                for name in slaves:
+                    set_inputs(name, inputs)
+            for key in recorded:
+                recorded[key].append(get_value(*key.split(".", 1)))
             if clock == "accumulated":
                 t += h
-        return {k: np.array(v) for k, v in record.items()}
+        return {k: np.array(v) for k, v in recorded.items()}
     finally:
         for slave in made:
             slave.terminate()
@@ -152,7 +162,7 @@ def largest_difference(run: engines.Run, reference: dict[str, np.ndarray]) -> tu
     """Max |run - reference| over every output, steps 1..n (the reference has no step 0)."""
     worst = (0.0, "")
     # libcosim's time-series observer samples Reals and Integers only: no plant.diverged.
-    assert set(reference) - set(run.data) <= {"plant.diverged"}
+    assert set(reference) - set(run.data) <= ({"plant.diverged"} if run.engine == "libcosim" else set())
     for name, ref in reference.items():
         if name not in run.data:
             continue
@@ -181,6 +191,21 @@ def test_libcosim_is_a_jacobi_master_starting_from_propagated_outputs(ssp_dir, s
     steps = int(round(HORIZON / 1e-3))
     run = engines.run_libcosim(path, HORIZON)
     difference, name = largest_difference(run, reference_master(path, steps, "propagated", "nanoseconds"))
+    assert difference == 0.0, f"{name} differs by {difference}"
+
+
+@pytest.mark.parametrize("scenario_id", SYSTEMS)
+def test_ecos_is_a_jacobi_master_starting_from_propagated_outputs_on_an_accumulated_clock(ssp_dir, scenario_id):
+    """Ecos propagates the initial outputs as libcosim does (N rounds of set/get/transfer in
+    initialization mode, then exit, get, transfer) and steps the same Jacobi exchange, but its
+    clock is FMPy's (t += h in double), and after each transfer it sets the new inputs and
+    reads the outputs again: a controller's recorded command is its law at the inputs of t_n,
+    which the plant gets in the next step, where libcosim records the one it got in this one."""
+    path = write(ssp_dir, scenario_id)
+    steps = int(round(HORIZON / 1e-3))
+    run = engines.run_ecos(path, HORIZON)
+    reference = reference_master(path, steps, "propagated", "accumulated", record="inputs set")
+    difference, name = largest_difference(run, reference)
     assert difference == 0.0, f"{name} differs by {difference}"
 
 
@@ -276,3 +301,41 @@ def test_libcosim_aborts_the_process_when_an_fmu_refuses_initialization(ssp_dir)
     assert run.status == "refused"
     assert any("process aborted (-6)" in line for line in run.log), run.log
     assert "Prop. 1" in run.message
+
+
+ECOS_SCRIPT = """
+import sys
+from ecospy import EcosSimulation
+ssp, name, steps = sys.argv[1], sys.argv[2], int(sys.argv[3])
+simulation = EcosSimulation(ssp_path=ssp, step_size=1e-3)
+print("init", simulation.init(parameter_set=name))
+for n in range(steps):
+    t = simulation.step(1)
+print("time", t, "diverged", simulation.get_bool("plant::diverged"), "v3", simulation.get_real("plant::v[3]"))
+"""
+
+
+def ecos_directly(path: Path, steps: int) -> dict[str, str]:
+    """Ecos driven as a user would (ecospy, no runner), in a child process: what it reports."""
+    done = subprocess.run([sys.executable, "-c", ECOS_SCRIPT, str(path), path.stem, str(steps)],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    words = " ".join(line for line in done.stdout.splitlines() if line.startswith(("init ", "time "))).split()
+    return dict(zip(words[::2], words[1::2]))
+
+
+def test_ecos_ignores_the_refusal_and_the_discard(ssp_dir):
+    """Why `engines.run_ecos` reads the outcome itself: Ecos reports success for an
+    initialization the tracker refused and steps on (the plant falls with lambda = 0), and
+    steps on past the plant's fmi2Discard (time goes on; only `diverged` tells)."""
+    refused = ecos_directly(write(ssp_dir, "singular"), 100)
+    assert refused["init"] == "True"
+    assert float(refused["time"]) == pytest.approx(0.1)
+    # The refused tracker computes no command: the plant, hovering at t = 0, is falling (D is
+    # down; free fall would give g t = 0.98 m/s).
+    assert float(refused["v3"]) > 0.5 * 9.81 * 0.1
+    escaped = ecos_directly(write(ssp_dir, "escape"), 600)  # the plant discards a step at 0.447 s
+    assert float(escaped["time"]) == pytest.approx(0.6) and escaped["diverged"] == "True"
+    run = engines.run_ecos(write(ssp_dir, "escape"), 0.6)
+    assert run.status == "escape" and run.last_time < 0.45
+    assert engines.run_ecos(write(ssp_dir, "singular"), 0.1).status == "refused"

@@ -1,10 +1,10 @@
-"""The paper's scenarios as SSP systems: the files, both engines, the paper's claims, the
-main job's outputs.
+"""The paper's scenarios as SSP systems: the files, the three engines, the paper's claims,
+the main job's outputs.
 
-Every scenario runs over its full horizon in libcosim and in FMPy (about 20 s of the suite);
-the claims are asserted on the libcosim runs (the main job's figures) and, where the claim
-is about the physics rather than an engine, on the FMPy runs too. Each threshold says where
-it comes from.
+Every scenario runs over its full horizon in libcosim, FMPy and Ecos (about 60 s of the
+suite on a loaded machine); the claims are asserted on the libcosim runs (the main job's
+figures) and, where the claim is about the physics rather than an engine, on the FMPy and
+Ecos runs too. Each threshold says where it comes from.
 """
 
 from __future__ import annotations
@@ -140,11 +140,11 @@ def test_the_ssps_come_from_the_definition(ssps, tmp_path):
         assert b'name="K">\n      <ssv:Real value="750.0"' in z.read(ssp.ssv_path(stiffer, stiffer.component("worksite")))
 
 
-# -- both engines -----------------------------------------------------------------------
+# -- every engine -----------------------------------------------------------------------
 
 @pytest.mark.parametrize("engine", engines.ENGINES)
 @pytest.mark.parametrize("scenario_id", IDS)
-def test_each_scenario_ends_as_the_paper_says_in_both_engines(runs, engine, scenario_id):
+def test_each_scenario_ends_as_the_paper_says_in_every_engine(runs, engine, scenario_id):
     scenario = definition.scenario(scenario_id)
     run = runs(engine, scenario_id)
     assert run.status == scenario.expected, run.message
@@ -193,6 +193,29 @@ def test_the_engines_agree_up_to_fmpys_start_up_kick(runs, scenario_id):
     bound = kick_response_bound(scenario_id, lc, fp, common, ia, ib)
     assert difference <= bound, (difference, bound)
     assert bound < 1e-2  # and the bound itself is small against the motion (0.5 m saddle, 0.2 m arm)
+
+
+POSITIONS = ("plant.y", "plant.x", "trajectory.y_d")
+
+
+@pytest.mark.parametrize("scenario_id", RUNNING)
+def test_ecos_moves_the_plant_as_libcosim_does(runs, scenario_id):
+    """Ecos couples the FMUs as libcosim does (test_engines.py pins both); its clock
+    (t += h) and libcosim's (integer nanoseconds) differ by a few ulp of t, which the stable
+    loops carry as round-off: measured at most 1.5e-11 m over 10-20 s (5.7e-16 m up to the
+    escape). 1e-9 m leaves room for that; any coupling difference (FMPy's start is one) is
+    1e-4 m or more. The commands are not compared: Ecos records them after setting the next
+    inputs."""
+    lc, ec = runs("libcosim", scenario_id), runs("ecos", scenario_id)
+    assert (ec.status, ec.last_time) == (lc.status, lc.last_time)
+    assert np.array_equal(ec.steps, lc.steps)
+    for name in POSITIONS:
+        if f"{name}[1]" in lc.data:
+            difference = float(np.max(np.linalg.norm(ec.vector(name) - lc.vector(name), axis=1)))
+            assert difference <= 1e-9, (name, difference)
+    if scenario_id == "escape":  # the plant discards the same step in both
+        ec_stop, lc_stop = (float(engines._STOPPED_AT.search(r.message).group(1)) for r in (ec, lc))
+        assert ec_stop == pytest.approx(lc_stop, abs=1e-9)
 
 
 # -- the paper's claims -----------------------------------------------------------------
@@ -304,22 +327,46 @@ def non_blank(png: Path) -> float:
     return float(np.mean(np.any(image < 0.9, axis=-1)))  # share of pixels that are not white
 
 
-def test_the_main_job_writes_csvs_figures_and_the_summary(ssps, tmp_path, capsys):
-    """build-scripts/run_scenarios.py (libcosim only, to keep the suite short; the FMPy
-    cross-check is the engine tests above)."""
+def read_back(path: Path) -> tuple[list[str], np.ndarray]:
+    """A CSV as the `csv` module reads it: the header and the values, every row checked to
+    have the header's length."""
+    import csv
+
+    with path.open(newline="") as f:
+        header, *rows = list(csv.reader(f))
+    assert all(len(row) == len(header) for row in rows), path
+    return header, np.array(rows, dtype=float).reshape(len(rows), len(header))
+
+
+def test_the_main_job_writes_csvs_figures_and_the_summary(ssps, runs, tmp_path, capsys):
+    """build-scripts/run_scenarios.py (libcosim only, to keep the suite short; the FMPy and
+    Ecos cross-checks are the engine tests above)."""
     out = tmp_path / "out"
-    assert main.main(["--out", str(out), "--ssp-dir", str(tmp_path / "ssp"), "--no-fmpy"]) == 0
+    assert main.main(["--out", str(out), "--ssp-dir", str(tmp_path / "ssp"), "--no-fmpy", "--no-ecos"]) == 0
     printed = capsys.readouterr().out
     assert "| `tracking` | Fig. 5 |" in printed  # it prints the table
     assert "[ 1/7] libcosim" in printed  # and its progress
     for scenario in definition.SCENARIOS:
-        csv = out / f"{scenario.id}.csv"
-        header = csv.read_text().splitlines()[0].split(",")
-        assert header[0] == "time" and "plant.y[1]" in header
+        path = out / f"{scenario.id}.csv"
+        run = runs("libcosim", scenario.id)  # the same run: libcosim is deterministic
+        names = ["time"] + list(run.data)
+        # RFC 4180, as the csv module reads it: every FMI name whole (plant.R[1,1] is quoted)
+        header, table = read_back(path)
+        assert header == names and "plant.R[1,1]" in header and "plant.y[1]" in header
+        assert table.shape == (len(run.steps), len(names))
+        assert np.array_equal(table[:, 0], run.time)
+        for i, name in enumerate(names[1:], start=1):
+            assert np.array_equal(table[:, i], run.data[name].astype(float)), name  # every digit kept
+        # numpy: loadtxt reads RFC 4180 quotes; genfromtxt does not (it splits "R[1,1]" at its
+        # comma), so it is given the rows only.
+        np_header = np.loadtxt(path, delimiter=",", quotechar='"', dtype=str, max_rows=1)
+        assert list(np_header) == names
         if scenario.expected == "refused":
-            assert len(csv.read_text().splitlines()) == 1  # header only: nothing ran
+            assert len(path.read_text().splitlines()) == 1  # header only: nothing ran
             continue
-        table = np.loadtxt(csv, delimiter=",", skiprows=1)
+        np_table = np.genfromtxt(path, delimiter=",", skip_header=1, ndmin=2)
+        assert np_table.shape == table.shape and np.array_equal(np_table, table)
+        assert np.array_equal(np.loadtxt(path, delimiter=",", quotechar='"', skiprows=1, ndmin=2), table)
         assert np.all(np.isfinite(table))
         if scenario.expected == "escape":
             assert table[-1, 0] < 0.6  # stops at the last good point

@@ -1,6 +1,6 @@
-"""Runs an `.ssp` unchanged in an existing co-simulation engine: FMPy or libcosim.
+"""Runs an `.ssp` unchanged in an existing co-simulation engine: FMPy, libcosim or Ecos.
 
-Both runners read only the SSP file (plus the stop time) and return a `Run`: the recorded
+The runners read only the SSP file (plus the stop time) and return a `Run`: the recorded
 outputs (every output connector the SSD declares, named `<component>.<variable>`) at the
 communication points, and how the run ended: "complete", "escape" (a component returned
 fmi2Discard from fmi2DoStep: the plant's finite-time escape), "refused" (a component
@@ -41,11 +41,25 @@ libcosim (libcosimpy 0.0.6), `CosimExecution.from_ssp_file`
     and aborts the process (std::terminate). Each libcosim run therefore runs in a child
     Python process; the parent reads its results, its log (FMU messages on stderr) and, on
     an abort, the exception text libcosim prints.
+
+Ecos (ecospy 0.7.2), `EcosSimulation(ssp_path=...)`, `init(parameter_set=NAME)`
+  - applies only the ParameterSet named in `init` (the SSVs' `name`; ours are all named
+    after the scenario), after fmi2EnterInitializationMode, to parameters and outputs alike;
+  - propagates initial values as libcosim does (N rounds of set/get/transfer in
+    initialization mode, exit, get, transfer) and steps the same Jacobi exchange; its clock
+    is accumulated (t += h) as FMPy's; after each transfer it sets the new inputs and reads
+    every output again, so a direct-feedthrough output is recorded for the next inputs;
+  - ignores every FMI status: it reports a refused initialization as done and steps on past
+    an fmi2Discard. It logs each FMU message at debug level on stdout. The runner (a child
+    process, like libcosim's) stops after initialization when the log holds an fmi2Error of
+    fmi2ExitInitializationMode ("refused"), and stops stepping when the plant's `diverged`
+    output turns true ("escape", at the last good point).
 """
 
 from __future__ import annotations
 
 import contextlib
+import csv
 import io
 import json
 import math
@@ -64,7 +78,7 @@ from lxml import etree
 
 from .ssp import NS
 
-ENGINES = ("libcosim", "fmpy")
+ENGINES = ("libcosim", "fmpy", "ecos")
 
 
 @dataclass
@@ -99,10 +113,15 @@ class Run:
                          for i in (1, 2, 3)], axis=1)
 
     def write_csv(self, path: Path) -> None:
+        """RFC 4180 CSV: a header `time` and every output by its FMI name (`plant.R[1,1]` is
+        quoted), then one row per communication point, each value the shortest decimal that
+        reads back to the same double."""
         names = list(self.data)
-        table = np.column_stack([self.time] + [self.data[n].astype(float) for n in names])
-        header = ",".join(["time"] + names)
-        np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.17g")
+        columns = [self.time] + [self.data[n].astype(float) for n in names]
+        with open(path, "w", newline="") as f:
+            writer = csv.writer(f, lineterminator="\r\n")
+            writer.writerow(["time"] + names)
+            writer.writerows([repr(float(v)) for v in row] for row in zip(*columns))
 
 
 # -- the SSP as the runners read it -----------------------------------------------------
@@ -115,16 +134,21 @@ class SystemInfo:
     components: list[str]
     outputs: list[tuple[str, str, str]]  # (component, variable, type)
     bindings: dict[str, list[tuple[str, str, str]]]  # component -> [(name, type, value)]
+    parameter_sets: list[str]
+    """The names of the bound SSVs' ParameterSets, each once, in SSD order."""
+    sources: dict[str, str]
+    """Component -> its FMU inside the SSP (`resources/<id>.fmu`)."""
 
 
 def read_system(ssp: Path) -> SystemInfo:
     """What the runners need from an SSP: outputs to record, bindings, experiment."""
     with zipfile.ZipFile(ssp) as z:
         root = etree.fromstring(z.read("SystemStructure.ssd"))
-        components, outputs, bindings = [], [], {}
+        components, outputs, bindings, parameter_sets, sources = [], [], {}, [], {}
         for c in root.iterfind("ssd:System/ssd:Elements/ssd:Component", NS):
             name = c.get("name")
             components.append(name)
+            sources[name] = c.get("source")
             for connector in c.iterfind("ssd:Connectors/ssd:Connector", NS):
                 if connector.get("kind") == "output":
                     typed = etree.QName(connector[0]).localname
@@ -132,6 +156,8 @@ def read_system(ssp: Path) -> SystemInfo:
             values = []
             for b in c.iterfind("ssd:ParameterBindings/ssd:ParameterBinding", NS):
                 ssv = etree.fromstring(z.read(b.get("source")))
+                if ssv.get("name") not in parameter_sets:
+                    parameter_sets.append(ssv.get("name"))
                 for p in ssv.iterfind("ssv:Parameters/ssv:Parameter", NS):
                     typed = p[0]
                     values.append((p.get("name"), etree.QName(typed).localname, typed.get("value")))
@@ -139,7 +165,8 @@ def read_system(ssp: Path) -> SystemInfo:
         experiment = root.find("ssd:DefaultExperiment", NS)
         algorithm = experiment.find(".//osp:FixedStepAlgorithm", NS)
         return SystemInfo(root.get("name"), float(experiment.get("stopTime")),
-                          float(algorithm.get("baseStepSize")), components, outputs, bindings)
+                          float(algorithm.get("baseStepSize")), components, outputs, bindings,
+                          parameter_sets, sources)
 
 
 # -- FMPy --------------------------------------------------------------------------------
@@ -299,6 +326,64 @@ def _libcosim_child(ssp: Path, stop_time: float, out: Path, chunk: int) -> None:
     print("@done " + json.dumps({"ok": bool(ok), "error": error, "current_time_ns": int(current)}), flush=True)
 
 
+@dataclass
+class _ChildResult:
+    """What a child run (`python -m quadtool_scenarios.engines <kind>-child ...`) left."""
+
+    done: dict | None
+    """Its `@done` report; None if the process died before writing it."""
+    applied: list[str]
+    stepped: bool
+    """Whether any step was reported (a death before that is one in initialization)."""
+    console: list[str]
+    """Its stdout, less the `@` lines: where libcosim and Ecos write their logs."""
+    stderr: str
+    returncode: int
+    arrays: dict[str, np.ndarray]
+    """The `.npz` it wrote (empty if it died)."""
+
+
+def _run_child(kind: str, ssp: Path, stop_time: float, chunk: int, progress, go_on=None) -> _ChildResult:
+    """Runs `_<kind>_child` in a child Python process: an engine that aborts or crashes takes
+    only the child down, and the child's stdout (the engine's log) is the parent's to read.
+    A child that reports `@initialized` waits for `go` or `stop` on its stdin: `go_on(console)`
+    decides from the log so far (default: go)."""
+    with tempfile.TemporaryDirectory(prefix=f"{kind}-run-") as tmp:
+        out = Path(tmp) / "result.npz"
+        stderr_path = Path(tmp) / "stderr.txt"
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join([str(Path(__file__).resolve().parent.parent)]
+                                            + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
+        with open(stderr_path, "w") as err:
+            child = subprocess.Popen(
+                [sys.executable, "-m", "quadtool_scenarios.engines", f"{kind}-child", str(ssp),
+                 repr(float(stop_time)), str(out), str(chunk)],
+                stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=err, text=True, env=env, cwd=tmp)
+            done, applied, console, stepped = None, [], [], False
+            for line in child.stdout:
+                if not line.startswith("@"):
+                    console.append(line.rstrip("\n"))
+                if line.startswith("@progress "):
+                    stepped = True  # libcosim initializes on the first step: that one passed
+                    if progress is not None:
+                        progress(float(line.split()[1]), stop_time)
+                elif line.startswith("@initialized"):
+                    child.stdin.write("go\n" if go_on is None or go_on(console) else "stop\n")
+                    child.stdin.flush()
+                elif line.startswith("@applied "):
+                    applied = json.loads(line[len("@applied "):])
+                elif line.startswith("@done "):
+                    done = json.loads(line[len("@done "):])
+            child.stdin.close()
+            returncode = child.wait()
+        stderr = stderr_path.read_text(errors="replace")
+        arrays = {}
+        if done is not None and returncode == 0:
+            with np.load(out) as result:
+                arrays = {k: result[k] for k in result.files}
+    return _ChildResult(done, applied, stepped, console, stderr, returncode, arrays)
+
+
 def run_libcosim(ssp: Path, stop_time: float | None = None, progress=None, chunk: int = 500) -> Run:
     """Runs `ssp` in libcosim in a child process (libcosim aborts the whole process when an
     FMU fails during initialization)."""
@@ -307,53 +392,27 @@ def run_libcosim(ssp: Path, stop_time: float | None = None, progress=None, chunk
     stop_time = info.stop_time if stop_time is None else stop_time
     h = info.step_size
     started = clock.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="libcosim-run-") as tmp:
-        out = Path(tmp) / "result.npz"
-        stderr_path = Path(tmp) / "stderr.txt"
-        env = dict(os.environ)
-        env["PYTHONPATH"] = os.pathsep.join([str(Path(__file__).resolve().parent.parent)]
-                                            + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
-        with open(stderr_path, "w") as err:
-            child = subprocess.Popen(
-                [sys.executable, "-m", "quadtool_scenarios.engines", "libcosim-child", str(ssp),
-                 repr(float(stop_time)), str(out), str(chunk)],
-                stdout=subprocess.PIPE, stderr=err, text=True, env=env, cwd=tmp)
-            done, applied, console, stepped = None, [], [], False
-            for line in child.stdout:
-                if not line.startswith("@"):
-                    console.append(line.rstrip("\n"))  # libcosim's log goes to stdout
-                if line.startswith("@progress "):
-                    stepped = True  # libcosim initializes on the first step: that one passed
-                    if progress is not None:
-                        progress(float(line.split()[1]), stop_time)
-                elif line.startswith("@applied "):
-                    applied = json.loads(line[len("@applied "):])
-                elif line.startswith("@done "):
-                    done = json.loads(line[len("@done "):])
-            returncode = child.wait()
-        stderr = stderr_path.read_text(errors="replace")
-        log = [f"{m.group(1).upper()}: {m.group(2)}" for line in console + stderr.splitlines()
-               if (m := _LIBCOSIM_FMI_LOG.search(line))]
-        if done is None:
-            # The child died: libcosim aborts on an exception in its initialization.
-            what = [m.group(1) for line in stderr.splitlines() if (m := _TERMINATE.search(line))]
-            tail = "\n".join(stderr.strip().splitlines()[-5:])
-            reason = what[-1] if what else f"libcosim child exited with {returncode}: {tail}"
-            reason = re.sub(r"^Model error: ", "", reason)
-            errors = [line for line in log if line.startswith("ERROR")]
-            message = errors[-1][len("ERROR: "):] if errors else reason
-            log.append(f"engine: process aborted ({returncode}): {reason}")
-            # Died before its first step completed: in initialization, i.e. an FMU refused it.
-            status = "refused" if not stepped else "failed"
-            empty = {f"{c}.{v}": np.zeros(0) for c, v, typed in info.outputs if typed in ("Real", "Integer")}
-            return Run(info.name, "libcosim", status, message, np.zeros(0, dtype=int), np.zeros(0), empty, h, 0.0,
-                       log, clock.perf_counter() - started)
-        if returncode != 0:
-            raise RuntimeError(f"libcosim child exited with {returncode}:\n{stderr[-2000:]}")
-        result = np.load(out)
-        steps = result["__steps"]
-        data = {k: result[k] for k in result.files if not k.startswith("__")}
-        time_axis = result["__time_ns"] * 1e-9
+    child = _run_child("libcosim", ssp, stop_time, chunk, progress)
+    log = [f"{m.group(1).upper()}: {m.group(2)}" for line in child.console + child.stderr.splitlines()
+           if (m := _LIBCOSIM_FMI_LOG.search(line))]
+    if child.done is None:
+        # The child died: libcosim aborts on an exception in its initialization.
+        what = [m.group(1) for line in child.stderr.splitlines() if (m := _TERMINATE.search(line))]
+        tail = "\n".join(child.stderr.strip().splitlines()[-5:])
+        reason = what[-1] if what else f"libcosim child exited with {child.returncode}: {tail}"
+        reason = re.sub(r"^Model error: ", "", reason)
+        errors = [line for line in log if line.startswith("ERROR")]
+        message = errors[-1][len("ERROR: "):] if errors else reason
+        log.append(f"engine: process aborted ({child.returncode}): {reason}")
+        # Died before its first step completed: in initialization, i.e. an FMU refused it.
+        status = "refused" if not child.stepped else "failed"
+        return _empty_run(info, "libcosim", status, message, log, started)
+    if child.returncode != 0:
+        raise RuntimeError(f"libcosim child exited with {child.returncode}:\n{child.stderr[-2000:]}")
+    done = child.done
+    steps = child.arrays["__steps"]
+    data = {k: v for k, v in child.arrays.items() if not k.startswith("__")}
+    time_axis = child.arrays["__time_ns"] * 1e-9
     status, message = "complete", ""
     if not done["ok"]:
         discards = [line for line in log if line.startswith("DISCARD")]
@@ -362,11 +421,117 @@ def run_libcosim(ssp: Path, stop_time: float | None = None, progress=None, chunk
         else:
             status, message = "failed", done["error"]
         log.append(f"engine: {done['error'].strip()}")
-    if applied:
+    if child.applied:
         log.append("engine: applied from the SSV through the API (libcosim's SSP loader drops them): "
-                   + ", ".join(applied))
+                   + ", ".join(child.applied))
     return Run(info.name, "libcosim", status, message, steps, time_axis, data, h,
                done["current_time_ns"] * 1e-9, log, clock.perf_counter() - started)
+
+
+def _empty_run(info: SystemInfo, engine: str, status: str, message: str, log: list[str], started: float) -> Run:
+    """A run that ended before its first communication point."""
+    empty = {f"{c}.{v}": np.zeros(0) for c, v, typed in info.outputs if typed in ("Real", "Integer")}
+    return Run(info.name, engine, status, message, np.zeros(0, dtype=int), np.zeros(0), empty,
+               info.step_size, 0.0, log, clock.perf_counter() - started)
+
+
+# -- Ecos --------------------------------------------------------------------------------
+
+# Ecos logs each FMU message at debug level as `[<FMU path>] fmi2<Status> <message>`.
+_ECOS_FMI_LOG = re.compile(r"\[ecos\] \[debug\] \[([^\]]*)\] fmi2(Warning|Discard|Error|Fatal) (.*)$")
+
+
+def _ecos_component(fmu_path: str, info: SystemInfo) -> str:
+    """The component whose FMU Ecos names in a log line (it logs the extracted FMU's path,
+    not the instance name)."""
+    for component, source in info.sources.items():
+        if fmu_path.endswith("/" + source):
+            return component
+    return fmu_path
+
+
+def _ecos_child(ssp: Path, stop_time: float, out: Path, chunk: int) -> None:
+    """Runs in a child process (see `run_ecos`): writes `out` (.npz), reports progress on
+    stdout; Ecos writes its log to the same stdout."""
+    from ecospy import EcosLib, EcosSimulation
+
+    info = read_system(ssp)
+    if len(info.parameter_sets) != 1:
+        raise RuntimeError(f"{ssp}: Ecos applies one named ParameterSet, the SSP has {info.parameter_sets}")
+    EcosLib.set_log_level("debug")  # the FMUs' messages (Ecos logs them at debug level)
+    simulation = EcosSimulation(ssp_path=str(ssp), step_size=info.step_size)
+    getters = {"Real": simulation.get_real, "Integer": simulation.get_integer, "Boolean": simulation.get_bool}
+    recorded = [(f"{c}.{v}", f"{c}::{v}", getters[typed]) for c, v, typed in info.outputs]
+    sys.stdout.flush()
+    simulation.init(parameter_set=info.parameter_sets[0])
+    print("@initialized", flush=True)
+    # The parent reads the log so far: after a refusal Ecos would go on stepping.
+    n_steps = int(round(stop_time / info.step_size)) if sys.stdin.readline().strip() == "go" else 0
+    rows = [[get(identifier) for _, identifier, get in recorded]]  # t_0
+    times = [simulation.get_time()]
+    diverged = "plant::diverged" if ("plant", "diverged", "Boolean") in info.outputs else None
+    ended = "complete" if n_steps else "stopped"
+    for n in range(1, n_steps + 1):
+        times.append(simulation.step(1))
+        sys.stdout.flush()
+        if diverged is not None and simulation.get_bool(diverged):
+            # The plant discarded this step (Ecos ignores the status): it kept the last good
+            # state, which the previous row holds.
+            times.pop()
+            ended = "diverged"
+            break
+        rows.append([get(identifier) for _, identifier, get in recorded])
+        if n % chunk == 0:
+            print(f"@progress {times[-1]!r}", flush=True)
+    simulation.terminate()
+    sys.stdout.flush()
+    columns = np.array(rows, dtype=float).T
+    np.savez(out, __steps=np.arange(len(rows)), __time=np.array(times),
+             **{name: columns[i] for i, (name, _, _) in enumerate(recorded)})
+    print("@done " + json.dumps({"ended": ended, "parameter_set": info.parameter_sets[0]}), flush=True)
+
+
+def run_ecos(ssp: Path, stop_time: float | None = None, progress=None, chunk: int = 500) -> Run:
+    """Runs `ssp` unchanged in Ecos (ecospy), with its one ParameterSet name, in a child
+    process. Ecos ignores the FMI status of every call, so the runner reads the outcome itself:
+    an FMU's fmi2Error from fmi2ExitInitializationMode in Ecos's log is a refusal (the run
+    stops there, with no rows), and the plant's `diverged` output turning true is its
+    fmi2Discard (the run stops at the last good point)."""
+    ssp = Path(ssp).resolve()
+    info = read_system(ssp)
+    stop_time = info.stop_time if stop_time is None else stop_time
+    started = clock.perf_counter()
+
+    def fmu_messages(console):
+        return [(_ecos_component(m.group(1), info), m.group(2).upper(), m.group(3))
+                for line in console if (m := _ECOS_FMI_LOG.search(line))]
+
+    def refusals(messages):
+        return [text for _, status, text in messages
+                if status in ("ERROR", "FATAL") and text.startswith("fmi2ExitInitializationMode")]
+
+    child = _run_child("ecos", ssp, stop_time, chunk, progress,
+                       go_on=lambda console: not refusals(fmu_messages(console)))
+    messages = fmu_messages(child.console)
+    log = [f"{status}: {component}: {text}" for component, status, text in messages]
+    if child.done is None or child.returncode != 0:
+        raise RuntimeError(f"Ecos child exited with {child.returncode}:\n{child.stderr[-2000:]}")
+    if refusals(messages):
+        log.append("engine: Ecos would go on stepping after the refusal (it ignores the status); "
+                   "the runner stopped it after initialization")
+        return _empty_run(info, "ecos", "refused", refusals(messages)[0], log, started)
+    steps = child.arrays["__steps"]
+    data = {k: v for k, v in child.arrays.items() if not k.startswith("__")}
+    status, message = "complete", ""
+    if child.done["ended"] == "diverged":
+        discards = [text for _, status_, text in messages if status_ == "DISCARD"]
+        status = "escape"
+        message = discards[-1] if discards else "plant.diverged turned true"
+    elif any(s in ("ERROR", "FATAL") for _, s, _ in messages):
+        status, message = "failed", next(t for _, s, t in messages if s in ("ERROR", "FATAL"))
+    # Ecos's clock is accumulated (t += h): the step index gives each sample its time t_n = n h.
+    return Run(info.name, "ecos", status, message, steps, steps * info.step_size, data, info.step_size,
+               float(steps[-1] * info.step_size), log, clock.perf_counter() - started)
 
 
 def run(engine: str, ssp: Path, stop_time: float | None = None, progress=None) -> Run:
@@ -374,6 +539,8 @@ def run(engine: str, ssp: Path, stop_time: float | None = None, progress=None) -
         return run_libcosim(Path(ssp), stop_time, progress)
     if engine == "fmpy":
         return run_fmpy(Path(ssp), stop_time, progress)
+    if engine == "ecos":
+        return run_ecos(Path(ssp), stop_time, progress)
     raise ValueError(f"unknown engine {engine!r}; known: {', '.join(ENGINES)}")
 
 
@@ -386,7 +553,8 @@ def compare(a: Run, b: Run, names=None) -> dict[str, float]:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) == 6 and sys.argv[1] == "libcosim-child":
-        _libcosim_child(Path(sys.argv[2]), float(sys.argv[3]), Path(sys.argv[4]), int(sys.argv[5]))
+    children = {"libcosim-child": _libcosim_child, "ecos-child": _ecos_child}
+    if len(sys.argv) == 6 and sys.argv[1] in children:
+        children[sys.argv[1]](Path(sys.argv[2]), float(sys.argv[3]), Path(sys.argv[4]), int(sys.argv[5]))
     else:
-        sys.exit("usage: python -m quadtool_scenarios.engines libcosim-child SSP STOP_TIME OUT.npz CHUNK")
+        sys.exit("usage: python -m quadtool_scenarios.engines {libcosim,ecos}-child SSP STOP_TIME OUT.npz CHUNK")

@@ -1,4 +1,4 @@
-"""The main job's scenario run: SSPs -> libcosim and FMPy -> out/ (CSVs, figures, summary)."""
+"""The main job's scenario run: SSPs -> libcosim, FMPy and Ecos -> out/ (CSVs, figures, summary)."""
 
 from __future__ import annotations
 
@@ -64,6 +64,7 @@ def main(argv=None) -> int:
     parser.add_argument("--scenarios", nargs="*", default=[s.id for s in definition.SCENARIOS],
                         help="scenario ids (default: all)")
     parser.add_argument("--no-fmpy", action="store_true", help="skip the FMPy cross-check")
+    parser.add_argument("--no-ecos", action="store_true", help="skip the Ecos cross-check")
     parser.add_argument("--stop-time", type=float, help="shorter horizon for every scenario (a quick look)")
     args = parser.parse_args(argv)
     started = clock.perf_counter()
@@ -81,7 +82,7 @@ def main(argv=None) -> int:
         print(f"   {path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}: valid SSP 1.0 "
               f"({len(scenario.components)} FMUs, {len(scenario.connections)} connections)")
 
-    engine_list = ["libcosim"] + ([] if args.no_fmpy else ["fmpy"])
+    engine_list = ["libcosim"] + ([] if args.no_fmpy else ["fmpy"]) + ([] if args.no_ecos else ["ecos"])
     print(f"\n== runs ({', '.join(engine_list)})")
     progress = Progress(len(chosen) * len(engine_list))
     runs: dict[tuple[str, str], engines.Run] = {}
@@ -99,16 +100,18 @@ def main(argv=None) -> int:
 
     args.out.mkdir(parents=True, exist_ok=True)
     print(f"\n== results -> {args.out}")
-    rows, pairs = [], []
+    rows, pairs, ecos_pairs = [], [], []
     for scenario in chosen:
         run = runs["libcosim", scenario.id]
-        csv = args.out / f"{scenario.id}.csv"
-        run.write_csv(csv)
+        csv_path = args.out / f"{scenario.id}.csv"
+        run.write_csv(csv_path)
         other = runs.get(("fmpy", scenario.id))
         rows.append((scenario, run, analysis.metrics(scenario, run), other))
         if other is not None:
             pairs.append((scenario, run, other))
-        print(f"   {csv.name}: {len(run.steps)} rows")
+        if ("ecos", scenario.id) in runs:
+            ecos_pairs.append((scenario, run, runs["ecos", scenario.id]))
+        print(f"   {csv_path.name}: {len(run.steps)} rows")
 
     by_id = {s.id: runs["libcosim", s.id] for s in chosen}
     made = []
@@ -130,7 +133,7 @@ def main(argv=None) -> int:
     for path in made:
         print(f"   {path.name}")
 
-    text = summary.render(rows, pairs, chosen[0].step_size)
+    text = summary.render(rows, pairs, chosen[0].step_size, ecos_pairs)
     (args.out / "summary.md").write_text(text)
     print(f"   summary.md\n\n{text}")
     print(f"scenarios done in {clock.perf_counter() - started:.1f} s")

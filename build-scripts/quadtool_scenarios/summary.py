@@ -61,30 +61,35 @@ def scenario_table(rows: list[tuple[Scenario, Run, Metrics, Run | None]]) -> lis
     return lines
 
 
-def engine_table(pairs: list[tuple[Scenario, Run, Run]]) -> list[str]:
-    lines = [
-        "| scenario | steps compared | max \\|Δy\\| [m] | max \\|Δx\\| [m] | max \\|Δw\\| [rad/s] "
-        "| max \\|Δλ\\| after step 2 [N] | end (libcosim / FMPy) |",
-        "|---|---|---|---|---|---|---|",
-    ]
+def engine_table(pairs: list[tuple[Scenario, Run, Run]], other: str = "FMPy", command: bool = True) -> list[str]:
+    """libcosim against `other`, per scenario: the plant's largest differences and, with
+    `command`, the controller's command difference from step 3 on."""
+    head = ("| scenario | steps compared | max \\|Δy\\| [m] | max \\|Δx\\| [m] | max \\|Δw\\| [rad/s] "
+            + ("| max \\|Δλ\\| after step 2 [N] " if command else "") + f"| end (libcosim / {other}) |")
+    lines = [head, "|---|---|---|---|---|" + ("---|" if command else "") + "---|"]
     for scenario, lc, fp in pairs:
         common, ia, ib = np.intersect1d(lc.steps, fp.steps, return_indices=True)
         if not len(common):
-            lines.append(f"| `{scenario.id}` | 0 | – | – | – | – | {lc.status} / {fp.status} |")
+            lines.append(f"| `{scenario.id}` | 0 | – | – | – | " + ("– | " if command else "")
+                         + f"{lc.status} / {fp.status} |")
             continue
 
         def worst(name):
             return float(np.max(np.linalg.norm(lc.vector(name)[ia] - fp.vector(name)[ib], axis=1)))
 
-        lam_name = "tracker.lambda" if "tracker.lambda" in lc.data else "rotator.lambda"
-        late = common > 2
-        dl = float(np.max(np.abs(lc[lam_name][ia][late] - fp[lam_name][ib][late]))) if late.any() else math.nan
-        lines.append(f"| `{scenario.id}` | {len(common)} | {worst('plant.y'):.2e} | {worst('plant.x'):.2e} "
-                     f"| {worst('plant.w'):.2e} | {dl:.2e} | {lc.last_time:g} s / {fp.last_time:g} s |")
+        cells = [f"`{scenario.id}`", str(len(common)), f"{worst('plant.y'):.2e}", f"{worst('plant.x'):.2e}",
+                 f"{worst('plant.w'):.2e}"]
+        if command:
+            lam_name = "tracker.lambda" if "tracker.lambda" in lc.data else "rotator.lambda"
+            late = common > 2
+            dl = float(np.max(np.abs(lc[lam_name][ia][late] - fp[lam_name][ib][late]))) if late.any() else math.nan
+            cells.append(f"{dl:.2e}")
+        cells.append(f"{lc.last_time:g} s / {fp.last_time:g} s")
+        lines.append("| " + " | ".join(cells) + " |")
     return lines
 
 
-def render(rows, pairs, step_size: float) -> str:
+def render(rows, pairs, step_size: float, ecos_pairs=()) -> str:
     out = [
         "# The paper's scenarios: summary",
         "",
@@ -142,5 +147,19 @@ def render(rows, pairs, step_size: float) -> str:
             "",
         ]
         out += engine_table(pairs)
+    if ecos_pairs:
+        out += [
+            "",
+            "## libcosim against Ecos",
+            "",
+            "Ecos runs the same SSP files with their one ParameterSet name. It propagates the initial outputs "
+            "and steps the same Jacobi exchange as libcosim; only its clock differs (t += h in double where "
+            "libcosim counts integer nanoseconds), a round-off difference. Ecos ignores every FMI status: the "
+            "runner reads the plant's `diverged` output (the escape) and Ecos's log (the refusal) itself "
+            "(docs/importers.md). It records a controller's command after setting the next inputs, so "
+            "commands are not compared here.",
+            "",
+        ]
+        out += engine_table(list(ecos_pairs), "Ecos", command=False)
     out.append("")
     return "\n".join(out)
