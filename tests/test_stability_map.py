@@ -144,9 +144,27 @@ def small_sweep_args(out: Path) -> list[str]:
             "--out", str(out), "--no-progress"]
 
 
+def check_csv_reads_back(path: Path, rows: list[dict]) -> None:
+    """out/stability_map.csv is RFC 4180 (csv module) and numpy reads it whole: no field needs
+    quoting, so genfromtxt's names=True gets one name per column."""
+    with path.open(newline="") as f:
+        header, *raw = list(csv.reader(f))
+    assert tuple(header) == sweep.COLUMNS and all(len(r) == len(header) for r in raw)
+    table = np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    assert len(table.dtype.names) == len(sweep.COLUMNS) and len(table) == len(rows)
+    for i, name in enumerate(sweep.COLUMNS):
+        column = table[table.dtype.names[i]]  # genfromtxt may rename a column; the order holds
+        expected = [r[name] for r in rows]
+        if isinstance(expected[0], str):
+            assert list(column) == expected, name
+        else:
+            assert np.array_equal(column.astype(float), np.array(expected, dtype=float), equal_nan=True), name
+
+
 def check_small_sweep(out: Path) -> None:
     rows = sweep.read_csv(out / "stability_map.csv")
     assert len(rows) == 8
+    check_csv_reads_back(out / "stability_map.csv", rows)
     by = {(r["c"], r["k"], r["d3"]): r for r in rows}
     # Prop. 2: every run with the tool below the centre of mass escapes, fast.
     assert all(r["status"] == "escape" and r["escape_time"] < 1.0 for r in rows if r["d3"] > 0)
