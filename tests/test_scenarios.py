@@ -202,8 +202,8 @@ POSITIONS = ("plant.y", "plant.x", "trajectory.y_d")
 def test_ecos_moves_the_plant_as_libcosim_does(runs, scenario_id):
     """Ecos couples the FMUs as libcosim does (test_engines.py pins both); its clock
     (t += h) and libcosim's (integer nanoseconds) differ by a few ulp of t, which the stable
-    loops carry as round-off: measured at most 1.5e-11 m over 10-20 s (5.7e-16 m up to the
-    escape). 1e-9 m leaves room for that; any coupling difference (FMPy's start is one) is
+    loops carry as round-off: measured at most 1.4e-11 m (y) and 3.2e-11 m (x) over 10-20 s
+    (5.7e-16 m up to the escape). 1e-9 m leaves room for that; any coupling difference (FMPy's start is one) is
     1e-4 m or more. The commands are not compared: Ecos records them after setting the next
     inputs."""
     lc, ec = runs("libcosim", scenario_id), runs("ecos", scenario_id)

@@ -7,6 +7,10 @@ write its own description of the system (`-dump-json`), adds to that JSON the st
 of every bound parameter and initial state (from the SSP's own SSVs) and every output
 connector as a container output named `<component>.<variable>`, and builds the container
 from the JSON. A run of the container must pass the scenario's stop time itself.
+
+fmucontainer also names every linked port a local `<FMU file stem in lower case>.<port>`:
+a component named like its FMU (the rotation systems' `worksite`, Worksite.fmu) would give
+two variables of one name, so `pack` refuses such a system. The tracking system packs.
 """
 
 from __future__ import annotations
@@ -37,6 +41,10 @@ def _fmucontainer(args: list[str], directory: Path) -> str:
 def pack(ssp: Path, directory: Path) -> Path:
     """Builds `<directory>/<system>_container.fmu` from `ssp`; returns its path."""
     info = read_system(ssp)
+    clashes = [c for c, source in info.sources.items() if c.lower() == Path(source).stem.lower()]
+    if clashes:
+        raise ValueError(f"{ssp.name}: fmucontainer would name {', '.join(clashes)}'s linked ports like "
+                         "their container outputs (component named like its FMU)")
     directory.mkdir(parents=True, exist_ok=True)
     local = directory / ssp.name
     if local.resolve() != Path(ssp).resolve():
