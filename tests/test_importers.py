@@ -94,8 +94,9 @@ def test_the_tracking_system_in_one_container_fmu_runs_in_fmpy_as_in_libcosim(pa
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     info = engines.read_system(path)
     assert sorted(outputs) == sorted(f"{c}.{v}" for c, v, _ in info.outputs)
-    result = simulate_fmu(str(fmu), stop_time=HORIZON, output_interval=info.step_size, output=outputs,
-                          logger=lambda *args: None)
+    # No `logger=` here: FMPy keeps the last one given in a single global of its logging proxy,
+    # and once that callback is freed the next message of any FMU in the process crashes.
+    result = simulate_fmu(str(fmu), stop_time=HORIZON, output_interval=info.step_size, output=outputs)
     reference = engines.run_libcosim(path, HORIZON)
     assert len(result) == len(reference.steps) == round(HORIZON / info.step_size) + 1
     assert np.allclose(result["time"], reference.time, rtol=0, atol=1e-12)
