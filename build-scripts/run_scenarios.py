@@ -1,6 +1,6 @@
-"""Builds the scenario SSPs from dist/*.fmu, runs them in libcosim and FMPy, writes out/.
+"""Builds the scenario SSPs from dist/*.fmu, runs them in libcosim, FMPy and Ecos, writes out/.
 
-    .venv/bin/python build-scripts/run_scenarios.py [--scenarios tracking escape ...] [--no-fmpy]
+    .venv/bin/python build-scripts/run_scenarios.py [--scenarios tracking escape ...] [--no-fmpy] [--no-ecos]
 """
 import sys
 from pathlib import Path
