@@ -8,6 +8,7 @@ command -v unzip >/dev/null || needed+=(unzip)
 python3 -c 'import venv, ensurepip' 2>/dev/null || needed+=(python3-venv)
 # libclang: fmi-sys (fmu-src/fmi-crate-tests) runs bindgen on the FMI headers.
 dpkg-query -W -f='${Status}' libclang-dev 2>/dev/null | grep -q 'ok installed' || needed+=(libclang-dev)
+ldconfig -p | grep -q 'libtbb\.so\.12 ' || needed+=(libtbb12)  # Ecos (ecospy)
 if [ ${#needed[@]} -gt 0 ]; then
   sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
   $sudo apt-get update -qq
