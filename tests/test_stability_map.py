@@ -1,8 +1,8 @@
 """Swing damping and the stability map (issue 7), through the FMUs in an existing engine.
 
 - the stiff-gain figures of the issue, co-simulated in libcosim (the Rust model core asserts
-  the same figures for its own sampled loop, fmu-src/quadtool-core/src/analysis.rs);
-- the linear analysis (the model core's `linear_stability` example) against co-simulations;
+  the same figures for its own sampled loop, fmu-src/quadtool-analysis);
+- the linear analysis (quadtool-analysis's `linear_stability` example) against co-simulations;
 - the sweep itself on a small grid, on a local Dask cluster and through a scheduler address.
 
 Needs the FMUs built (./build-scripts/build-fmus.sh).
@@ -72,7 +72,7 @@ def test_at_the_paper_gains_swing_damping_shrinks_the_late_swing_more_than_tenfo
 
 
 def test_the_fmus_agree_with_the_model_core(figures):
-    # The model core's sampled loop (analysis::run_tracking) gives RMS 0.01902 m and swing
+    # The model core's sampled loop (quadtool_analysis::run_tracking) gives RMS 0.01902 m and swing
     # 3.74e-4 m/s for k = 16, c = 4; the engine exchanges outputs one step later, which changes
     # these well-damped figures by far less than 1 %.
     damped_stiff = figures[16.0, 4.0]
@@ -89,9 +89,9 @@ AGREEMENT_POINTS = [  # (k, c, d3), b = 2 sqrt(m k)
 def linear_stability(points) -> list[dict]:
     cargo = shutil.which("cargo")
     if cargo is None:
-        pytest.skip("cargo is not on PATH: the linear analysis is the model core's example")
+        pytest.skip("cargo is not on PATH: the linear analysis is quadtool-analysis's example")
     args = [f"{k},{grid.critical_damping(k)!r},{c},{d3}" for k, c, d3 in points]
-    out = subprocess.run([cargo, "run", "--release", "--locked", "-q", "-p", "quadtool-core", "--example",
+    out = subprocess.run([cargo, "run", "--release", "--locked", "-q", "-p", "quadtool-analysis", "--example",
                           "linear_stability", "--", *args], cwd=ROOT, check=True, capture_output=True,
                          text=True, timeout=600).stdout
     rows = list(csv.DictReader(out.splitlines()))

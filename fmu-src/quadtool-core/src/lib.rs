@@ -1,7 +1,7 @@
 //! Model core of the tool-operating quadrotor of Lee & Ha, "Mechanics and control of
 //! quadrotors for tool operation": the plant (1), (2), (4), the tool-tip tracking law of
 //! Sec. 4.1, the tool-rotation laws of Sec. 4.2, reference trajectories and a spring-damper
-//! worksite.
+//! worksite, and the closed loops of the paper's scenarios over them.
 //!
 //! Frames follow the paper: the inertial frame {O} is North-East-Down (`e3` points down,
 //! gravity is `+g e3`), the body frame {B} is forward-right-down, `R` maps {B} to {O}, `w` is
@@ -14,7 +14,7 @@ use std::fmt;
 
 use serde::Serialize;
 
-pub mod analysis;
+pub mod closed_loop;
 pub mod plant;
 pub mod rotator;
 pub mod so3;
@@ -24,8 +24,9 @@ pub mod worksite;
 
 mod validate;
 
-#[cfg(test)]
-mod test_support;
+/// Shared with the tests of crates built on the core (feature `test-support`).
+#[cfg(any(test, feature = "test-support"))]
+pub mod test_support;
 
 /// A parameter value that a model refuses.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]

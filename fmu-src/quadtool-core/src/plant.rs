@@ -223,7 +223,9 @@ pub fn sub_step_count(h: f64, max_step: f64) -> u64 {
     ratio.ceil().max(1.0) as u64
 }
 
-fn escape(state: &PlantState, max_angular_rate: f64) -> Option<Escape> {
+/// Why `state` ends a motion: non-finite, or `|w|` above `max_angular_rate`; `None` if it does
+/// not. The test [`advance`] applies after every sub-step.
+pub fn escape(state: &PlantState, max_angular_rate: f64) -> Option<Escape> {
     if !state.is_finite() {
         return Some(Escape::NonFiniteState);
     }
@@ -236,8 +238,8 @@ fn escape(state: &PlantState, max_angular_rate: f64) -> Option<Escape> {
 
 /// A point of the integration. The quaternion is a plain 4-vector here: RK4's stages leave the
 /// unit sphere by O(h²) and [`Point::into_state`] projects back.
-#[derive(Clone, Copy)]
-struct Point {
+#[derive(Clone, Copy, Debug)]
+pub struct Point {
     position: Vector3<f64>,
     velocity: Vector3<f64>,
     attitude: Quaternion<f64>,
@@ -267,7 +269,7 @@ impl From<&PlantState> for Point {
 
 impl Point {
     /// `self + h · rate`.
-    fn moved(&self, rate: &Rate, h: f64) -> Self {
+    pub fn moved(&self, rate: &Rate, h: f64) -> Self {
         Self {
             position: self.position + rate.position * h,
             velocity: self.velocity + rate.velocity * h,
@@ -276,7 +278,8 @@ impl Point {
         }
     }
 
-    fn into_state(self) -> PlantState {
+    /// The state at this point, its attitude normalised.
+    pub fn into_state(self) -> PlantState {
         PlantState {
             position: self.position,
             velocity: self.velocity,
@@ -288,7 +291,7 @@ impl Point {
 
 impl Rate {
     /// RK4's weighted mean `(k1 + 2 k2 + 2 k3 + k4) / 6`.
-    fn rk4_mean([k1, k2, k3, k4]: [Self; 4]) -> Self {
+    pub fn rk4_mean([k1, k2, k3, k4]: [Self; 4]) -> Self {
         fn mean<T: Add<Output = T> + Mul<f64, Output = T>>(a: T, b: T, c: T, d: T) -> T {
             (a + (b + c) * 2.0 + d) * (1.0 / 6.0)
         }
@@ -307,7 +310,8 @@ impl Rate {
 }
 
 /// The right-hand side of (1), (2), (4) for one set of held inputs. [`advance`] is the API
-/// that integrates it; [`Dynamics::state_rate`] evaluates it (for checks and benchmarks).
+/// that integrates it; [`Dynamics::state_rate`] and [`Dynamics::rate`] evaluate it (for checks,
+/// benchmarks and integrators of a larger state, such as a closed loop's).
 pub struct Dynamics<'a> {
     parameters: &'a PlantParameters,
     inputs: &'a PlantInputs,
@@ -333,7 +337,8 @@ impl<'a> Dynamics<'a> {
         self.rate(&Point::from(s))
     }
 
-    fn rate(&self, point: &Point) -> Rate {
+    /// The time derivative at an integration point (its attitude need not be a unit quaternion).
+    pub fn rate(&self, point: &Point) -> Rate {
         let (p, u) = (self.parameters, self.inputs);
         let e3 = Vector3::z();
         // R must be a rotation even at stages off the unit sphere.

@@ -2,6 +2,8 @@
 
 use nalgebra::{SMatrix, UnitQuaternion, Vector3};
 
+use crate::plant::PlantState;
+
 /// splitmix64: tiny, fast, and the same sequence on every machine.
 pub struct Rng(u64);
 
@@ -36,6 +38,16 @@ impl Rng {
 
     pub fn attitude(&mut self) -> UnitQuaternion<f64> {
         UnitQuaternion::from_scaled_axis(self.vector(std::f64::consts::PI))
+    }
+
+    /// Position and velocity each within 1 (m, m/s), any attitude, `w` within `angular_rate`.
+    pub fn plant_state(&mut self, angular_rate: f64) -> PlantState {
+        PlantState {
+            position: self.vector(1.0),
+            velocity: self.vector(1.0),
+            attitude: self.attitude(),
+            angular_velocity: self.vector(angular_rate),
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! The linear stability of the tracking loop at given points, as CSV on stdout (issue 7): the
 //! stability map and its tests compare it with the co-simulations.
 //!
-//! `cargo run --release -p quadtool-core --example linear_stability -- k,b,c,d3 [k,b,c,d3 ...]`
+//! `cargo run --release -p quadtool-analysis --example linear_stability -- k,b,c,d3 [k,b,c,d3 ...]`
 //!
 //! Columns: the point; the internal mode's largest real part at hover for the continuous loop
 //! (`hover_internal`), all modes but yaw (`hover_abscissa`), the 1 ms sampled loop
@@ -9,9 +9,8 @@
 //! periodic orbit (`floquet_internal`, `floquet_abscissa`; empty where no orbit was found, as
 //! for `d3 > 0`, whose orbit is too unstable to shoot). All in 1/s; `< 0` is stable.
 
-use quadtool_core::analysis::{
-    COMMUNICATION_STEP, ClosedLoop, floquet_spectrum, hover_spectrum, sampled_hover_spectrum,
-};
+use quadtool_analysis::{ContinuousLoop, floquet_spectrum, hover_spectrum, sampled_hover_spectrum};
+use quadtool_core::closed_loop::{COMMUNICATION_STEP, TrackingLoop};
 
 fn main() {
     println!(
@@ -25,7 +24,7 @@ fn main() {
         let [k, b, c, d3] = v[..] else {
             panic!("expected k,b,c,d3, got {arg}");
         };
-        let l = ClosedLoop::tracking_scenario(k, b, c, d3);
+        let l = TrackingLoop::tracking_scenario(k, b, c, d3);
         let hover = hover_spectrum(&l, c);
         let sampled = sampled_hover_spectrum(&l, c, COMMUNICATION_STEP);
         let floquet = if d3 < 0.0 {

@@ -14,12 +14,10 @@
 //! allocation (8) and the torque (15) unchanged. The loop is the tracking scenario's (the saddle
 //! from rest at y = (0, 0, −1), the 3 % / 5 % estimate errors, 1 ms sampling).
 //!
-//! `cargo run --release -p quadtool-core --example inverted_tool`
+//! `cargo run --release -p quadtool-analysis --example inverted_tool`
 
 use nalgebra::{Matrix3, Vector3};
-use quadtool_core::analysis::{COMMUNICATION_STEP, ClosedLoop, LoopState};
-use quadtool_core::plant::{self, PlantInputs};
-use quadtool_core::tracker;
+use quadtool_core::closed_loop::{COMMUNICATION_STEP, TrackingLoop};
 
 fn yaw_rotation(psi: f64) -> Matrix3<f64> {
     let (s, c) = psi.sin_cos();
@@ -33,7 +31,7 @@ struct Outcome {
     largest_tilt_deg: f64,
 }
 
-fn run(l: &ClosedLoop, p: f64, duration: f64) -> Outcome {
+fn run(l: &TrackingLoop, p: f64, duration: f64) -> Outcome {
     let d = l.plant.tool_offset;
     let (g, h) = (l.plant.gravity, d.z);
     let k_e = -p.powi(4) * h / g;
@@ -41,10 +39,10 @@ fn run(l: &ClosedLoop, p: f64, duration: f64) -> Outcome {
     let c = 4.0 * p - b_e;
     let kappa = 6.0 * p * p + g / h - k_e;
     // The whole command goes through ÿ_d: the law's own gains are zeroed.
-    let mut law = l.law;
-    law.position_gain = 0.0;
-    law.velocity_gain = 0.0;
-    let mut state = LoopState::at_rest(l.path.center, &d);
+    let mut shaped = *l;
+    shaped.law.position_gain = 0.0;
+    shaped.law.velocity_gain = 0.0;
+    let mut state = l.start();
     let step = COMMUNICATION_STEP;
     let mut outcome = Outcome {
         escape: None,
@@ -63,29 +61,20 @@ fn run(l: &ClosedLoop, p: f64, duration: f64) -> Outcome {
         let mut command = kappa * swing + c * swing_rate - k_e * e - b_e * e_rate;
         command.z = -4.0 * e.z - 4.0 * e_rate.z;
         input.reference_acceleration += command;
-        let out = tracker::tracking_law(&law, &input, &state.rate_integral);
+        let (next, out) = shaped.step_with_inputs(t, &state, &input, step);
         outcome.least_thrust = outcome.least_thrust.min(out.thrust);
         if t >= duration - 20.0 {
             outcome.late_max_error = outcome.late_max_error.max(e.norm());
         }
         let tilt = (r * Vector3::z()).z.clamp(-1.0, 1.0).acos().to_degrees();
         outcome.largest_tilt_deg = outcome.largest_tilt_deg.max(tilt);
-        let inputs = PlantInputs {
-            thrust: out.thrust,
-            torque: out.torque,
-            ..PlantInputs::default()
-        };
-        let advance = plant::advance(&l.plant, &state.plant, &inputs, step);
-        if advance.escape.is_some() {
-            outcome.escape = Some(t + advance.elapsed);
-            return outcome;
+        match next {
+            Ok(next) => state = next,
+            Err(escaped) => {
+                outcome.escape = Some(escaped.time);
+                return outcome;
+            }
         }
-        state.plant = advance.state;
-        state.rate_integral = tracker::advance_rate_integral(
-            &state.rate_integral,
-            &out.desired_angular_acceleration,
-            step,
-        );
     }
     outcome
 }
@@ -96,7 +85,7 @@ fn main() {
     );
     for d3 in [0.1, 0.2, 0.3] {
         for p in [2.0, 3.0, 4.0, 6.0] {
-            let o = run(&ClosedLoop::tracking_scenario(4.0, 4.0, 0.0, d3), p, 60.0);
+            let o = run(&TrackingLoop::tracking_scenario(4.0, 4.0, 0.0, d3), p, 60.0);
             let escape = o.escape.map_or("-".to_string(), |t| format!("{t:.2} s"));
             println!(
                 "d3 = {d3:+} m, p = {p}: escape {escape:>7}, least λ {:>9.2} N, largest tilt {:>6.1} deg, \

@@ -8,14 +8,15 @@
 //! 3. the trade-off of 60 s sampled runs of the tracking scenario (as the co-simulation runs the
 //!    FMUs): escape time, tracking RMS error and residual swing over the last 20 s.
 //!
-//! `cargo run --release -p quadtool-core --example internal_mode [-- --quick]`
+//! `cargo run --release -p quadtool-analysis --example internal_mode [-- --quick]`
 
 use nalgebra::Complex;
-use quadtool_core::analysis::{
-    COMMUNICATION_STEP, ClosedLoop, Spectrum, floquet_spectrum, frozen_spectrum,
-    hover_characteristic_polynomial, hover_spectrum, hover_swing_damping_bound, polynomial_roots,
-    run_tracking, sampled_hover_spectrum,
+use quadtool_analysis::{
+    ContinuousLoop, Spectrum, floquet_spectrum, frozen_spectrum, hover_characteristic_polynomial,
+    hover_spectrum, hover_swing_damping_bound, polynomial_roots, run_tracking,
+    sampled_hover_spectrum,
 };
+use quadtool_core::closed_loop::{COMMUNICATION_STEP, TrackingLoop};
 
 const D3: f64 = -0.2;
 
@@ -44,7 +45,7 @@ fn main() {
     } else {
         &[-1.0, -0.5, 0.0, 0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0]
     };
-    let reference = ClosedLoop::tracking_scenario(4.0, 4.0, 0.0, D3);
+    let reference = TrackingLoop::tracking_scenario(4.0, 4.0, 0.0, D3);
     println!(
         "Tracking loop of Sec. 4.1 with swing damping u += c m (x_dot - y_dot); d = (0.3, 0, {D3}) m, \
          sqrt(g/|d3|) = {:.4} rad/s, saddle period {:.4} s.",
@@ -72,7 +73,7 @@ fn main() {
     );
     for (k, b) in gains {
         for &c in dampings {
-            let l = ClosedLoop::tracking_scenario(k, b, c, D3);
+            let l = TrackingLoop::tracking_scenario(k, b, c, D3);
             let continuous = hover_spectrum(&l, c);
             let exact = hover_spectrum(&l.exact_estimates(), c);
             let sampled = sampled_hover_spectrum(&l, c, COMMUNICATION_STEP);
@@ -114,7 +115,7 @@ fn main() {
     );
     for (k, b) in gains {
         for &c in dampings {
-            let l = ClosedLoop::tracking_scenario(k, b, c, D3);
+            let l = TrackingLoop::tracking_scenario(k, b, c, D3);
             let hover = hover_spectrum(&l, c);
             match l.saddle_orbit() {
                 Ok(orbit) => {
@@ -155,7 +156,7 @@ fn main() {
     for (k, b) in gains {
         for &c in dampings {
             let run = run_tracking(
-                &ClosedLoop::tracking_scenario(k, b, c, D3),
+                &TrackingLoop::tracking_scenario(k, b, c, D3),
                 60.0,
                 20.0,
                 COMMUNICATION_STEP,
@@ -171,7 +172,7 @@ fn main() {
     }
     // The paper's law over the paper's 20 s (it escapes before 60 s even at k = 4).
     let paper = run_tracking(
-        &ClosedLoop::tracking_scenario(4.0, 4.0, 0.0, D3),
+        &TrackingLoop::tracking_scenario(4.0, 4.0, 0.0, D3),
         20.0,
         10.0,
         COMMUNICATION_STEP,
