@@ -3,7 +3,7 @@
 - `grid`: the sweep's points (law, k, b, c, d3) and the small and full grids;
 - `metrics`: the figures of merit of one tracking run (escape time, tracking RMS error and
   residual swing over the late window), the same definitions as the Rust model core's
-  `analysis::run_tracking`;
+  `quadtool_analysis::run_tracking`;
 - `task`: one self-contained task: one co-simulation of the tracking scenario through the FMUs
   in an existing engine (libcosim or FMPy), on whatever Dask worker runs it;
 - `sweep`: the sweep on Dask (a LocalCluster, or a user's scheduler), the CSV;

@@ -1,6 +1,6 @@
 """Figures of merit of one tracking run, from the recorded FMU outputs.
 
-The same definitions as `quadtool_core::analysis::run_tracking` (Rust), so that the model
+The same definitions as `quadtool_analysis::run_tracking` (Rust), so that the model
 core's numbers and the co-simulations' can be compared:
 
 - `late_rms_error`, `late_max_error`: RMS and largest |e| = |y - y_d| (the tracker's output e)
