@@ -2,6 +2,9 @@
 //! it: the GUID is a fingerprint of the interface, so any change to it gives a new GUID.
 
 use std::fmt::Write;
+use std::hash::Hasher;
+
+use fnv::FnvHasher;
 
 use crate::logging::Category;
 use crate::model::Model;
@@ -53,9 +56,9 @@ pub const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
 
 /// FNV-1a, 64 bit, from a chosen offset basis.
 fn fnv1a(bytes: &[u8], basis: u64) -> u64 {
-    bytes.iter().fold(basis, |hash, &byte| {
-        (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01B3)
-    })
+    let mut hasher = FnvHasher::with_key(basis);
+    hasher.write(bytes);
+    hasher.finish()
 }
 
 /// A 128-bit fingerprint of `text`, written as a GUID.
