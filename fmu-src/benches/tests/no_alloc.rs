@@ -131,7 +131,7 @@ impl<M: Model> Driven<M> {
         // SAFETY: a live component.
         unsafe {
             assert_eq!(
-                exports::setup_experiment::<M>(fmu, c, 0, 0.0, 0.0, 0, 0.0),
+                exports::setup_experiment::<M>(fmu, c, None, 0.0, None),
                 Status::Ok
             );
             assert_eq!(exports::enter_initialization_mode::<M>(fmu, c), Status::Ok);

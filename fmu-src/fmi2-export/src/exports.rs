@@ -211,6 +211,17 @@ unsafe fn string<'a>(text: FmiString) -> Option<&'a str> {
     unsafe { CStr::from_ptr(text) }.to_str().ok()
 }
 
+/// The status of a call that hands back a result, after `write` stored it.
+fn answered<T>(result: Result<T, Status>, write: impl FnOnce(T)) -> Status {
+    match result {
+        Ok(value) => {
+            write(value);
+            Status::Ok
+        }
+        Err(status) => status,
+    }
+}
+
 fn null_argument(
     instance: &Instance<impl Model>,
     function: &str,
@@ -404,26 +415,27 @@ pub unsafe fn set_debug_logging<M: Model>(
 pub unsafe fn setup_experiment<M: Model>(
     fmu: &StaticFmu<M>,
     c: Component,
-    tolerance_defined: Boolean,
-    tolerance: Real,
+    tolerance: Option<Real>,
     start_time: Real,
-    stop_time_defined: Boolean,
-    stop_time: Real,
+    stop_time: Option<Real>,
 ) -> Status {
     // SAFETY: forwarded contract.
     unsafe {
         with_instance(fmu, c, "fmi2SetupExperiment", |instance| {
-            instance.setup_experiment(
-                (tolerance_defined != FMI2_FALSE).then_some(tolerance),
-                start_time,
-                (stop_time_defined != FMI2_FALSE).then_some(stop_time),
-            )
+            instance.setup_experiment(tolerance, start_time, stop_time)
         })
     }
 }
 
-macro_rules! get_values {
-    ($name:ident, $c_name:literal, $c_type:ty, $method:ident) => {
+/// An optional argument of a C call: `value` if `defined` is true.
+pub fn defined(defined: Boolean, value: Real) -> Option<Real> {
+    (defined != FMI2_FALSE).then_some(value)
+}
+
+/// The fmi2Get/fmi2Set functions: `nvr` value references and values become slices, handed
+/// to the instance's method.
+macro_rules! value_functions {
+    ($($name:ident($c_name:literal, $value:ty, $as_slice:ident) => |$i:ident, $vr:ident, $v:pat_param| $call:expr;)*) => {$(
         /// # Safety
         /// Arguments as an importer passes them: `nvr` entries behind `vr` and `value`.
         pub unsafe fn $name<M: Model>(
@@ -431,103 +443,34 @@ macro_rules! get_values {
             c: Component,
             vr: *const ValueReference,
             nvr: usize,
-            value: *mut $c_type,
+            value: $value,
         ) -> Status {
             // SAFETY: forwarded contract.
             unsafe {
-                with_instance(fmu, c, $c_name, |instance| {
-                    let Ok(vr) = slice(vr, nvr) else {
-                        return null_argument(instance, $c_name, "vr", nvr);
+                with_instance(fmu, c, $c_name, |$i| {
+                    let Ok($vr) = slice(vr, nvr) else {
+                        return null_argument($i, $c_name, "vr", nvr);
                     };
-                    let Ok(value) = slice_mut(value, nvr) else {
-                        return null_argument(instance, $c_name, "value", nvr);
+                    let Ok($v) = $as_slice(value, nvr) else {
+                        return null_argument($i, $c_name, "value", nvr);
                     };
-                    instance.$method(vr, value)
+                    $call
                 })
             }
         }
-    };
+    )*};
 }
 
-get_values!(get_real, "fmi2GetReal", Real, get_real);
-get_values!(get_integer, "fmi2GetInteger", Integer, get_integer);
-get_values!(get_boolean, "fmi2GetBoolean", Boolean, get_boolean);
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_string<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    vr: *const ValueReference,
-    nvr: usize,
-    value: *mut FmiString,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2GetString", |instance| {
-            let Ok(vr) = slice(vr, nvr) else {
-                return null_argument(instance, "fmi2GetString", "vr", nvr);
-            };
-            if slice_mut(value, nvr).is_err() {
-                return null_argument(instance, "fmi2GetString", "value", nvr);
-            }
-            instance.get_string(vr)
-        })
-    }
-}
-
-macro_rules! set_values {
-    ($name:ident, $c_name:literal, $c_type:ty, $method:ident) => {
-        /// # Safety
-        /// Arguments as an importer passes them: `nvr` entries behind `vr` and `value`.
-        pub unsafe fn $name<M: Model>(
-            fmu: &StaticFmu<M>,
-            c: Component,
-            vr: *const ValueReference,
-            nvr: usize,
-            value: *const $c_type,
-        ) -> Status {
-            // SAFETY: forwarded contract.
-            unsafe {
-                with_instance(fmu, c, $c_name, |instance| {
-                    let Ok(vr) = slice(vr, nvr) else {
-                        return null_argument(instance, $c_name, "vr", nvr);
-                    };
-                    let Ok(value) = slice(value, nvr) else {
-                        return null_argument(instance, $c_name, "value", nvr);
-                    };
-                    instance.$method(vr, value)
-                })
-            }
-        }
-    };
-}
-
-set_values!(set_real, "fmi2SetReal", Real, set_real);
-set_values!(set_integer, "fmi2SetInteger", Integer, set_integer);
-set_values!(set_boolean, "fmi2SetBoolean", Boolean, set_boolean);
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn set_string<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    vr: *const ValueReference,
-    nvr: usize,
-    value: *const FmiString,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2SetString", |instance| {
-            let Ok(vr) = slice(vr, nvr) else {
-                return null_argument(instance, "fmi2SetString", "vr", nvr);
-            };
-            if slice(value, nvr).is_err() {
-                return null_argument(instance, "fmi2SetString", "value", nvr);
-            }
-            instance.set_string(vr)
-        })
-    }
+// There are no String variables: strings are neither read nor written.
+value_functions! {
+    get_real("fmi2GetReal", *mut Real, slice_mut) => |i, vr, value| i.get_real(vr, value);
+    get_integer("fmi2GetInteger", *mut Integer, slice_mut) => |i, vr, value| i.get_integer(vr, value);
+    get_boolean("fmi2GetBoolean", *mut Boolean, slice_mut) => |i, vr, value| i.get_boolean(vr, value);
+    get_string("fmi2GetString", *mut FmiString, slice_mut) => |i, vr, _| i.get_string(vr);
+    set_real("fmi2SetReal", *const Real, slice) => |i, vr, value| i.set_real(vr, value);
+    set_integer("fmi2SetInteger", *const Integer, slice) => |i, vr, value| i.set_integer(vr, value);
+    set_boolean("fmi2SetBoolean", *const Boolean, slice) => |i, vr, value| i.set_boolean(vr, value);
+    set_string("fmi2SetString", *const FmiString, slice) => |i, vr, _| i.set_string(vr);
 }
 
 /// # Safety
@@ -547,13 +490,10 @@ pub unsafe fn get_fmu_state<M: Model>(
                 );
                 return Status::Error;
             }
-            match instance.get_fmu_state(*state as *const Snapshot<M>) {
-                Ok(handle) => {
-                    *state = handle as FmuStateHandle;
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            answered(
+                instance.get_fmu_state(*state as *const Snapshot<M>),
+                |handle| *state = handle as FmuStateHandle,
+            )
         })
     }
 }
@@ -610,13 +550,10 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
                 instance.log_error("fmi2SerializedFMUstateSize", "size is NULL");
                 return Status::Error;
             }
-            match instance.serialized_fmu_state_size(state as *const Snapshot<M>) {
-                Ok(n) => {
-                    *size = n;
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            answered(
+                instance.serialized_fmu_state_size(state as *const Snapshot<M>),
+                |n| *size = n,
+            )
         })
     }
 }
@@ -636,13 +573,10 @@ pub unsafe fn serialize_fmu_state<M: Model>(
             let Ok(buffer) = slice_mut(bytes.cast::<u8>(), size) else {
                 return null_argument(instance, "fmi2SerializeFMUstate", "serializedState", size);
             };
-            match instance.serialize_fmu_state(state as *const Snapshot<M>, size) {
-                Ok(encoded) => {
-                    buffer[..encoded.len()].copy_from_slice(&encoded);
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            answered(
+                instance.serialize_fmu_state(state as *const Snapshot<M>, size),
+                |encoded| buffer[..encoded.len()].copy_from_slice(&encoded),
+            )
         })
     }
 }
@@ -669,13 +603,10 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
                 );
                 return Status::Error;
             }
-            match instance.deserialize_fmu_state(bytes, *state as *const Snapshot<M>) {
-                Ok(handle) => {
-                    *state = handle as FmuStateHandle;
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            answered(
+                instance.deserialize_fmu_state(bytes, *state as *const Snapshot<M>),
+                |handle| *state = handle as FmuStateHandle,
+            )
         })
     }
 }
@@ -760,13 +691,9 @@ unsafe fn status_query<M: Model, T>(
                 instance.log_error(function, "value is NULL");
                 return Status::Error;
             }
-            match instance.get_status(function, kind, wanted) {
-                Ok(result) => {
-                    *value = write(result);
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            answered(instance.get_status(function, kind, wanted), |result| {
+                *value = write(result)
+            })
         })
     }
 }

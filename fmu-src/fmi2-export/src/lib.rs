@@ -102,11 +102,9 @@ macro_rules! export_fmu {
                     x::setup_experiment::<M>(
                         &FMU,
                         c,
-                        tolerance_defined,
-                        tolerance,
+                        x::defined(tolerance_defined, tolerance),
                         start_time,
-                        stop_time_defined,
-                        stop_time,
+                        x::defined(stop_time_defined, stop_time),
                     )
                 }
             }

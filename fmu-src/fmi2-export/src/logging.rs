@@ -54,17 +54,6 @@ impl Category {
     fn index(self) -> usize {
         self as usize
     }
-
-    /// The category of a message that explains a returned status.
-    pub fn for_status(status: Status) -> Category {
-        match status {
-            Status::Warning => Category::StatusWarning,
-            Status::Discard => Category::StatusDiscard,
-            Status::Error => Category::StatusError,
-            Status::Fatal => Category::StatusFatal,
-            Status::Ok | Status::Pending => Category::Events,
-        }
-    }
 }
 
 /// The importer's logger and which categories it asked for. `repr(C)` because it is part of

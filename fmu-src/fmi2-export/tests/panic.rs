@@ -2,17 +2,18 @@
 //! message reaches the FMI logger (not the host's stderr), and the instance is left in the
 //! Error state, from which fmi2Reset recovers it.
 
-use std::ffi::{CStr, c_char, c_void};
-use std::sync::{LazyLock, Mutex};
+use std::ffi::c_void;
+use std::sync::LazyLock;
 
-use fmi2_export::ffi::{
-    CallbackFunctions, CallbackLogger, ComponentEnvironment, FMI2_CO_SIMULATION, Status,
-};
+use fmi2_export::ffi::{CallbackFunctions, FMI2_CO_SIMULATION, Status};
 use fmi2_export::{
     Declaration, DefaultExperiment, Dependencies, Fmu, Model, ModelInfo, Shape, StepOutcome,
     VariableTable, exports,
 };
 use serde::{Deserialize, Serialize};
+
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+mod common;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Panicky {
@@ -63,57 +64,17 @@ impl Model for Panicky {
 
 static FMU: LazyLock<Fmu<Panicky>> = LazyLock::new(Fmu::new);
 
-/// What the logger received: (status, category, message).
-type Lines = Mutex<Vec<(Status, String, String)>>;
-
-/// A logger that reads the message as the sixth argument. The FMI logger is variadic and
-/// stable Rust cannot define a variadic function; on x86-64 System V the one variadic
-/// argument after the format travels exactly like a sixth fixed argument, and the layer
-/// always passes the format "%s" with the message, which the test checks.
-unsafe extern "C" fn record(
-    environment: ComponentEnvironment,
-    _instance: *const c_char,
-    status: Status,
-    category: *const c_char,
-    format: *const c_char,
-    message: *const c_char,
-) {
-    // SAFETY: the layer passes NUL-terminated strings and the `Lines` given at instantiation.
-    unsafe {
-        assert_eq!(CStr::from_ptr(format), c"%s");
-        let lines = &*(environment as *const Lines);
-        let text = |p| CStr::from_ptr(p).to_string_lossy().into_owned();
-        lines
-            .lock()
-            .unwrap()
-            .push((status, text(category), text(message)));
-    }
-}
-
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
 #[test]
 fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
-    let lines: Lines = Mutex::new(Vec::new());
-    // SAFETY: see `record`; same ABI for the arguments read on this target.
-    let logger: CallbackLogger = Some(unsafe {
-        std::mem::transmute::<
-            *const (),
-            unsafe extern "C" fn(
-                ComponentEnvironment,
-                *const c_char,
-                Status,
-                *const c_char,
-                *const c_char,
-                ...
-            ),
-        >(record as *const ())
-    });
+    let lines = common::Lines::default();
+    let logger = common::recorder();
     let callbacks = CallbackFunctions {
         logger,
         allocate_memory: None,
         free_memory: None,
         step_finished: None,
-        component_environment: &lines as *const Lines as *mut c_void,
+        component_environment: &lines as *const common::Lines as *mut c_void,
     };
     let guid = std::ffi::CString::new(FMU.description.guid.clone()).unwrap();
     // SAFETY: valid strings and callbacks that outlive the instance.
@@ -150,9 +111,8 @@ fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
             Status::Error
         );
         {
-            let lines = lines.lock().unwrap();
-            let (status, category, message) = lines.last().expect("a log line");
-            assert_eq!(*status, Status::Error);
+            let (status, category, message) = common::last(&lines);
+            assert_eq!(status, Status::Error);
             assert_eq!(category, "logStatusError");
             assert!(
                 message.contains("fmi2DoStep") && message.contains("trigger = 2.5 went off"),

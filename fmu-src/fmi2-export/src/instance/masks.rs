@@ -1,0 +1,72 @@
+//! The states in which each FMI 2.0 CS function may be called (FMI 2.0, 4.2.4), following
+//! the Reference FMUs; `Error` is the state after a caught panic.
+
+use crate::state::Phase;
+
+/// A bit set of [`Phase`]s in which a function may be called.
+#[derive(Clone, Copy)]
+pub struct Mask(u8);
+
+impl Mask {
+    const fn of(phases: &[Phase]) -> Mask {
+        let mut bits = 0u8;
+        let mut i = 0;
+        while i < phases.len() {
+            bits |= 1 << phases[i] as u8;
+            i += 1;
+        }
+        Mask(bits)
+    }
+
+    pub fn contains(self, phase: Phase) -> bool {
+        self.0 & (1 << phase as u8) != 0
+    }
+
+    pub(crate) fn describe(self) -> String {
+        let names: Vec<&str> = Phase::ALL
+            .into_iter()
+            .filter(|&p| self.contains(p))
+            .map(Phase::name)
+            .collect();
+        if names.is_empty() {
+            "no state of a synchronously stepping FMU".to_owned()
+        } else {
+            names.join(", ")
+        }
+    }
+}
+
+use Phase::{
+    Error as ErrorPhase, InitializationMode, Instantiated, StepComplete, StepFailed, Terminated,
+};
+
+pub const SET_DEBUG_LOGGING: Mask = Mask::of(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    ErrorPhase,
+]);
+pub const FREE_INSTANCE: Mask = SET_DEBUG_LOGGING;
+pub const SETUP_EXPERIMENT: Mask = Mask::of(&[Instantiated]);
+pub const ENTER_INITIALIZATION_MODE: Mask = Mask::of(&[Instantiated]);
+pub const EXIT_INITIALIZATION_MODE: Mask = Mask::of(&[InitializationMode]);
+pub const TERMINATE: Mask = Mask::of(&[StepComplete, StepFailed]);
+pub const RESET: Mask = FREE_INSTANCE;
+pub const GET_VALUES: Mask = Mask::of(&[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    ErrorPhase,
+]);
+pub const SET_VALUES: Mask = Mask::of(&[Instantiated, InitializationMode, StepComplete]);
+pub const FMU_STATE: Mask = FREE_INSTANCE;
+pub const DIRECTIONAL_DERIVATIVE: Mask = GET_VALUES;
+pub const SET_INPUT_DERIVATIVES: Mask = Mask::of(&[Instantiated, InitializationMode, StepComplete]);
+pub const GET_OUTPUT_DERIVATIVES: Mask =
+    Mask::of(&[StepComplete, StepFailed, Terminated, ErrorPhase]);
+pub const DO_STEP: Mask = Mask::of(&[StepComplete]);
+pub const CANCEL_STEP: Mask = Mask::of(&[]);
+pub const GET_STATUS: Mask = Mask::of(&[StepComplete, StepFailed, Terminated]);

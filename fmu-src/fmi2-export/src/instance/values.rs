@@ -1,0 +1,354 @@
+//! Value access: fmi2Get/fmi2Set of Reals, Integers, Booleans and Strings, with the checks of
+//! value references, types, values and settability.
+
+use super::{Instance, Refusal, describe_real, masks};
+use crate::ffi::{self, Status};
+use crate::model::Model;
+use crate::state::Phase;
+use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
+
+/// Why a variable cannot be written now.
+#[derive(Clone, Copy)]
+enum NotSettable {
+    Constant,
+    FixedParameter,
+    /// An output's start value after initialization.
+    StartAfterInitialization,
+    /// A variable the model computes.
+    Computed,
+}
+
+impl<M: Model> Instance<M> {
+    /// The variable behind `value_reference`, of type `expected`: an index into the table.
+    /// The message of a refusal is built out of line ([`Instance::lookup_refusal`]), so that
+    /// this check stays a bounds and type test in the loops of the value functions.
+    #[inline(always)]
+    fn lookup(
+        &self,
+        value_reference: u32,
+        expected: BaseType,
+    ) -> Result<&'static Variable<M>, Refusal> {
+        let table = self.table;
+        match table.get(value_reference) {
+            Some(variable) if variable.base_type() == expected => Ok(variable),
+            _ => Err(self.lookup_refusal(value_reference, expected)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn lookup_refusal(&self, value_reference: u32, expected: BaseType) -> Refusal {
+        match self.table.get(value_reference) {
+            None => format!(
+                "value reference {value_reference} is unknown: {} has value references 0 to {}",
+                M::INFO.model_identifier,
+                self.table.len().saturating_sub(1)
+            ),
+            Some(variable) => {
+                let actual = variable.base_type().name();
+                format!(
+                    "value reference {value_reference} is {} of type {actual}, not {}: use fmi2Get{actual}/fmi2Set{actual}",
+                    variable.name,
+                    expected.name(),
+                )
+            }
+        }
+    }
+
+    fn update_values(&mut self) -> Result<(), Refusal> {
+        if self.values_dirty {
+            let time = self.time;
+            self.model
+                .calculate_values(time)
+                .map_err(|message| format!("cannot compute the outputs: {message}"))?;
+            self.values_dirty = false;
+        }
+        Ok(())
+    }
+
+    /// Reads values of one base type into `values`; every value reference is checked first.
+    fn get_values<T: Copy>(
+        &mut self,
+        function: &str,
+        expected: BaseType,
+        value_references: &[u32],
+        values: &mut [T],
+        read: impl Fn(&M, &Variable<M>) -> Result<T, Refusal>,
+    ) -> Status {
+        self.trace(|| format!("{function}(vr={value_references:?})"));
+        self.call(function, masks::GET_VALUES, |s| {
+            if value_references.is_empty() {
+                return Ok(Status::Ok);
+            }
+            for &value_reference in value_references {
+                s.lookup(value_reference, expected)?;
+            }
+            s.update_values()?;
+            for (value_reference, value) in value_references.iter().zip(values.iter_mut()) {
+                let variable = s.lookup(*value_reference, expected)?;
+                *value = read(&s.model, variable)?;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    pub fn get_real(&mut self, value_references: &[u32], values: &mut [f64]) -> Status {
+        self.get_values(
+            "fmi2GetReal",
+            BaseType::Real,
+            value_references,
+            values,
+            |model, variable| {
+                let Access::Real { get, .. } = variable.access else {
+                    unreachable!("type checked")
+                };
+                let value = get(model, variable.element);
+                if value.is_finite() {
+                    Ok(value)
+                } else {
+                    Err(format!(
+                        "{} evaluated to {}; check the parameters and inputs that it depends on",
+                        variable.name,
+                        describe_real(value)
+                    ))
+                }
+            },
+        )
+    }
+
+    pub fn get_integer(&mut self, value_references: &[u32], values: &mut [i32]) -> Status {
+        self.get_values(
+            "fmi2GetInteger",
+            BaseType::Integer,
+            value_references,
+            values,
+            |model, variable| {
+                let Access::Integer { get, .. } = variable.access else {
+                    unreachable!("type checked")
+                };
+                Ok(get(model))
+            },
+        )
+    }
+
+    /// Reads Booleans as `fmi2Boolean` (1 or 0).
+    pub fn get_boolean(&mut self, value_references: &[u32], values: &mut [ffi::Boolean]) -> Status {
+        self.get_values(
+            "fmi2GetBoolean",
+            BaseType::Boolean,
+            value_references,
+            values,
+            |model, variable| {
+                let Access::Boolean { get, .. } = variable.access else {
+                    unreachable!("type checked")
+                };
+                Ok(if get(model) {
+                    ffi::FMI2_TRUE
+                } else {
+                    ffi::FMI2_FALSE
+                })
+            },
+        )
+    }
+
+    /// This layer's FMUs have no String variables: every value reference is refused.
+    pub fn get_string(&mut self, value_references: &[u32]) -> Status {
+        self.call(
+            "fmi2GetString",
+            masks::GET_VALUES,
+            |s| match value_references.first() {
+                None => Ok(Status::Ok),
+                Some(&vr) => Err(s.no_string_variable(vr)),
+            },
+        )
+    }
+
+    pub fn set_string(&mut self, value_references: &[u32]) -> Status {
+        self.call(
+            "fmi2SetString",
+            masks::SET_VALUES,
+            |s| match value_references.first() {
+                None => Ok(Status::Ok),
+                Some(&vr) => Err(s.no_string_variable(vr)),
+            },
+        )
+    }
+
+    fn no_string_variable(&self, value_reference: u32) -> Refusal {
+        match self.table.get(value_reference) {
+            Some(variable) => format!(
+                "value reference {value_reference} is {} of type {}, not String: {} has no String variables",
+                variable.name,
+                variable.base_type().name(),
+                M::INFO.model_identifier
+            ),
+            None => format!(
+                "value reference {value_reference} is unknown; {} has no String variables",
+                M::INFO.model_identifier
+            ),
+        }
+    }
+
+    /// The settability rule (FMI 2.0, 2.2.7 and 4.2.4): `None` when `variable` may be
+    /// written now, else why not.
+    #[inline(always)]
+    fn not_settable(&self, variable: &Variable<M>) -> Option<NotSettable> {
+        let before_initialization =
+            matches!(self.phase, Phase::Instantiated | Phase::InitializationMode);
+        if variable.variability == Variability::Constant {
+            return Some(NotSettable::Constant);
+        }
+        match variable.causality {
+            Causality::Input => None,
+            Causality::Parameter => (variable.variability != Variability::Tunable
+                && !before_initialization)
+                .then_some(NotSettable::FixedParameter),
+            _ if variable.initial == Some(Initial::Exact) => {
+                (!before_initialization).then_some(NotSettable::StartAfterInitialization)
+            }
+            _ => Some(NotSettable::Computed),
+        }
+    }
+
+    /// The message of a write that [`Instance::not_settable`] refuses.
+    #[cold]
+    #[inline(never)]
+    fn refuse_setting(
+        &self,
+        value_reference: u32,
+        variable: &Variable<M>,
+        reason: NotSettable,
+    ) -> Refusal {
+        let named = format!("{} (value reference {value_reference})", variable.name);
+        match reason {
+            NotSettable::Constant => format!("{named} is a constant and cannot be set"),
+            NotSettable::FixedParameter => format!(
+                "{named} is a fixed parameter: it can be set only before fmi2ExitInitializationMode, and the instance is in {}; \
+                 call fmi2Reset to change it",
+                self.phase.name()
+            ),
+            NotSettable::StartAfterInitialization => format!(
+                "{named} is an output; its start value can be set only before fmi2ExitInitializationMode, and the instance is in {}",
+                self.phase.name()
+            ),
+            NotSettable::Computed => format!(
+                "{named} is an {} computed by the FMU and cannot be set",
+                variable.causality.name()
+            ),
+        }
+    }
+
+    /// Writes values of one base type, all or nothing: every value is checked first.
+    fn set_values<T: Copy>(
+        &mut self,
+        function: &str,
+        expected: BaseType,
+        value_references: &[u32],
+        values: &[T],
+        check: impl Fn(&Variable<M>, T) -> Result<(), Refusal>,
+        write: impl Fn(&mut M, &Variable<M>, T),
+    ) -> Status {
+        self.call(function, masks::SET_VALUES, |s| {
+            for (i, (&value_reference, &value)) in value_references.iter().zip(values).enumerate() {
+                let variable = s.lookup(value_reference, expected)?;
+                check(variable, value).map_err(|message| {
+                    format!(
+                        "value[{i}]: {} (value reference {value_reference}) {message}",
+                        variable.name
+                    )
+                })?;
+                if let Some(reason) = s.not_settable(variable) {
+                    return Err(s.refuse_setting(value_reference, variable, reason));
+                }
+            }
+            for (&value_reference, &value) in value_references.iter().zip(values) {
+                let variable = s.lookup(value_reference, expected)?;
+                write(&mut s.model, variable, value);
+            }
+            if !value_references.is_empty() {
+                s.values_dirty = true;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    pub fn set_real(&mut self, value_references: &[u32], values: &[f64]) -> Status {
+        self.trace(|| format!("fmi2SetReal(vr={value_references:?}, value={values:?})"));
+        self.set_values(
+            "fmi2SetReal",
+            BaseType::Real,
+            value_references,
+            values,
+            |variable, value| {
+                if !value.is_finite() {
+                    return Err(format!(
+                        "= {}: values must be finite numbers",
+                        describe_real(value)
+                    ));
+                }
+                if let Some(min) = variable.min.filter(|&min| value < min) {
+                    return Err(format!("= {value} is below its minimum {min}"));
+                }
+                if let Some(max) = variable.max.filter(|&max| value > max) {
+                    return Err(format!("= {value} is above its maximum {max}"));
+                }
+                Ok(())
+            },
+            |model, variable, value| {
+                if let Access::Real { set: Some(set), .. } = variable.access {
+                    set(model, variable.element, value);
+                }
+            },
+        )
+    }
+
+    pub fn set_integer(&mut self, value_references: &[u32], values: &[i32]) -> Status {
+        self.trace(|| format!("fmi2SetInteger(vr={value_references:?}, value={values:?})"));
+        self.set_values(
+            "fmi2SetInteger",
+            BaseType::Integer,
+            value_references,
+            values,
+            |variable, value| {
+                let value = f64::from(value);
+                if variable.min.is_some_and(|min| value < min)
+                    || variable.max.is_some_and(|max| value > max)
+                {
+                    return Err(format!(
+                        "= {value} is outside its range {} to {}",
+                        variable.min.unwrap_or(f64::NEG_INFINITY),
+                        variable.max.unwrap_or(f64::INFINITY)
+                    ));
+                }
+                Ok(())
+            },
+            |model, variable, value| {
+                if let Access::Integer { set: Some(set), .. } = variable.access {
+                    set(model, value);
+                }
+            },
+        )
+    }
+
+    /// Writes Booleans given as `fmi2Boolean`: anything but 1 or 0 is refused.
+    pub fn set_boolean(&mut self, value_references: &[u32], values: &[ffi::Boolean]) -> Status {
+        self.trace(|| format!("fmi2SetBoolean(vr={value_references:?}, value={values:?})"));
+        self.set_values(
+            "fmi2SetBoolean",
+            BaseType::Boolean,
+            value_references,
+            values,
+            |_, value| match value {
+                ffi::FMI2_TRUE | ffi::FMI2_FALSE => Ok(()),
+                other => Err(format!(
+                    "= {other} is neither fmi2True (1) nor fmi2False (0)"
+                )),
+            },
+            |model, variable, value| {
+                if let Access::Boolean { set: Some(set), .. } = variable.access {
+                    set(model, value == ffi::FMI2_TRUE);
+                }
+            },
+        )
+    }
+}
