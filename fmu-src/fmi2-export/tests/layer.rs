@@ -13,6 +13,9 @@ use fmi2_export::{
 };
 use serde::{Deserialize, Serialize};
 
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+mod common;
+
 /// `x' = -p x + u`, integrated exactly over a step; `y = 2 x + u` has direct feedthrough.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Decay {
@@ -22,6 +25,15 @@ struct Decay {
     output: f64,
     mode: i32,
     stopped: bool,
+}
+
+impl Decay {
+    fn check_rate(&self) -> Result<(), String> {
+        if self.rate < 0.0 {
+            return Err(format!("p = {} must be >= 0", self.rate));
+        }
+        Ok(())
+    }
 }
 
 impl Model for Decay {
@@ -83,9 +95,7 @@ impl Model for Decay {
     }
 
     fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
-        if self.rate < 0.0 {
-            return Err(format!("p = {} must be >= 0", self.rate));
-        }
+        self.check_rate()?;
         Ok(if self.rate == 0.0 {
             vec!["p = 0: nothing decays".into()]
         } else {
@@ -94,6 +104,8 @@ impl Model for Decay {
     }
 
     fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
+        // Like the tracker's: outputs cannot be computed with a refused parameter.
+        self.check_rate()?;
         self.output = 2.0 * self.state[0] + self.input;
         Ok(())
     }
@@ -284,6 +296,56 @@ fn a_refused_initialization_stays_in_initialization_mode_and_can_be_fixed() {
         Status::Warning,
         "warnings come back as fmi2Warning"
     );
+}
+
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+#[test]
+fn after_a_refused_initialization_only_the_computed_variables_are_refused() {
+    let lines = common::Lines::default();
+    let logger = Logger::new(
+        common::recorder(),
+        &lines as *const common::Lines as *mut std::ffi::c_void,
+        c"decay".into(),
+        false,
+    );
+    let mut i = Instance::new(&FMU.table, &FMU.description.guid, logger);
+    assert_eq!(i.set_real(&[P, U], &[-1.0, 0.5]), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Error);
+    assert_eq!(i.phase(), Phase::InitializationMode);
+
+    // A parameter, an input and a state read back, in one call and alone.
+    let mut values = [f64::NAN; 3];
+    assert_eq!(i.get_real(&[P, U, X1], &mut values), Status::Ok);
+    assert_eq!(values, [-1.0, 0.5, 1.0]);
+    assert_eq!(real(&mut i, P), -1.0);
+    let mut mode = [0];
+    assert_eq!(i.get_integer(&[MODE], &mut mode), Status::Ok);
+    assert_eq!(mode, [1]);
+
+    // The computed output is refused and named; the others in the call are still read.
+    let mut mixed = [f64::NAN; 3];
+    assert_eq!(i.get_real(&[P, Y, U], &mut mixed), Status::Error);
+    assert_eq!([mixed[0], mixed[2]], [-1.0, 0.5]);
+    assert!(mixed[1].is_nan(), "y is not written");
+    let (status, category, message) = common::last(&lines);
+    assert_eq!(
+        (status, category.as_str()),
+        (Status::Error, "logStatusError")
+    );
+    assert_eq!(
+        message,
+        "fmi2GetReal: cannot compute the outputs: p = -1 must be >= 0. Not read: y; \
+         parameters, states and inputs are read back"
+    );
+    assert_eq!(i.get_boolean(&[STOPPED], &mut [0]), Status::Error);
+    assert!(common::last(&lines).2.contains("Not read: stopped;"));
+
+    // Corrected, the outputs are computed again.
+    assert_eq!(i.set_real(&[P], &[0.5]), Status::Ok);
+    assert_eq!(real(&mut i, Y), 2.5);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(real(&mut i, Y), 2.5);
 }
 
 #[test]

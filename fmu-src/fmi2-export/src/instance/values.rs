@@ -7,6 +7,13 @@ use crate::model::Model;
 use crate::state::Phase;
 use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
 
+/// Whether the model computes `variable` in `calculate_values`: all but the parameters,
+/// the inputs and the states (the variables with `initial="exact"`).
+fn is_computed<M>(variable: &Variable<M>) -> bool {
+    !matches!(variable.causality, Causality::Parameter | Causality::Input)
+        && variable.initial != Some(Initial::Exact)
+}
+
 /// Why a variable cannot be written now.
 #[derive(Clone, Copy)]
 enum NotSettable {
@@ -55,15 +62,30 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn update_values(&mut self) -> Result<(), Refusal> {
+    /// Brings the computed variables up to date; `Err` carries the model's reason.
+    fn update_values(&mut self) -> Result<(), String> {
         if self.values_dirty {
             let time = self.time;
-            self.model
-                .calculate_values(time)
-                .map_err(|message| format!("cannot compute the outputs: {message}"))?;
+            self.model.calculate_values(time)?;
             self.values_dirty = false;
         }
         Ok(())
+    }
+
+    /// The refusal of a read whose computed variables cannot be computed, naming them.
+    #[cold]
+    #[inline(never)]
+    fn not_computed(&self, value_references: &[u32], reason: &str) -> Refusal {
+        let names: Vec<&str> = value_references
+            .iter()
+            .filter_map(|&vr| self.table.get(vr))
+            .filter(|variable| is_computed(variable))
+            .map(|variable| variable.name.as_str())
+            .collect();
+        format!(
+            "cannot compute the outputs: {reason}. Not read: {}; parameters, states and inputs are read back",
+            names.join(", ")
+        )
     }
 
     /// Reads values of one base type into `values`; every value reference is checked first.
@@ -77,17 +99,25 @@ impl<M: Model> Instance<M> {
     ) -> Status {
         self.trace(|| format!("{function}(vr={value_references:?})"));
         self.call(function, masks::GET_VALUES, |s| {
-            if value_references.is_empty() {
-                return Ok(Status::Ok);
-            }
+            let mut computed_asked = false;
             for &value_reference in value_references {
-                s.lookup(value_reference, expected)?;
+                computed_asked |= is_computed(s.lookup(value_reference, expected)?);
             }
-            s.update_values()?;
+            // Only computed variables need the model's calculation, and only they are
+            // refused when it fails (a refused fmi2ExitInitializationMode leaves parameters
+            // that cannot be computed with, but can be read back).
+            let computed = if computed_asked {
+                s.update_values()
+            } else {
+                Ok(())
+            };
             for (value_reference, value) in value_references.iter().zip(values.iter_mut()) {
                 let variable = s.lookup(*value_reference, expected)?;
-                *value = read(&s.model, variable)?;
+                if computed.is_ok() || !is_computed(variable) {
+                    *value = read(&s.model, variable)?;
+                }
             }
+            computed.map_err(|reason| s.not_computed(value_references, &reason))?;
             Ok(Status::Ok)
         })
     }
