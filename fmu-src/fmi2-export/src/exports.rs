@@ -1,7 +1,8 @@
 //! The C side: every FMI 2.0 CS function as a generic Rust function over a [`Model`]. The
 //! [`export_fmu!`](crate::export_fmu) macro instantiates them under their C names. This is
 //! where raw pointers become slices and strings, where the component is checked, and where
-//! panics stop.
+//! panics stop. The FMU-state functions are in `exports/fmu_state.rs`, the status queries and the
+//! unsupported optional functions in `exports/status.rs`.
 
 use std::any::Any;
 use std::cell::{Cell, RefCell};
@@ -11,16 +12,25 @@ use std::sync::{LazyLock, Once};
 
 use crate::ffi::{
     Boolean, CallbackFunctions, Component, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_MODEL_EXCHANGE,
-    FMI2_TRUE, FmiString, FmuStateHandle, Integer, Real, Status, ValueReference,
+    FmiString, Integer, Real, Status, ValueReference,
 };
-use crate::instance::{
-    Header, INSTANCE_MAGIC, Instance, StatusType, StatusValue, guid_hash, instance_name, masks,
-};
+use crate::instance::{Header, INSTANCE_MAGIC, Instance, guid_hash, instance_name, masks};
 use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::model_description::{ModelDescription, check_table, model_description};
-use crate::state::Snapshot;
 use crate::variables::VariableTable;
+
+mod fmu_state;
+mod status;
+
+pub use fmu_state::{
+    deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
+    serialized_fmu_state_size, set_fmu_state,
+};
+pub use status::{
+    Unsupported, get_boolean_status, get_integer_status, get_real_status, get_status,
+    get_string_status, unsupported,
+};
 
 /// The static part of an FMU: its variable table and modelDescription, built once per
 /// loaded binary.
@@ -222,17 +232,20 @@ fn answered<T>(result: Result<T, Status>, write: impl FnOnce(T)) -> Status {
     }
 }
 
+/// Logs why `function` refuses its arguments; returns fmi2Error.
+fn refuse(instance: &Instance<impl Model>, function: &str, message: &str) -> Status {
+    instance.log_error(function, message);
+    Status::Error
+}
+
 fn null_argument(
     instance: &Instance<impl Model>,
     function: &str,
     argument: &str,
     length: usize,
 ) -> Status {
-    instance.log_error(
-        function,
-        &format!("{argument} is NULL but its length is {length}"),
-    );
-    Status::Error
+    let message = format!("{argument} is NULL but its length is {length}");
+    refuse(instance, function, &message)
 }
 
 pub fn get_types_platform() -> *const c_char {
@@ -327,7 +340,7 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// # Safety
-/// `c` as for [`instance`]; it must not be used afterwards.
+/// `c` as for `instance`; it must not be used afterwards.
 pub unsafe fn free_instance<M: Model>(fmu: &StaticFmu<M>, c: Component) {
     // SAFETY: forwarded contract.
     let Some(instance) = (unsafe { instance(fmu, c, "fmi2FreeInstance") }) else {
@@ -397,11 +410,8 @@ pub unsafe fn set_debug_logging<M: Model>(
                 match string(pointer) {
                     Some(name) => names.push(name),
                     None => {
-                        instance.log_error(
-                            "fmi2SetDebugLogging",
-                            &format!("categories[{i}] is NULL or not UTF-8"),
-                        );
-                        return Status::Error;
+                        let message = format!("categories[{i}] is NULL or not UTF-8");
+                        return refuse(instance, "fmi2SetDebugLogging", &message);
                     }
                 }
             }
@@ -475,189 +485,6 @@ value_functions! {
 
 /// # Safety
 /// Arguments as an importer passes them.
-pub unsafe fn get_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: *mut FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2GetFMUstate", |instance| {
-            if state.is_null() {
-                instance.log_error(
-                    "fmi2GetFMUstate",
-                    "FMUstate is NULL; pass a pointer to an fmi2FMUstate (NULL for a new one)",
-                );
-                return Status::Error;
-            }
-            answered(
-                instance.get_fmu_state(*state as *const Snapshot<M>),
-                |handle| *state = handle as FmuStateHandle,
-            )
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn set_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract; the handle is only compared, never dereferenced.
-    unsafe {
-        with_instance(fmu, c, "fmi2SetFMUstate", |instance| {
-            instance.set_fmu_state(state as *const Snapshot<M>)
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn free_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: *mut FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2FreeFMUstate", |instance| {
-            if state.is_null() {
-                return Status::Ok;
-            }
-            let status = instance.free_fmu_state(*state as *const Snapshot<M>);
-            if status == Status::Ok {
-                *state = std::ptr::null_mut();
-            }
-            status
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: FmuStateHandle,
-    size: *mut usize,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2SerializedFMUstateSize", |instance| {
-            if size.is_null() {
-                instance.log_error("fmi2SerializedFMUstateSize", "size is NULL");
-                return Status::Error;
-            }
-            answered(
-                instance.serialized_fmu_state_size(state as *const Snapshot<M>),
-                |n| *size = n,
-            )
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them: `size` writable bytes behind `bytes`.
-pub unsafe fn serialize_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: FmuStateHandle,
-    bytes: *mut c_char,
-    size: usize,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2SerializeFMUstate", |instance| {
-            let Ok(buffer) = slice_mut(bytes.cast::<u8>(), size) else {
-                return null_argument(instance, "fmi2SerializeFMUstate", "serializedState", size);
-            };
-            answered(
-                instance.serialize_fmu_state(state as *const Snapshot<M>, size),
-                |encoded| buffer[..encoded.len()].copy_from_slice(&encoded),
-            )
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them: `size` readable bytes behind `bytes`.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    bytes: *const c_char,
-    size: usize,
-    state: *mut FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2DeSerializeFMUstate", |instance| {
-            let Ok(bytes) = slice(bytes.cast::<u8>(), size) else {
-                return null_argument(instance, "fmi2DeSerializeFMUstate", "serializedState", size);
-            };
-            if state.is_null() {
-                instance.log_error(
-                    "fmi2DeSerializeFMUstate",
-                    "FMUstate is NULL; pass a pointer to an fmi2FMUstate",
-                );
-                return Status::Error;
-            }
-            answered(
-                instance.deserialize_fmu_state(bytes, *state as *const Snapshot<M>),
-                |handle| *state = handle as FmuStateHandle,
-            )
-        })
-    }
-}
-
-/// # Safety
-/// `c` as an importer passes it; the other arguments are not read.
-pub unsafe fn get_directional_derivative<M: Model>(fmu: &StaticFmu<M>, c: Component) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2GetDirectionalDerivative", |instance| {
-            instance.unsupported(
-                "fmi2GetDirectionalDerivative",
-                masks::DIRECTIONAL_DERIVATIVE,
-                "providesDirectionalDerivative=\"false\"",
-            )
-        })
-    }
-}
-
-/// # Safety
-/// `c` as an importer passes it; the other arguments are not read.
-pub unsafe fn set_real_input_derivatives<M: Model>(fmu: &StaticFmu<M>, c: Component) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2SetRealInputDerivatives", |instance| {
-            instance.unsupported(
-                "fmi2SetRealInputDerivatives",
-                masks::SET_INPUT_DERIVATIVES,
-                "canInterpolateInputs=\"false\": inputs are held constant over a step",
-            )
-        })
-    }
-}
-
-/// # Safety
-/// `c` as an importer passes it; the other arguments are not read.
-pub unsafe fn get_real_output_derivatives<M: Model>(fmu: &StaticFmu<M>, c: Component) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2GetRealOutputDerivatives", |instance| {
-            instance.unsupported(
-                "fmi2GetRealOutputDerivatives",
-                masks::GET_OUTPUT_DERIVATIVES,
-                "maxOutputDerivativeOrder=\"0\"",
-            )
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
 pub unsafe fn do_step<M: Model>(
     fmu: &StaticFmu<M>,
     c: Component,
@@ -670,146 +497,5 @@ pub unsafe fn do_step<M: Model>(
         with_instance(fmu, c, "fmi2DoStep", |instance| {
             instance.do_step(communication_point, step_size)
         })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-unsafe fn status_query<M: Model, T>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    function: &'static str,
-    kind: c_int,
-    wanted: StatusType,
-    value: *mut T,
-    write: impl FnOnce(StatusValue) -> T,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, function, |instance| {
-            if value.is_null() {
-                instance.log_error(function, "value is NULL");
-                return Status::Error;
-            }
-            answered(instance.get_status(function, kind, wanted), |result| {
-                *value = write(result)
-            })
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_status<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    kind: c_int,
-    value: *mut Status,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        status_query(
-            fmu,
-            c,
-            "fmi2GetStatus",
-            kind,
-            StatusType::Status,
-            value,
-            |_| Status::Ok,
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_real_status<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    kind: c_int,
-    value: *mut Real,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        status_query(
-            fmu,
-            c,
-            "fmi2GetRealStatus",
-            kind,
-            StatusType::Real,
-            value,
-            |v| match v {
-                StatusValue::LastSuccessfulTime(t) => t,
-                StatusValue::Terminated(_) => unreachable!("a Real status"),
-            },
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_integer_status<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    kind: c_int,
-    value: *mut Integer,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        status_query(
-            fmu,
-            c,
-            "fmi2GetIntegerStatus",
-            kind,
-            StatusType::Integer,
-            value,
-            |_| 0,
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_boolean_status<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    kind: c_int,
-    value: *mut Boolean,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        status_query(
-            fmu,
-            c,
-            "fmi2GetBooleanStatus",
-            kind,
-            StatusType::Boolean,
-            value,
-            |v| match v {
-                StatusValue::Terminated(true) => FMI2_TRUE,
-                _ => FMI2_FALSE,
-            },
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_string_status<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    kind: c_int,
-    value: *mut FmiString,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        status_query(
-            fmu,
-            c,
-            "fmi2GetStringStatus",
-            kind,
-            StatusType::String,
-            value,
-            |_| std::ptr::null(),
-        )
     }
 }

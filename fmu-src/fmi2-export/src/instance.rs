@@ -1,6 +1,6 @@
 //! One FMU instance: the FMI 2.0 Co-Simulation state machine and its argument checks, in
 //! safe Rust. `exports` turns C calls into calls of these methods. Value access is in
-//! [`values`], saved and serialized states in [`fmu_state`].
+//! `instance/values.rs`, saved and serialized states in `instance/fmu_state.rs`.
 
 use std::ffi::CString;
 use std::hash::Hasher;

@@ -47,17 +47,6 @@ macro_rules! export_fmu {
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: Component,
-                logging_on: Boolean,
-                n_categories: usize,
-                categories: *const FmiString,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::set_debug_logging::<M>(&FMU, c, logging_on, n_categories, categories) }
-            }
-
-            #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Instantiate(
                 instance_name: FmiString,
                 fmu_type: c_int,
@@ -109,175 +98,33 @@ macro_rules! export_fmu {
                 }
             }
 
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Status {
-                // SAFETY: the importer's component, checked inside.
-                unsafe { x::enter_initialization_mode::<M>(&FMU, c) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Status {
-                // SAFETY: the importer's component, checked inside.
-                unsafe { x::exit_initialization_mode::<M>(&FMU, c) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Status {
-                // SAFETY: the importer's component, checked inside.
-                unsafe { x::terminate::<M>(&FMU, c) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Reset(c: Component) -> Status {
-                // SAFETY: the importer's component, checked inside.
-                unsafe { x::reset::<M>(&FMU, c) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetReal(
-                c: Component,
-                vr: *const ValueReference,
-                nvr: usize,
-                value: *mut Real,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::get_real::<M>(&FMU, c, vr, nvr, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetInteger(
-                c: Component,
-                vr: *const ValueReference,
-                nvr: usize,
-                value: *mut Integer,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::get_integer::<M>(&FMU, c, vr, nvr, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBoolean(
-                c: Component,
-                vr: *const ValueReference,
-                nvr: usize,
-                value: *mut Boolean,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::get_boolean::<M>(&FMU, c, vr, nvr, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetString(
-                c: Component,
-                vr: *const ValueReference,
-                nvr: usize,
-                value: *mut FmiString,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::get_string::<M>(&FMU, c, vr, nvr, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetReal(
-                c: Component,
-                vr: *const ValueReference,
-                nvr: usize,
-                value: *const Real,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::set_real::<M>(&FMU, c, vr, nvr, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetInteger(
-                c: Component,
-                vr: *const ValueReference,
-                nvr: usize,
-                value: *const Integer,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::set_integer::<M>(&FMU, c, vr, nvr, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetBoolean(
-                c: Component,
-                vr: *const ValueReference,
-                nvr: usize,
-                value: *const Boolean,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::set_boolean::<M>(&FMU, c, vr, nvr, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetString(
-                c: Component,
-                vr: *const ValueReference,
-                nvr: usize,
-                value: *const FmiString,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::set_string::<M>(&FMU, c, vr, nvr, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetFMUstate(
-                c: Component,
-                state: *mut FmuStateHandle,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::get_fmu_state::<M>(&FMU, c, state) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetFMUstate(
-                c: Component,
-                state: FmuStateHandle,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::set_fmu_state::<M>(&FMU, c, state) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(
-                c: Component,
-                state: *mut FmuStateHandle,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::free_fmu_state::<M>(&FMU, c, state) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: Component,
-                state: FmuStateHandle,
-                size: *mut usize,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::serialized_fmu_state_size::<M>(&FMU, c, state, size) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: Component,
-                state: FmuStateHandle,
-                serialized_state: *mut Byte,
-                size: usize,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::serialize_fmu_state::<M>(&FMU, c, state, serialized_state, size) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: Component,
-                serialized_state: *const Byte,
-                size: usize,
-                state: *mut FmuStateHandle,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::deserialize_fmu_state::<M>(&FMU, c, serialized_state, size, state) }
+            $crate::forward_fmi2_functions! {
+                fmi2SetDebugLogging => set_debug_logging(logging_on: Boolean, n_categories: usize, categories: *const FmiString);
+                fmi2EnterInitializationMode => enter_initialization_mode();
+                fmi2ExitInitializationMode => exit_initialization_mode();
+                fmi2Terminate => terminate();
+                fmi2Reset => reset();
+                fmi2GetReal => get_real(vr: *const ValueReference, nvr: usize, value: *mut Real);
+                fmi2GetInteger => get_integer(vr: *const ValueReference, nvr: usize, value: *mut Integer);
+                fmi2GetBoolean => get_boolean(vr: *const ValueReference, nvr: usize, value: *mut Boolean);
+                fmi2GetString => get_string(vr: *const ValueReference, nvr: usize, value: *mut FmiString);
+                fmi2SetReal => set_real(vr: *const ValueReference, nvr: usize, value: *const Real);
+                fmi2SetInteger => set_integer(vr: *const ValueReference, nvr: usize, value: *const Integer);
+                fmi2SetBoolean => set_boolean(vr: *const ValueReference, nvr: usize, value: *const Boolean);
+                fmi2SetString => set_string(vr: *const ValueReference, nvr: usize, value: *const FmiString);
+                fmi2GetFMUstate => get_fmu_state(state: *mut FmuStateHandle);
+                fmi2SetFMUstate => set_fmu_state(state: FmuStateHandle);
+                fmi2FreeFMUstate => free_fmu_state(state: *mut FmuStateHandle);
+                fmi2SerializedFMUstateSize => serialized_fmu_state_size(state: FmuStateHandle, size: *mut usize);
+                fmi2SerializeFMUstate => serialize_fmu_state(state: FmuStateHandle, serialized_state: *mut Byte, size: usize);
+                fmi2DeSerializeFMUstate => deserialize_fmu_state(serialized_state: *const Byte, size: usize, state: *mut FmuStateHandle);
+                fmi2DoStep => do_step(current_communication_point: Real, communication_step_size: Real, no_set_fmu_state_prior_to_current_point: Boolean);
+                fmi2CancelStep => cancel_step();
+                fmi2GetStatus => get_status(kind: c_int, value: *mut Status);
+                fmi2GetRealStatus => get_real_status(kind: c_int, value: *mut Real);
+                fmi2GetIntegerStatus => get_integer_status(kind: c_int, value: *mut Integer);
+                fmi2GetBooleanStatus => get_boolean_status(kind: c_int, value: *mut Boolean);
+                fmi2GetStringStatus => get_string_status(kind: c_int, value: *mut FmiString);
             }
 
             #[unsafe(no_mangle)]
@@ -291,7 +138,7 @@ macro_rules! export_fmu {
                 _unknown_sensitivity: *mut Real,
             ) -> Status {
                 // SAFETY: the importer's component, checked inside; the rest is not read.
-                unsafe { x::get_directional_derivative::<M>(&FMU, c) }
+                unsafe { x::unsupported::<M>(&FMU, c, &x::Unsupported::DIRECTIONAL_DERIVATIVE) }
             }
 
             #[unsafe(no_mangle)]
@@ -303,7 +150,7 @@ macro_rules! export_fmu {
                 _value: *const Real,
             ) -> Status {
                 // SAFETY: the importer's component, checked inside; the rest is not read.
-                unsafe { x::set_real_input_derivatives::<M>(&FMU, c) }
+                unsafe { x::unsupported::<M>(&FMU, c, &x::Unsupported::REAL_INPUT_DERIVATIVES) }
             }
 
             #[unsafe(no_mangle)]
@@ -315,83 +162,22 @@ macro_rules! export_fmu {
                 _value: *mut Real,
             ) -> Status {
                 // SAFETY: the importer's component, checked inside; the rest is not read.
-                unsafe { x::get_real_output_derivatives::<M>(&FMU, c) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DoStep(
-                c: Component,
-                current_communication_point: Real,
-                communication_step_size: Real,
-                no_set_fmu_state_prior_to_current_point: Boolean,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe {
-                    x::do_step::<M>(
-                        &FMU,
-                        c,
-                        current_communication_point,
-                        communication_step_size,
-                        no_set_fmu_state_prior_to_current_point,
-                    )
-                }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> Status {
-                // SAFETY: the importer's component, checked inside.
-                unsafe { x::cancel_step::<M>(&FMU, c) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStatus(
-                c: Component,
-                kind: c_int,
-                value: *mut Status,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::get_status::<M>(&FMU, c, kind, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: Component,
-                kind: c_int,
-                value: *mut Real,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::get_real_status::<M>(&FMU, c, kind, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: Component,
-                kind: c_int,
-                value: *mut Integer,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::get_integer_status::<M>(&FMU, c, kind, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: Component,
-                kind: c_int,
-                value: *mut Boolean,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::get_boolean_status::<M>(&FMU, c, kind, value) }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: Component,
-                kind: c_int,
-                value: *mut FmiString,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe { x::get_string_status::<M>(&FMU, c, kind, value) }
+                unsafe { x::unsupported::<M>(&FMU, c, &x::Unsupported::REAL_OUTPUT_DERIVATIVES) }
             }
         }
     };
+}
+
+/// For [`export_fmu!`]: the FMI functions that take a component and pass all of their
+/// arguments on, one a line, `fmi2Name => exports_function(arguments after the component);`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! forward_fmi2_functions {
+    ($($c_name:ident => $function:ident($($argument:ident: $type:ty),*);)*) => {$(
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $c_name(c: Component, $($argument: $type),*) -> Status {
+            // SAFETY: the importer's arguments, checked inside.
+            unsafe { x::$function::<M>(&FMU, c, $($argument),*) }
+        }
+    )*};
 }

@@ -64,6 +64,29 @@ impl Model for Panicky {
 
 static FMU: LazyLock<Fmu<Panicky>> = LazyLock::new(Fmu::new);
 
+/// Initializes the instance behind `c` and takes one good step from t = 0.
+///
+/// # Safety
+/// `c` is a live instance of `Panicky`.
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+unsafe fn initialize_and_step(c: fmi2_export::ffi::Component) {
+    // SAFETY: by the contract above.
+    unsafe {
+        assert_eq!(
+            exports::enter_initialization_mode::<Panicky>(&FMU, c),
+            Status::Ok
+        );
+        assert_eq!(
+            exports::exit_initialization_mode::<Panicky>(&FMU, c),
+            Status::Ok
+        );
+        assert_eq!(
+            exports::do_step::<Panicky>(&FMU, c, 0.0, 0.1, 1),
+            Status::Ok
+        );
+    }
+}
+
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
 #[test]
 fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
@@ -90,18 +113,7 @@ fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
             0,
         );
         assert!(!c.is_null());
-        assert_eq!(
-            exports::enter_initialization_mode::<Panicky>(&FMU, c),
-            Status::Ok
-        );
-        assert_eq!(
-            exports::exit_initialization_mode::<Panicky>(&FMU, c),
-            Status::Ok
-        );
-        assert_eq!(
-            exports::do_step::<Panicky>(&FMU, c, 0.0, 0.1, 1),
-            Status::Ok
-        );
+        initialize_and_step(c);
         assert_eq!(
             exports::set_real::<Panicky>(&FMU, c, [0u32].as_ptr(), 1, [2.5].as_ptr()),
             Status::Ok
@@ -132,18 +144,7 @@ fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
             Status::Error
         );
         assert_eq!(exports::reset::<Panicky>(&FMU, c), Status::Ok);
-        assert_eq!(
-            exports::enter_initialization_mode::<Panicky>(&FMU, c),
-            Status::Ok
-        );
-        assert_eq!(
-            exports::exit_initialization_mode::<Panicky>(&FMU, c),
-            Status::Ok
-        );
-        assert_eq!(
-            exports::do_step::<Panicky>(&FMU, c, 0.0, 0.1, 1),
-            Status::Ok
-        );
+        initialize_and_step(c);
         exports::free_instance::<Panicky>(&FMU, c);
     }
 }

@@ -1,7 +1,7 @@
 //! Value access: fmi2Get/fmi2Set of Reals, Integers, Booleans and Strings, with the checks of
 //! value references, types, values and settability.
 
-use super::{Instance, Refusal, describe_real, masks};
+use super::{Instance, Mask, Refusal, describe_real, masks};
 use crate::ffi::{self, Status};
 use crate::model::Model;
 use crate::state::Phase;
@@ -183,25 +183,18 @@ impl<M: Model> Instance<M> {
 
     /// This layer's FMUs have no String variables: every value reference is refused.
     pub fn get_string(&mut self, value_references: &[u32]) -> Status {
-        self.call(
-            "fmi2GetString",
-            masks::GET_VALUES,
-            |s| match value_references.first() {
-                None => Ok(Status::Ok),
-                Some(&vr) => Err(s.no_string_variable(vr)),
-            },
-        )
+        self.no_strings("fmi2GetString", masks::GET_VALUES, value_references)
     }
 
     pub fn set_string(&mut self, value_references: &[u32]) -> Status {
-        self.call(
-            "fmi2SetString",
-            masks::SET_VALUES,
-            |s| match value_references.first() {
-                None => Ok(Status::Ok),
-                Some(&vr) => Err(s.no_string_variable(vr)),
-            },
-        )
+        self.no_strings("fmi2SetString", masks::SET_VALUES, value_references)
+    }
+
+    fn no_strings(&mut self, function: &str, mask: Mask, value_references: &[u32]) -> Status {
+        self.call(function, mask, |s| match value_references.first() {
+            None => Ok(Status::Ok),
+            Some(&vr) => Err(s.no_string_variable(vr)),
+        })
     }
 
     fn no_string_variable(&self, value_reference: u32) -> Refusal {
