@@ -497,6 +497,32 @@ fn serialized_states_refuse_truncation_bit_flips_and_foreign_identity() {
 }
 
 #[test]
+fn a_restored_state_recomputes_only_what_was_out_of_date_when_saved() {
+    // y = 2 x + u = 2 for these values; the snapshot holds y = 5, as a model does whose
+    // inputs changed after y was last computed.
+    let mut model = Decay::new();
+    model.output = 5.0;
+    let guid = &FMU.description.guid;
+    for (values_dirty, y) in [(true, 2.0), (false, 5.0)] {
+        let snapshot = Snapshot {
+            phase: Phase::StepComplete,
+            time: 0.5,
+            start_time: 0.0,
+            stop_time: None,
+            terminated: false,
+            values_dirty,
+            model: model.clone(),
+        };
+        let mut i = instance();
+        let handle = i
+            .deserialize_fmu_state(&state::encode(&snapshot, guid), std::ptr::null())
+            .expect("deserialized");
+        assert_eq!(i.set_fmu_state(handle), Status::Ok);
+        assert_eq!(real(&mut i, Y), y, "values_dirty = {values_dirty}");
+    }
+}
+
+#[test]
 fn reset_restores_the_start_values() {
     let mut i = initialized();
     i.set_real(&[U], &[3.0]);
