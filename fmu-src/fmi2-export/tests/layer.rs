@@ -456,17 +456,22 @@ fn saved_states_restore_bit_identically_and_serialize_round_trip() {
     );
 }
 
-#[test]
-fn serialized_states_refuse_truncation_bit_flips_and_foreign_identity() {
-    let snapshot = Snapshot {
+/// A saved state at t = 0.5 in StepComplete.
+fn snapshot_after_initialization(values_dirty: bool, model: Decay) -> Snapshot<Decay> {
+    Snapshot {
         phase: Phase::StepComplete,
         time: 0.5,
         start_time: 0.0,
         stop_time: None,
         terminated: false,
-        values_dirty: true,
-        model: Decay::new(),
-    };
+        values_dirty,
+        model,
+    }
+}
+
+#[test]
+fn serialized_states_refuse_truncation_bit_flips_and_foreign_identity() {
+    let snapshot = snapshot_after_initialization(true, Decay::new());
     let guid = &FMU.description.guid;
     let bytes = state::encode(&snapshot, guid);
     assert!(state::decode::<Decay>(&bytes, guid).is_ok());
@@ -504,15 +509,7 @@ fn a_restored_state_recomputes_only_what_was_out_of_date_when_saved() {
     model.output = 5.0;
     let guid = &FMU.description.guid;
     for (values_dirty, y) in [(true, 2.0), (false, 5.0)] {
-        let snapshot = Snapshot {
-            phase: Phase::StepComplete,
-            time: 0.5,
-            start_time: 0.0,
-            stop_time: None,
-            terminated: false,
-            values_dirty,
-            model: model.clone(),
-        };
+        let snapshot = snapshot_after_initialization(values_dirty, model.clone());
         let mut i = instance();
         let handle = i
             .deserialize_fmu_state(&state::encode(&snapshot, guid), std::ptr::null())
