@@ -1,7 +1,8 @@
 //! The C side: every FMI 2.0 CS function as a generic Rust function over a [`Model`]. The
 //! [`export_fmu!`](crate::export_fmu) macro instantiates them under their C names. This is
 //! where raw pointers become slices and strings, where the component is checked, and where
-//! panics stop.
+//! panics stop. The FMU-state functions are in `exports/fmu_state.rs`, the status queries and the
+//! unsupported optional functions in `exports/status.rs`.
 
 use std::any::Any;
 use std::cell::{Cell, RefCell};
@@ -11,16 +12,25 @@ use std::sync::{LazyLock, Once};
 
 use crate::ffi::{
     Boolean, CallbackFunctions, Component, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_MODEL_EXCHANGE,
-    FMI2_TRUE, FmiString, FmuStateHandle, Integer, Real, Status, ValueReference,
+    FmiString, Integer, Real, Status, ValueReference,
 };
-use crate::instance::{
-    Header, INSTANCE_MAGIC, Instance, StatusType, StatusValue, guid_hash, instance_name, masks,
-};
+use crate::instance::{Header, INSTANCE_MAGIC, Instance, guid_hash, instance_name, masks};
 use crate::logging::{Category, Logger};
 use crate::model::Model;
 use crate::model_description::{ModelDescription, check_table, model_description};
-use crate::state::Snapshot;
 use crate::variables::VariableTable;
+
+mod fmu_state;
+mod status;
+
+pub use fmu_state::{
+    deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
+    serialized_fmu_state_size, set_fmu_state,
+};
+pub use status::{
+    Unsupported, get_boolean_status, get_integer_status, get_real_status, get_status,
+    get_string_status, unsupported,
+};
 
 /// The static part of an FMU: its variable table and modelDescription, built once per
 /// loaded binary.
@@ -211,17 +221,31 @@ unsafe fn string<'a>(text: FmiString) -> Option<&'a str> {
     unsafe { CStr::from_ptr(text) }.to_str().ok()
 }
 
+/// The status of a call that hands back a result, after `write` stored it.
+fn answered<T>(result: Result<T, Status>, write: impl FnOnce(T)) -> Status {
+    match result {
+        Ok(value) => {
+            write(value);
+            Status::Ok
+        }
+        Err(status) => status,
+    }
+}
+
+/// Logs why `function` refuses its arguments; returns fmi2Error.
+fn refuse(instance: &Instance<impl Model>, function: &str, message: &str) -> Status {
+    instance.log_error(function, message);
+    Status::Error
+}
+
 fn null_argument(
     instance: &Instance<impl Model>,
     function: &str,
     argument: &str,
     length: usize,
 ) -> Status {
-    instance.log_error(
-        function,
-        &format!("{argument} is NULL but its length is {length}"),
-    );
-    Status::Error
+    let message = format!("{argument} is NULL but its length is {length}");
+    refuse(instance, function, &message)
 }
 
 pub fn get_types_platform() -> *const c_char {
@@ -316,7 +340,7 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// # Safety
-/// `c` as for [`instance`]; it must not be used afterwards.
+/// `c` as for `instance`; it must not be used afterwards.
 pub unsafe fn free_instance<M: Model>(fmu: &StaticFmu<M>, c: Component) {
     // SAFETY: forwarded contract.
     let Some(instance) = (unsafe { instance(fmu, c, "fmi2FreeInstance") }) else {
@@ -386,11 +410,8 @@ pub unsafe fn set_debug_logging<M: Model>(
                 match string(pointer) {
                     Some(name) => names.push(name),
                     None => {
-                        instance.log_error(
-                            "fmi2SetDebugLogging",
-                            &format!("categories[{i}] is NULL or not UTF-8"),
-                        );
-                        return Status::Error;
+                        let message = format!("categories[{i}] is NULL or not UTF-8");
+                        return refuse(instance, "fmi2SetDebugLogging", &message);
                     }
                 }
             }
@@ -404,26 +425,27 @@ pub unsafe fn set_debug_logging<M: Model>(
 pub unsafe fn setup_experiment<M: Model>(
     fmu: &StaticFmu<M>,
     c: Component,
-    tolerance_defined: Boolean,
-    tolerance: Real,
+    tolerance: Option<Real>,
     start_time: Real,
-    stop_time_defined: Boolean,
-    stop_time: Real,
+    stop_time: Option<Real>,
 ) -> Status {
     // SAFETY: forwarded contract.
     unsafe {
         with_instance(fmu, c, "fmi2SetupExperiment", |instance| {
-            instance.setup_experiment(
-                (tolerance_defined != FMI2_FALSE).then_some(tolerance),
-                start_time,
-                (stop_time_defined != FMI2_FALSE).then_some(stop_time),
-            )
+            instance.setup_experiment(tolerance, start_time, stop_time)
         })
     }
 }
 
-macro_rules! get_values {
-    ($name:ident, $c_name:literal, $c_type:ty, $method:ident) => {
+/// An optional argument of a C call: `value` if `defined` is true.
+pub fn defined(defined: Boolean, value: Real) -> Option<Real> {
+    (defined != FMI2_FALSE).then_some(value)
+}
+
+/// The fmi2Get/fmi2Set functions: `nvr` value references and values become slices, handed
+/// to the instance's method.
+macro_rules! value_functions {
+    ($($name:ident($c_name:literal, $value:ty, $as_slice:ident) => |$i:ident, $vr:ident, $v:pat_param| $call:expr;)*) => {$(
         /// # Safety
         /// Arguments as an importer passes them: `nvr` entries behind `vr` and `value`.
         pub unsafe fn $name<M: Model>(
@@ -431,298 +453,34 @@ macro_rules! get_values {
             c: Component,
             vr: *const ValueReference,
             nvr: usize,
-            value: *mut $c_type,
+            value: $value,
         ) -> Status {
             // SAFETY: forwarded contract.
             unsafe {
-                with_instance(fmu, c, $c_name, |instance| {
-                    let Ok(vr) = slice(vr, nvr) else {
-                        return null_argument(instance, $c_name, "vr", nvr);
+                with_instance(fmu, c, $c_name, |$i| {
+                    let Ok($vr) = slice(vr, nvr) else {
+                        return null_argument($i, $c_name, "vr", nvr);
                     };
-                    let Ok(value) = slice_mut(value, nvr) else {
-                        return null_argument(instance, $c_name, "value", nvr);
+                    let Ok($v) = $as_slice(value, nvr) else {
+                        return null_argument($i, $c_name, "value", nvr);
                     };
-                    instance.$method(vr, value)
+                    $call
                 })
             }
         }
-    };
+    )*};
 }
 
-get_values!(get_real, "fmi2GetReal", Real, get_real);
-get_values!(get_integer, "fmi2GetInteger", Integer, get_integer);
-get_values!(get_boolean, "fmi2GetBoolean", Boolean, get_boolean);
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_string<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    vr: *const ValueReference,
-    nvr: usize,
-    value: *mut FmiString,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2GetString", |instance| {
-            let Ok(vr) = slice(vr, nvr) else {
-                return null_argument(instance, "fmi2GetString", "vr", nvr);
-            };
-            if slice_mut(value, nvr).is_err() {
-                return null_argument(instance, "fmi2GetString", "value", nvr);
-            }
-            instance.get_string(vr)
-        })
-    }
-}
-
-macro_rules! set_values {
-    ($name:ident, $c_name:literal, $c_type:ty, $method:ident) => {
-        /// # Safety
-        /// Arguments as an importer passes them: `nvr` entries behind `vr` and `value`.
-        pub unsafe fn $name<M: Model>(
-            fmu: &StaticFmu<M>,
-            c: Component,
-            vr: *const ValueReference,
-            nvr: usize,
-            value: *const $c_type,
-        ) -> Status {
-            // SAFETY: forwarded contract.
-            unsafe {
-                with_instance(fmu, c, $c_name, |instance| {
-                    let Ok(vr) = slice(vr, nvr) else {
-                        return null_argument(instance, $c_name, "vr", nvr);
-                    };
-                    let Ok(value) = slice(value, nvr) else {
-                        return null_argument(instance, $c_name, "value", nvr);
-                    };
-                    instance.$method(vr, value)
-                })
-            }
-        }
-    };
-}
-
-set_values!(set_real, "fmi2SetReal", Real, set_real);
-set_values!(set_integer, "fmi2SetInteger", Integer, set_integer);
-set_values!(set_boolean, "fmi2SetBoolean", Boolean, set_boolean);
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn set_string<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    vr: *const ValueReference,
-    nvr: usize,
-    value: *const FmiString,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2SetString", |instance| {
-            let Ok(vr) = slice(vr, nvr) else {
-                return null_argument(instance, "fmi2SetString", "vr", nvr);
-            };
-            if slice(value, nvr).is_err() {
-                return null_argument(instance, "fmi2SetString", "value", nvr);
-            }
-            instance.set_string(vr)
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: *mut FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2GetFMUstate", |instance| {
-            if state.is_null() {
-                instance.log_error(
-                    "fmi2GetFMUstate",
-                    "FMUstate is NULL; pass a pointer to an fmi2FMUstate (NULL for a new one)",
-                );
-                return Status::Error;
-            }
-            match instance.get_fmu_state(*state as *const Snapshot<M>) {
-                Ok(handle) => {
-                    *state = handle as FmuStateHandle;
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn set_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract; the handle is only compared, never dereferenced.
-    unsafe {
-        with_instance(fmu, c, "fmi2SetFMUstate", |instance| {
-            instance.set_fmu_state(state as *const Snapshot<M>)
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn free_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: *mut FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2FreeFMUstate", |instance| {
-            if state.is_null() {
-                return Status::Ok;
-            }
-            let status = instance.free_fmu_state(*state as *const Snapshot<M>);
-            if status == Status::Ok {
-                *state = std::ptr::null_mut();
-            }
-            status
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: FmuStateHandle,
-    size: *mut usize,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2SerializedFMUstateSize", |instance| {
-            if size.is_null() {
-                instance.log_error("fmi2SerializedFMUstateSize", "size is NULL");
-                return Status::Error;
-            }
-            match instance.serialized_fmu_state_size(state as *const Snapshot<M>) {
-                Ok(n) => {
-                    *size = n;
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them: `size` writable bytes behind `bytes`.
-pub unsafe fn serialize_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: FmuStateHandle,
-    bytes: *mut c_char,
-    size: usize,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2SerializeFMUstate", |instance| {
-            let Ok(buffer) = slice_mut(bytes.cast::<u8>(), size) else {
-                return null_argument(instance, "fmi2SerializeFMUstate", "serializedState", size);
-            };
-            match instance.serialize_fmu_state(state as *const Snapshot<M>, size) {
-                Ok(encoded) => {
-                    buffer[..encoded.len()].copy_from_slice(&encoded);
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them: `size` readable bytes behind `bytes`.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    bytes: *const c_char,
-    size: usize,
-    state: *mut FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2DeSerializeFMUstate", |instance| {
-            let Ok(bytes) = slice(bytes.cast::<u8>(), size) else {
-                return null_argument(instance, "fmi2DeSerializeFMUstate", "serializedState", size);
-            };
-            if state.is_null() {
-                instance.log_error(
-                    "fmi2DeSerializeFMUstate",
-                    "FMUstate is NULL; pass a pointer to an fmi2FMUstate",
-                );
-                return Status::Error;
-            }
-            match instance.deserialize_fmu_state(bytes, *state as *const Snapshot<M>) {
-                Ok(handle) => {
-                    *state = handle as FmuStateHandle;
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// `c` as an importer passes it; the other arguments are not read.
-pub unsafe fn get_directional_derivative<M: Model>(fmu: &StaticFmu<M>, c: Component) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2GetDirectionalDerivative", |instance| {
-            instance.unsupported(
-                "fmi2GetDirectionalDerivative",
-                masks::DIRECTIONAL_DERIVATIVE,
-                "providesDirectionalDerivative=\"false\"",
-            )
-        })
-    }
-}
-
-/// # Safety
-/// `c` as an importer passes it; the other arguments are not read.
-pub unsafe fn set_real_input_derivatives<M: Model>(fmu: &StaticFmu<M>, c: Component) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2SetRealInputDerivatives", |instance| {
-            instance.unsupported(
-                "fmi2SetRealInputDerivatives",
-                masks::SET_INPUT_DERIVATIVES,
-                "canInterpolateInputs=\"false\": inputs are held constant over a step",
-            )
-        })
-    }
-}
-
-/// # Safety
-/// `c` as an importer passes it; the other arguments are not read.
-pub unsafe fn get_real_output_derivatives<M: Model>(fmu: &StaticFmu<M>, c: Component) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, "fmi2GetRealOutputDerivatives", |instance| {
-            instance.unsupported(
-                "fmi2GetRealOutputDerivatives",
-                masks::GET_OUTPUT_DERIVATIVES,
-                "maxOutputDerivativeOrder=\"0\"",
-            )
-        })
-    }
+// There are no String variables: strings are neither read nor written.
+value_functions! {
+    get_real("fmi2GetReal", *mut Real, slice_mut) => |i, vr, value| i.get_real(vr, value);
+    get_integer("fmi2GetInteger", *mut Integer, slice_mut) => |i, vr, value| i.get_integer(vr, value);
+    get_boolean("fmi2GetBoolean", *mut Boolean, slice_mut) => |i, vr, value| i.get_boolean(vr, value);
+    get_string("fmi2GetString", *mut FmiString, slice_mut) => |i, vr, _| i.get_string(vr);
+    set_real("fmi2SetReal", *const Real, slice) => |i, vr, value| i.set_real(vr, value);
+    set_integer("fmi2SetInteger", *const Integer, slice) => |i, vr, value| i.set_integer(vr, value);
+    set_boolean("fmi2SetBoolean", *const Boolean, slice) => |i, vr, value| i.set_boolean(vr, value);
+    set_string("fmi2SetString", *const FmiString, slice) => |i, vr, _| i.set_string(vr);
 }
 
 /// # Safety
@@ -739,150 +497,5 @@ pub unsafe fn do_step<M: Model>(
         with_instance(fmu, c, "fmi2DoStep", |instance| {
             instance.do_step(communication_point, step_size)
         })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-unsafe fn status_query<M: Model, T>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    function: &'static str,
-    kind: c_int,
-    wanted: StatusType,
-    value: *mut T,
-    write: impl FnOnce(StatusValue) -> T,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, function, |instance| {
-            if value.is_null() {
-                instance.log_error(function, "value is NULL");
-                return Status::Error;
-            }
-            match instance.get_status(function, kind, wanted) {
-                Ok(result) => {
-                    *value = write(result);
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_status<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    kind: c_int,
-    value: *mut Status,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        status_query(
-            fmu,
-            c,
-            "fmi2GetStatus",
-            kind,
-            StatusType::Status,
-            value,
-            |_| Status::Ok,
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_real_status<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    kind: c_int,
-    value: *mut Real,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        status_query(
-            fmu,
-            c,
-            "fmi2GetRealStatus",
-            kind,
-            StatusType::Real,
-            value,
-            |v| match v {
-                StatusValue::LastSuccessfulTime(t) => t,
-                StatusValue::Terminated(_) => unreachable!("a Real status"),
-            },
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_integer_status<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    kind: c_int,
-    value: *mut Integer,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        status_query(
-            fmu,
-            c,
-            "fmi2GetIntegerStatus",
-            kind,
-            StatusType::Integer,
-            value,
-            |_| 0,
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_boolean_status<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    kind: c_int,
-    value: *mut Boolean,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        status_query(
-            fmu,
-            c,
-            "fmi2GetBooleanStatus",
-            kind,
-            StatusType::Boolean,
-            value,
-            |v| match v {
-                StatusValue::Terminated(true) => FMI2_TRUE,
-                _ => FMI2_FALSE,
-            },
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_string_status<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    kind: c_int,
-    value: *mut FmiString,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        status_query(
-            fmu,
-            c,
-            "fmi2GetStringStatus",
-            kind,
-            StatusType::String,
-            value,
-            |_| std::ptr::null(),
-        )
     }
 }

@@ -13,6 +13,9 @@ use fmi2_export::{
 };
 use serde::{Deserialize, Serialize};
 
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+mod common;
+
 /// `x' = -p x + u`, integrated exactly over a step; `y = 2 x + u` has direct feedthrough.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Decay {
@@ -22,6 +25,15 @@ struct Decay {
     output: f64,
     mode: i32,
     stopped: bool,
+}
+
+impl Decay {
+    fn check_rate(&self) -> Result<(), String> {
+        if self.rate < 0.0 {
+            return Err(format!("p = {} must be >= 0", self.rate));
+        }
+        Ok(())
+    }
 }
 
 impl Model for Decay {
@@ -83,9 +95,7 @@ impl Model for Decay {
     }
 
     fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
-        if self.rate < 0.0 {
-            return Err(format!("p = {} must be >= 0", self.rate));
-        }
+        self.check_rate()?;
         Ok(if self.rate == 0.0 {
             vec!["p = 0: nothing decays".into()]
         } else {
@@ -94,6 +104,8 @@ impl Model for Decay {
     }
 
     fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
+        // Like the tracker's: outputs cannot be computed with a refused parameter.
+        self.check_rate()?;
         self.output = 2.0 * self.state[0] + self.input;
         Ok(())
     }
@@ -286,6 +298,56 @@ fn a_refused_initialization_stays_in_initialization_mode_and_can_be_fixed() {
     );
 }
 
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+#[test]
+fn after_a_refused_initialization_only_the_computed_variables_are_refused() {
+    let lines = common::Lines::default();
+    let logger = Logger::new(
+        common::recorder(),
+        &lines as *const common::Lines as *mut std::ffi::c_void,
+        c"decay".into(),
+        false,
+    );
+    let mut i = Instance::new(&FMU.table, &FMU.description.guid, logger);
+    assert_eq!(i.set_real(&[P, U], &[-1.0, 0.5]), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Error);
+    assert_eq!(i.phase(), Phase::InitializationMode);
+
+    // A parameter, an input and a state read back, in one call and alone.
+    let mut values = [f64::NAN; 3];
+    assert_eq!(i.get_real(&[P, U, X1], &mut values), Status::Ok);
+    assert_eq!(values, [-1.0, 0.5, 1.0]);
+    assert_eq!(real(&mut i, P), -1.0);
+    let mut mode = [0];
+    assert_eq!(i.get_integer(&[MODE], &mut mode), Status::Ok);
+    assert_eq!(mode, [1]);
+
+    // The computed output is refused and named; the others in the call are still read.
+    let mut mixed = [f64::NAN; 3];
+    assert_eq!(i.get_real(&[P, Y, U], &mut mixed), Status::Error);
+    assert_eq!([mixed[0], mixed[2]], [-1.0, 0.5]);
+    assert!(mixed[1].is_nan(), "y is not written");
+    let (status, category, message) = common::last(&lines);
+    assert_eq!(
+        (status, category.as_str()),
+        (Status::Error, "logStatusError")
+    );
+    assert_eq!(
+        message,
+        "fmi2GetReal: cannot compute the outputs: p = -1 must be >= 0. Not read: y; \
+         parameters, states and inputs are read back"
+    );
+    assert_eq!(i.get_boolean(&[STOPPED], &mut [0]), Status::Error);
+    assert!(common::last(&lines).2.contains("Not read: stopped;"));
+
+    // Corrected, the outputs are computed again.
+    assert_eq!(i.set_real(&[P], &[0.5]), Status::Ok);
+    assert_eq!(real(&mut i, Y), 2.5);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(real(&mut i, Y), 2.5);
+}
+
 #[test]
 fn steps_end_exactly_at_the_communication_point_plus_h() {
     let mut i = initialized();
@@ -394,17 +456,22 @@ fn saved_states_restore_bit_identically_and_serialize_round_trip() {
     );
 }
 
-#[test]
-fn serialized_states_refuse_truncation_bit_flips_and_foreign_identity() {
-    let snapshot = Snapshot {
+/// A saved state at t = 0.5 in StepComplete.
+fn snapshot_after_initialization(values_dirty: bool, model: Decay) -> Snapshot<Decay> {
+    Snapshot {
         phase: Phase::StepComplete,
         time: 0.5,
         start_time: 0.0,
         stop_time: None,
         terminated: false,
-        values_dirty: true,
-        model: Decay::new(),
-    };
+        values_dirty,
+        model,
+    }
+}
+
+#[test]
+fn serialized_states_refuse_truncation_bit_flips_and_foreign_identity() {
+    let snapshot = snapshot_after_initialization(true, Decay::new());
     let guid = &FMU.description.guid;
     let bytes = state::encode(&snapshot, guid);
     assert!(state::decode::<Decay>(&bytes, guid).is_ok());
@@ -432,6 +499,24 @@ fn serialized_states_refuse_truncation_bit_flips_and_foreign_identity() {
         state::decode::<Decay>(&longer, guid).is_err(),
         "trailing bytes"
     );
+}
+
+#[test]
+fn a_restored_state_recomputes_only_what_was_out_of_date_when_saved() {
+    // y = 2 x + u = 2 for these values; the snapshot holds y = 5, as a model does whose
+    // inputs changed after y was last computed.
+    let mut model = Decay::new();
+    model.output = 5.0;
+    let guid = &FMU.description.guid;
+    for (values_dirty, y) in [(true, 2.0), (false, 5.0)] {
+        let snapshot = snapshot_after_initialization(values_dirty, model.clone());
+        let mut i = instance();
+        let handle = i
+            .deserialize_fmu_state(&state::encode(&snapshot, guid), std::ptr::null())
+            .expect("deserialized");
+        assert_eq!(i.set_fmu_state(handle), Status::Ok);
+        assert_eq!(real(&mut i, Y), y, "values_dirty = {values_dirty}");
+    }
 }
 
 #[test]
