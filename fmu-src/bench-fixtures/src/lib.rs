@@ -147,10 +147,10 @@ fn declaration<W: Fixture>(run: &[Variable<W::Real>]) -> Declaration<W> {
     };
     d = match (first.causality, first.variability, first.initial) {
         (Causality::Parameter, Variability::Fixed, _) => d.parameter(),
-        (Causality::Parameter, Variability::Tunable, _) => d.tunable_parameter(),
+        (Causality::CalculatedParameter, Variability::Fixed, _) => d.calculated_parameter(),
         (Causality::Input, _, _) => d.input(),
         (Causality::Output, _, Some(Initial::Exact)) => d.state_output(),
-        (Causality::Output, _, Some(Initial::Calculated)) => d.output(first.dependencies.clone()),
+        (Causality::Output, _, Some(Initial::Calculated)) => d.output(first.dependencies),
         other => panic!(
             "{}: the fixture cannot mirror a variable of {other:?}",
             first.name
@@ -158,6 +158,9 @@ fn declaration<W: Fixture>(run: &[Variable<W::Real>]) -> Declaration<W> {
     };
     if let Some(unit) = first.unit {
         d = d.unit(unit);
+    }
+    if let Some(display_unit) = first.display_unit {
+        d = d.display_unit(display_unit);
     }
     if let Some(min) = first.min {
         d = d.min(min);
@@ -198,6 +201,7 @@ pub fn mirror<W: Fixture>(table: &mut VariableTable<W>) {
                 && copy.variability == original.variability
                 && copy.initial == original.initial
                 && copy.unit == original.unit
+                && copy.display_unit == original.display_unit
                 && copy.min == original.min
                 && copy.max == original.max
                 && copy.dependencies == original.dependencies

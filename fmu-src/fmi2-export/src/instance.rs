@@ -7,9 +7,7 @@ use crate::ffi::{self, Status};
 use crate::logging::{Category, Logger};
 use crate::model::{Model, StepOutcome};
 use crate::state::{self, Phase, Snapshot};
-use crate::variables::{
-    Access, BaseType, Causality, Initial, Variability, Variable, VariableTable,
-};
+use crate::variables::{Access, BaseType, Causality, Initial, Variable, VariableTable};
 
 /// Marks memory as an instance of this export layer (ASCII "QTFMU-I2").
 pub const INSTANCE_MAGIC: u64 = 0x5154_464D_552D_4932;
@@ -544,14 +542,11 @@ impl<M: Model> Instance<M> {
     fn settable_now(&self, variable: &Variable<M>) -> bool {
         let before_initialization =
             matches!(self.phase, Phase::Instantiated | Phase::InitializationMode);
-        variable.variability != Variability::Constant
-            && match variable.causality {
-                Causality::Input => true,
-                Causality::Parameter => {
-                    variable.variability == Variability::Tunable || before_initialization
-                }
-                _ => variable.initial == Some(Initial::Exact) && before_initialization,
-            }
+        match variable.causality {
+            Causality::Input => true,
+            Causality::Parameter => before_initialization,
+            _ => variable.initial == Some(Initial::Exact) && before_initialization,
+        }
     }
 
     /// Whether `variable` may be written now (FMI 2.0, 2.2.7 and 4.2.4), with the reason if not.
@@ -561,12 +556,8 @@ impl<M: Model> Instance<M> {
         let before_initialization =
             matches!(self.phase, Phase::Instantiated | Phase::InitializationMode);
         let named = || format!("{} (value reference {value_reference})", variable.name);
-        if variable.variability == Variability::Constant {
-            return Err(format!("{} is a constant and cannot be set", named()));
-        }
         match variable.causality {
             Causality::Input => Ok(()),
-            Causality::Parameter if variable.variability == Variability::Tunable => Ok(()),
             Causality::Parameter if before_initialization => Ok(()),
             Causality::Parameter => Err(format!(
                 "{} is a fixed parameter: it can be set only before fmi2ExitInitializationMode, and the instance is in {}; \

@@ -5,7 +5,9 @@ use std::fmt::Write;
 
 use crate::logging::Category;
 use crate::model::Model;
-use crate::variables::{Access, Causality, Initial, Variable, VariableTable, format_real};
+use crate::variables::{
+    Access, Causality, Dependencies, Initial, Input, Variable, VariableTable, format_real,
+};
 
 /// SI base-unit exponents `(kg, m, s, rad)` of every unit an FMU of this layer may use.
 const UNITS: &[(&str, [i32; 4])] = &[
@@ -27,9 +29,20 @@ const UNITS: &[(&str, [i32; 4])] = &[
     ("kg.m2", [1, 2, 0, 0]),
 ];
 
+/// Display units `(unit, display unit, factor)`: a value `x` in `unit` is shown as
+/// `factor * x` in the display unit (FMI 2.0, 2.2.2).
+const DISPLAY_UNITS: &[(&str, &str, f64)] = &[("rad", "deg", 180.0 / std::f64::consts::PI)];
+
 /// Whether the layer knows how to declare `unit` in `<UnitDefinitions>`.
 pub fn is_known_unit(unit: &str) -> bool {
     UNITS.iter().any(|(name, _)| *name == unit)
+}
+
+fn display_factor(unit: &str, display_unit: &str) -> Option<f64> {
+    DISPLAY_UNITS
+        .iter()
+        .find(|(u, d, _)| *u == unit && *d == display_unit)
+        .map(|(_, _, factor)| *factor)
 }
 
 /// Escapes text for an XML attribute value.
@@ -97,6 +110,9 @@ fn write_variable<M>(xml: &mut String, vr: usize, variable: &Variable<M>, defaul
     xml.push_str(variable.base_type().name());
     if let Some(unit) = variable.unit {
         let _ = write!(xml, " unit=\"{}\"", escape(unit));
+    }
+    if let Some(display_unit) = variable.display_unit {
+        let _ = write!(xml, " displayUnit=\"{}\"", escape(display_unit));
     }
     if let Some(min) = variable.min {
         let _ = write!(xml, " min=\"{}\"", format_real(min));
@@ -173,7 +189,27 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
                 let _ = write!(xml, " {symbol}=\"{exponent}\"");
             }
         }
-        xml.push_str("/>\n    </Unit>\n");
+        xml.push_str("/>\n");
+        let mut display_units: Vec<&str> = table
+            .variables()
+            .iter()
+            .filter(|v| v.unit == Some(unit))
+            .filter_map(|v| v.display_unit)
+            .collect();
+        display_units.sort_unstable();
+        display_units.dedup();
+        for display_unit in display_units {
+            let factor = display_factor(unit, display_unit).unwrap_or_else(|| {
+                panic!("{display_unit:?} is not a display unit of {unit:?} in the export layer's unit table")
+            });
+            let _ = writeln!(
+                xml,
+                "      <DisplayUnit name=\"{}\" factor=\"{}\"/>",
+                escape(display_unit),
+                format_real(factor)
+            );
+        }
+        xml.push_str("    </Unit>\n");
     }
     xml.push_str("  </UnitDefinitions>\n");
 
@@ -242,7 +278,20 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
 
 /// Checks the table against FMI's rules that the builder cannot enforce by construction.
 pub fn check_table<M: Model>(table: &VariableTable<M>) -> Result<(), String> {
+    let defaults = M::new();
     for variable in table.variables() {
+        if let Some(display_unit) = variable.display_unit
+            && variable
+                .unit
+                .is_none_or(|unit| display_factor(unit, display_unit).is_none())
+        {
+            return Err(format!(
+                "{}: display unit {display_unit:?} is not a display unit of its unit {:?} in the export layer's unit table",
+                variable.name, variable.unit
+            ));
+        }
+        check_range(variable, &defaults)?;
+        check_dependencies(table, variable)?;
         if let Some(unit) = variable.unit
             && !is_known_unit(unit)
         {
@@ -265,4 +314,82 @@ pub fn check_table<M: Model>(table: &VariableTable<M>) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// `min <= start <= max`, on Reals and Integers only.
+fn check_range<M>(variable: &Variable<M>, defaults: &M) -> Result<(), String> {
+    if variable.min.is_none() && variable.max.is_none() {
+        return Ok(());
+    }
+    let start = match variable.access {
+        Access::Real { get, .. } => get(defaults, variable.element),
+        Access::Integer { get, .. } => f64::from(get(defaults)),
+        Access::Boolean { .. } => {
+            return Err(format!("{}: a Boolean has no min or max", variable.name));
+        }
+    };
+    let (min, max) = (
+        variable.min.unwrap_or(f64::NEG_INFINITY),
+        variable.max.unwrap_or(f64::INFINITY),
+    );
+    if min.is_nan() || max.is_nan() || min > max {
+        return Err(format!("{}: min {min} is above max {max}", variable.name));
+    }
+    if variable.has_start() && !(min..=max).contains(&start) {
+        return Err(format!(
+            "{}: the start value {start} is outside min {min} .. max {max}",
+            variable.name
+        ));
+    }
+    Ok(())
+}
+
+/// Every input an output's dependencies name is an input of the table, and a per-element
+/// list has one entry per element.
+fn check_dependencies<M>(table: &VariableTable<M>, output: &Variable<M>) -> Result<(), String> {
+    fn named_inputs<M>(
+        table: &VariableTable<M>,
+        output: &Variable<M>,
+        dependencies: Dependencies,
+    ) -> Result<(), String> {
+        match dependencies {
+            Dependencies::None | Dependencies::AllInputs => Ok(()),
+            Dependencies::PerElement(elements) if elements.len() != output.shape.element_count() => {
+                Err(format!(
+                    "{}: {} per-element dependencies for {} elements",
+                    output.name,
+                    elements.len(),
+                    output.shape.element_count()
+                ))
+            }
+            Dependencies::PerElement(elements) => elements
+                .iter()
+                .try_for_each(|d| named_inputs(table, output, *d)),
+            Dependencies::Inputs(inputs) => inputs.iter().try_for_each(|input| {
+                let name = input.declared_name();
+                let found = table.variables().iter().any(|v| {
+                    v.causality == Causality::Input
+                        && match input {
+                            Input::Element(_) => v.name == name,
+                            _ => v.declared_name == name,
+                        }
+                });
+                if found {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "{}: depends on {name}, which is not an input",
+                        output.name
+                    ))
+                }
+            }),
+        }
+    }
+    if output.causality != Causality::Output && output.dependencies != Dependencies::AllInputs {
+        return Err(format!(
+            "{}: only outputs declare dependencies",
+            output.name
+        ));
+    }
+    named_inputs(table, output, output.dependencies)
 }

@@ -12,12 +12,11 @@ pub enum Causality {
     Local,
 }
 
-/// `variability` of a scalar variable.
+/// `variability` of a scalar variable: the ones the builder declares (no constants, no
+/// tunable parameters: every parameter of these models is checked once, at initialization).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variability {
-    Constant,
     Fixed,
-    Tunable,
     Discrete,
     Continuous,
 }
@@ -45,9 +44,7 @@ impl Causality {
 impl Variability {
     pub fn name(self) -> &'static str {
         match self {
-            Variability::Constant => "constant",
             Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
             Variability::Discrete => "discrete",
             Variability::Continuous => "continuous",
         }
@@ -64,16 +61,70 @@ impl Initial {
     }
 }
 
-/// Which inputs an output depends on directly (`<ModelStructure><Outputs>`).
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// Which inputs an output depends on directly (`<ModelStructure><Outputs>`). It must hold
+/// for every parameter value: a term that a parameter can switch off still counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Dependencies {
     /// Depends on the state only: no direct feedthrough (`dependencies=""`).
     None,
     /// Depends on every input.
     AllInputs,
-    /// Depends on the inputs whose names start with one of these base names (`"y"` covers
-    /// `y[1]`..`y[3]`, not `y_dot[1]`).
-    Inputs(&'static [&'static str]),
+    /// Every element of the output depends on these inputs.
+    Inputs(&'static [Input]),
+    /// Element `i` of the output has the dependencies `[i]` (one entry per element).
+    PerElement(&'static [Dependencies]),
+}
+
+/// Inputs that an element of an output depends on, named by their declared name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Input {
+    /// Every element of the input (`All("w")`: `w[1]`..`w[3]`; a scalar by its name).
+    All(&'static str),
+    /// The input's element with the output element's index (`y[i]` for `u[i]`).
+    SameElement(&'static str),
+    /// Row `i` of a matrix input, for output element `i` (`R[i,1]`..`R[i,3]` for `u[i]`).
+    SameRow(&'static str),
+    /// One element, by its full name (`"R[3,2]"`).
+    Element(&'static str),
+}
+
+impl Input {
+    /// The declared name this entry refers to.
+    pub fn declared_name(self) -> &'static str {
+        match self {
+            Input::All(name)
+            | Input::SameElement(name)
+            | Input::SameRow(name)
+            | Input::Element(name) => name,
+        }
+    }
+
+    /// Whether output element `element` depends on `input` through this entry.
+    fn covers<M>(self, element: usize, input: &Variable<M>) -> bool {
+        match self {
+            Input::All(name) => input.declared_name == name,
+            Input::SameElement(name) => input.declared_name == name && input.element == element,
+            Input::SameRow(name) => {
+                input.declared_name == name
+                    && matches!(input.shape, Shape::Matrix(_, columns) if input.element / columns == element)
+            }
+            Input::Element(name) => input.name == name,
+        }
+    }
+}
+
+impl Dependencies {
+    /// Whether output element `element` depends on `input`.
+    fn cover<M>(self, element: usize, input: &Variable<M>) -> bool {
+        match self {
+            Dependencies::None => false,
+            Dependencies::AllInputs => true,
+            Dependencies::Inputs(inputs) => inputs.iter().any(|i| i.covers(element, input)),
+            Dependencies::PerElement(elements) => elements
+                .get(element)
+                .is_some_and(|d| d.cover(element, input)),
+        }
+    }
 }
 
 /// How a variable's value is read and written: plain function pointers, so the table is
@@ -121,12 +172,19 @@ impl BaseType {
 
 /// One FMI scalar variable.
 pub struct Variable<M> {
+    /// The FMI name: `declared_name` with the element's index (`R[2,3]`).
     pub name: String,
+    /// The name of the declaration this variable is an element of (`R`).
+    pub declared_name: &'static str,
+    /// The declaration's shape; `element` is the position in it.
+    pub shape: Shape,
     pub description: String,
     pub causality: Causality,
     pub variability: Variability,
     pub initial: Option<Initial>,
     pub unit: Option<&'static str>,
+    /// The unit an importer shows the value in (`deg` for an angle in `rad`).
+    pub display_unit: Option<&'static str>,
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub dependencies: Dependencies,
@@ -176,6 +234,15 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// The number of scalar variables.
+    pub fn element_count(self) -> usize {
+        match self {
+            Shape::Scalar => 1,
+            Shape::Vector(n) => n,
+            Shape::Matrix(rows, cols) => rows * cols,
+        }
+    }
+
     fn elements(self) -> Vec<(String, usize)> {
         match self {
             Shape::Scalar => vec![(String::new(), 0)],
@@ -199,6 +266,7 @@ pub struct Declaration<M> {
     variability: Variability,
     initial: Option<Initial>,
     unit: Option<&'static str>,
+    display_unit: Option<&'static str>,
     min: Option<f64>,
     max: Option<f64>,
     dependencies: Dependencies,
@@ -215,6 +283,7 @@ impl<M> Declaration<M> {
             variability: Variability::Continuous,
             initial: None,
             unit: None,
+            display_unit: None,
             min: None,
             max: None,
             dependencies: Dependencies::AllInputs,
@@ -257,10 +326,12 @@ impl<M> Declaration<M> {
         self
     }
 
-    /// A parameter that may also change between communication steps.
-    pub fn tunable_parameter(mut self) -> Self {
-        self.causality = Causality::Parameter;
-        self.variability = Variability::Tunable;
+    /// A quantity computed from the parameters alone (`initial="calculated"`), readable
+    /// from initialization on.
+    pub fn calculated_parameter(mut self) -> Self {
+        self.causality = Causality::CalculatedParameter;
+        self.variability = Variability::Fixed;
+        self.initial = Some(Initial::Calculated);
         self
     }
 
@@ -300,11 +371,20 @@ impl<M> Declaration<M> {
         self
     }
 
+    /// The unit importers show the value in; it must be a display unit of `unit` in the
+    /// export layer's unit table (`deg` of `rad`).
+    pub fn display_unit(mut self, display_unit: &'static str) -> Self {
+        self.display_unit = Some(display_unit);
+        self
+    }
+
+    /// The smallest value the model accepts; `fmi2SetReal`/`fmi2SetInteger` refuse less.
     pub fn min(mut self, min: f64) -> Self {
         self.min = Some(min);
         self
     }
 
+    /// The largest value the model accepts; `fmi2SetReal`/`fmi2SetInteger` refuse more.
     pub fn max(mut self, max: f64) -> Self {
         self.max = Some(max);
         self
@@ -379,14 +459,17 @@ impl<M> VariableTable<M> {
             );
             self.variables.push(Variable {
                 name,
+                declared_name: declaration.name,
+                shape: declaration.shape,
                 description: declaration.description.to_owned(),
                 causality: declaration.causality,
                 variability: declaration.variability,
                 initial: declaration.initial,
                 unit: declaration.unit,
+                display_unit: declaration.display_unit,
                 min: declaration.min,
                 max: declaration.max,
-                dependencies: declaration.dependencies.clone(),
+                dependencies: declaration.dependencies,
                 element,
                 access: declaration.access,
             });
@@ -421,16 +504,6 @@ impl<M> VariableTable<M> {
 
     /// Whether `output` directly depends on `input`.
     pub fn depends_on(&self, output: &Variable<M>, input: &Variable<M>) -> bool {
-        if input.causality != Causality::Input {
-            return false;
-        }
-        match &output.dependencies {
-            Dependencies::None => false,
-            Dependencies::AllInputs => true,
-            Dependencies::Inputs(bases) => bases.iter().any(|base| {
-                input.name == *base
-                    || (input.name.starts_with(base) && input.name[base.len()..].starts_with('['))
-            }),
-        }
+        input.causality == Causality::Input && output.dependencies.cover(output.element, input)
     }
 }

@@ -7,6 +7,7 @@ use fmi2_export::ffi::Status;
 use fmi2_export::instance::Instance;
 use fmi2_export::logging::Logger;
 use fmi2_export::state::{self, Phase, Snapshot};
+use fmi2_export::variables::Input;
 use fmi2_export::{
     Declaration, DefaultExperiment, Dependencies, Fmu, Model, ModelInfo, Shape, StepOutcome,
     VariableTable,
@@ -73,7 +74,7 @@ impl Model for Decay {
             )
             .add(
                 Declaration::real("y", Shape::Scalar, "output", |s: &Self, _| s.output)
-                    .output(Dependencies::Inputs(&["u"]))
+                    .output(Dependencies::Inputs(&[Input::All("u")]))
                     .unit("m"),
             )
             .add(

@@ -1,15 +1,15 @@
 //! `QuadrotorTool`: the plant, a rigid body on SE(3) carrying the tool, (1), (2), (4).
 
-use fmi2_export::{
-    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
-    VariableTable,
-};
+use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, StepOutcome, VariableTable};
 use nalgebra::{Matrix3, Vector3};
 use quadtool_core::plant::{self, PlantInputs, PlantParameters, PlantState};
 use quadtool_core::so3;
 use serde::{Deserialize, Serialize};
 
-use crate::common::{MATRIX, PLANT_VEHICLE, VECTOR, element, refusal};
+use crate::common::{
+    ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, DEGREES, Elements, PLANT_VEHICLE, ROTATION,
+    TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR, model_info, parameter, refusal,
+};
 
 /// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
 const MAX_SUB_STEPS: u64 = 10_000_000;
@@ -45,16 +45,12 @@ impl QuadrotorTool {
 }
 
 impl Model for QuadrotorTool {
-    const INFO: ModelInfo = ModelInfo {
-        model_identifier: "QuadrotorTool",
-        description: "Quadrotor with a rigidly attached tool (Lee & Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 10.0,
-            step_size: 1e-3,
-        },
-        documentation_html: include_str!("../doc/QuadrotorTool.html"),
-    };
+    const INFO: ModelInfo = model_info(
+        "QuadrotorTool",
+        "Quadrotor with a rigidly attached tool (Lee & Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4",
+        10.0,
+        include_str!("../doc/QuadrotorTool.html"),
+    );
 
     fn new() -> Self {
         let mut model = QuadrotorTool {
@@ -73,44 +69,45 @@ impl Model for QuadrotorTool {
         declare_vehicle!(table, QuadrotorTool, parameters, PLANT_VEHICLE);
         table
             .add(
-                Declaration::real("roll_start", Shape::Scalar, "Initial roll angle (ZYX Euler)", |s: &Self, _| s.attitude_start[0])
-                    .parameter()
-                    .unit("rad")
-                    .set_real(|s, _, v| s.set_attitude_start(0, v)),
+                parameter("roll_start", "Initial roll angle (ZYX Euler)", |s: &Self, _| s.attitude_start[0], |s, _, v| {
+                    s.set_attitude_start(0, v)
+                })
+                .unit("rad")
+                .display_unit(DEGREES),
             )
             .add(
-                Declaration::real("pitch_start", Shape::Scalar, "Initial pitch angle (ZYX Euler)", |s: &Self, _| s.attitude_start[1])
-                    .parameter()
-                    .unit("rad")
-                    .set_real(|s, _, v| s.set_attitude_start(1, v)),
+                parameter("pitch_start", "Initial pitch angle (ZYX Euler)", |s: &Self, _| s.attitude_start[1], |s, _, v| {
+                    s.set_attitude_start(1, v)
+                })
+                .unit("rad")
+                .display_unit(DEGREES),
             )
             .add(
-                Declaration::real("yaw_start", Shape::Scalar, "Initial yaw angle (ZYX Euler)", |s: &Self, _| s.attitude_start[2])
-                    .parameter()
-                    .unit("rad")
-                    .set_real(|s, _, v| s.set_attitude_start(2, v)),
+                parameter("yaw_start", "Initial yaw angle (ZYX Euler)", |s: &Self, _| s.attitude_start[2], |s, _, v| {
+                    s.set_attitude_start(2, v)
+                })
+                .unit("rad")
+                .display_unit(DEGREES),
             )
             .add(
-                Declaration::real(
+                parameter(
                     "max_angular_rate",
-                    Shape::Scalar,
                     "Escape threshold: |w| above it ends the simulation with fmi2Discard and diverged = true",
                     |s: &Self, _| s.parameters.max_angular_rate,
+                    |s, _, v| s.parameters.max_angular_rate = v,
                 )
-                .parameter()
                 .unit("rad/s")
-                .set_real(|s, _, v| s.parameters.max_angular_rate = v),
+                .min(0.0),
             )
             .add(
-                Declaration::real(
+                parameter(
                     "max_internal_step",
-                    Shape::Scalar,
                     "Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this",
                     |s: &Self, _| s.parameters.max_internal_step,
+                    |s, _, v| s.parameters.max_internal_step = v,
                 )
-                .parameter()
                 .unit("s")
-                .set_real(|s, _, v| s.parameters.max_internal_step = v),
+                .min(plant::MIN_INTERNAL_STEP),
             )
             .add(
                 Declaration::real("lambda", Shape::Scalar, "Thrust, along -D of {B}", |s: &Self, _| s.inputs.thrust)
@@ -124,18 +121,8 @@ impl Model for QuadrotorTool {
                     .unit("N.m")
                     .set_real(|s, i, v| s.inputs.torque[i] = v),
             )
-            .add(
-                Declaration::real("f_e", VECTOR, "Worksite force on the tool tip, in {O}", |s: &Self, i| s.inputs.contact_force[i])
-                    .input()
-                    .unit("N")
-                    .set_real(|s, i, v| s.inputs.contact_force[i] = v),
-            )
-            .add(
-                Declaration::real("tau_e", VECTOR, "Worksite torque on the tool, in {O}", |s: &Self, i| s.inputs.contact_torque[i])
-                    .input()
-                    .unit("N.m")
-                    .set_real(|s, i, v| s.inputs.contact_torque[i] = v),
-            )
+            .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
+            .add(input!(CONTACT_TORQUE, Self, inputs.contact_torque))
             .add(
                 Declaration::real("x", VECTOR, "Centre-of-mass position, in {O} (NED)", |s: &Self, i| s.state.position[i])
                     .state_output()
@@ -149,41 +136,43 @@ impl Model for QuadrotorTool {
                     .set_real(|s, i, v| s.state.velocity[i] = v),
             )
             .add(
-                Declaration::real("w", VECTOR, "Angular velocity of {B} relative to {O}, in {B}", |s: &Self, i| {
-                    s.state.angular_velocity[i]
-                })
-                .state_output()
-                .unit("rad/s")
-                .set_real(|s, i, v| s.state.angular_velocity[i] = v),
+                ANGULAR_VELOCITY
+                    .declaration(|s: &Self, i| s.state.angular_velocity[i])
+                    .state_output()
+                    .set_real(|s, i, v| s.state.angular_velocity[i] = v),
             )
             .add(
-                Declaration::real("R", MATRIX, "Rotation from {B} to {O}, row-major", |s: &Self, i| element(&s.outputs.rotation, i))
+                ROTATION
+                    .declaration(|s: &Self, i| s.outputs.rotation.at(i))
                     .output(Dependencies::None),
             )
             .add(
-                Declaration::real("y", VECTOR, "Tool-tip position y = x + R d, in {O}", |s: &Self, i| s.outputs.tool_tip_position[i])
-                    .output(Dependencies::None)
-                    .unit("m"),
+                TOOL_TIP_POSITION
+                    .declaration(|s: &Self, i| s.outputs.tool_tip_position[i])
+                    .output(Dependencies::None),
             )
             .add(
-                Declaration::real("y_dot", VECTOR, "Tool-tip velocity, in {O}", |s: &Self, i| s.outputs.tool_tip_velocity[i])
-                    .output(Dependencies::None)
-                    .unit("m/s"),
+                TOOL_TIP_VELOCITY
+                    .declaration(|s: &Self, i| s.outputs.tool_tip_velocity[i])
+                    .output(Dependencies::None),
             )
             .add(
                 Declaration::real("roll", Shape::Scalar, "Roll angle (ZYX Euler) of R", |s: &Self, _| s.outputs.roll)
                     .output(Dependencies::None)
-                    .unit("rad"),
+                    .unit("rad")
+                    .display_unit(DEGREES),
             )
             .add(
                 Declaration::real("pitch", Shape::Scalar, "Pitch angle (ZYX Euler) of R", |s: &Self, _| s.outputs.pitch)
                     .output(Dependencies::None)
-                    .unit("rad"),
+                    .unit("rad")
+                    .display_unit(DEGREES),
             )
             .add(
                 Declaration::real("yaw", Shape::Scalar, "Yaw angle (ZYX Euler) of R", |s: &Self, _| s.outputs.yaw)
                     .output(Dependencies::None)
-                    .unit("rad"),
+                    .unit("rad")
+                    .display_unit(DEGREES),
             )
             .add(
                 Declaration::boolean(

@@ -1,15 +1,38 @@
 //! `ToolRotator`: the tool-rotation laws of Sec. 4.2, (17)-(20).
 
-use fmi2_export::{
-    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
-    VariableTable,
-};
+use std::f64::consts::FRAC_PI_2;
+
+use fmi2_export::variables::Input;
+use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, StepOutcome, VariableTable};
 use quadtool_core::rotator::{
     self, RotationAxis, RotatorInputs, RotatorOutputs, RotatorParameters,
 };
 use serde::{Deserialize, Serialize};
 
-use crate::common::{CONTROLLER_VEHICLE, VECTOR, refusal};
+use crate::common::{
+    ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, CONTROLLER_VEHICLE, DEGREES, ROTATION, VECTOR,
+    model_info, parameter, refusal,
+};
+
+/// The elements of `R` that the measured angle reads: `R[3,2]`, `R[3,3]` about N,
+/// `R[1,3]`, `R[1,1]` about E (`RotationAxis::angle`).
+const ANGLE_INPUTS: &[Input] = &[
+    Input::Element("R[1,1]"),
+    Input::Element("R[1,3]"),
+    Input::Element("R[3,2]"),
+    Input::Element("R[3,3]"),
+];
+
+/// The thrust of (17) and (20): the measured angle and the rate about the axis, `w[1]`
+/// about N, `w[2]` about E.
+const THRUST_INPUTS: &[Input] = &[
+    Input::Element("R[1,1]"),
+    Input::Element("R[1,3]"),
+    Input::Element("R[3,2]"),
+    Input::Element("R[3,3]"),
+    Input::Element("w[1]"),
+    Input::Element("w[2]"),
+];
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ToolRotator {
@@ -29,16 +52,12 @@ impl ToolRotator {
 }
 
 impl Model for ToolRotator {
-    const INFO: ModelInfo = ModelInfo {
-        model_identifier: "ToolRotator",
-        description: "Tool-rotation laws of Lee & Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 10.0,
-            step_size: 1e-3,
-        },
-        documentation_html: include_str!("../doc/ToolRotator.html"),
-    };
+    const INFO: ModelInfo = model_info(
+        "ToolRotator",
+        "Tool-rotation laws of Lee & Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)",
+        10.0,
+        include_str!("../doc/ToolRotator.html"),
+    );
 
     fn new() -> Self {
         let parameters = RotatorParameters::default();
@@ -54,78 +73,78 @@ impl Model for ToolRotator {
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
-        table.add(
-            Declaration::integer("axis", "Rotation axis: 1 = N-axis (screwdriver, (17)-(19)), 2 = E-axis (vertical jack, (20))", |s: &Self| {
-                s.axis
-            })
-            .parameter()
-            .set_integer(|s, v| s.axis = v),
-        );
-        let parameter = |name,
-                         description,
-                         unit: Option<&'static str>,
-                         get: fn(&Self, usize) -> f64,
-                         set: fn(&mut Self, usize, f64)| {
-            let declaration = Declaration::real(name, Shape::Scalar, description, get)
-                .parameter()
-                .set_real(set);
-            match unit {
-                Some(unit) => declaration.unit(unit),
-                None => declaration,
-            }
-        };
         table
-            .add(parameter(
-                "theta_max",
-                "Amplitude of the desired angle theta_d = theta_max sin(omega t) (18), in (0, pi/2)",
-                Some("rad"),
-                |s, _| s.parameters.theta_max,
-                |s, _, v| s.parameters.theta_max = v,
-            ))
-            .add(parameter(
-                "omega_ratio",
-                "Frequency of theta_d as a multiple of omega_n = sqrt(g/|d3|) (1: the paper's (18))",
-                None,
-                |s, _| s.parameters.omega_ratio,
-                |s, _, v| s.parameters.omega_ratio = v,
-            ));
+            .add(
+                Declaration::integer(
+                    "axis",
+                    "Rotation axis: 1 = N-axis (screwdriver, (17)-(19)), 2 = E-axis (vertical jack, (20))",
+                    |s: &Self| s.axis,
+                )
+                .parameter()
+                .min(1.0)
+                .max(2.0)
+                .set_integer(|s, v| s.axis = v),
+            )
+            .add(
+                parameter(
+                    "theta_max",
+                    "Amplitude of the desired angle theta_d = theta_max sin(omega t) (18), in (0, pi/2)",
+                    |s: &Self, _| s.parameters.theta_max,
+                    |s, _, v| s.parameters.theta_max = v,
+                )
+                .unit("rad")
+                .display_unit(DEGREES)
+                .min(0.0)
+                .max(FRAC_PI_2),
+            )
+            .add(
+                parameter(
+                    "omega_ratio",
+                    "Frequency of theta_d as a multiple of omega_n = sqrt(g/|d3|) (1: the paper's (18))",
+                    |s: &Self, _| s.parameters.omega_ratio,
+                    |s, _, v| s.parameters.omega_ratio = v,
+                )
+                .min(0.0),
+            );
         declare_vehicle!(table, ToolRotator, parameters, CONTROLLER_VEHICLE);
         table
-            .add(parameter(
-                "alpha",
-                "Angular-rate gain of the attitude torque (19)",
-                Some("1/s"),
-                |s, _| s.parameters.alpha,
-                |s, _, v| s.parameters.alpha = v,
-            ))
-            .add(parameter(
-                "beta",
-                "Angle gain of the attitude torque (19)",
-                Some("1/s2"),
-                |s, _| s.parameters.beta,
-                |s, _, v| s.parameters.beta = v,
-            ))
+            .add(
+                parameter("alpha", "Angular-rate gain of the attitude torque (19)", |s: &Self, _| s.parameters.alpha, |s, _, v| {
+                    s.parameters.alpha = v
+                })
+                .unit("1/s")
+                .min(0.0),
+            )
+            .add(
+                parameter("beta", "Angle gain of the attitude torque (19)", |s: &Self, _| s.parameters.beta, |s, _, v| {
+                    s.parameters.beta = v
+                })
+                .unit("1/s2")
+                .min(0.0),
+            )
             .add(parameter(
                 "force_sensor_gain",
                 "The sensors read force_sensor_gain * f_e and * tau_e (1 = exact); the reaction tau_c (4) is compensated from the readings",
-                None,
-                |s, _| s.parameters.force_sensor_gain,
+                |s: &Self, _| s.parameters.force_sensor_gain,
                 |s, _, v| s.parameters.force_sensor_gain = v,
             ))
-            .add(rotation_input!(Self))
-            .add(angular_velocity_input!(Self))
-            .add(contact_force_input!(Self))
             .add(
-                Declaration::real("tau_e", VECTOR, "Worksite torque on the tool, in {O}, before the sensor gain", |s: &Self, i| {
-                    s.inputs.contact_torque[i]
-                })
-                .input()
-                .unit("N.m")
-                .set_real(|s, i, v| s.inputs.contact_torque[i] = v),
+                Declaration::real(
+                    "omega_n",
+                    Shape::Scalar,
+                    "Natural frequency sqrt(g/|d3|) of the internal pendulum mode",
+                    |s: &Self, _| s.parameters.natural_frequency(),
+                )
+                .calculated_parameter()
+                .unit("rad/s"),
             )
+            .add(input!(ROTATION, Self, inputs.rotation))
+            .add(input!(ANGULAR_VELOCITY, Self, inputs.angular_velocity))
+            .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
+            .add(input!(CONTACT_TORQUE, Self, inputs.contact_torque))
             .add(
                 Declaration::real("lambda", Shape::Scalar, "Thrust command: row 3 of (17) or of (20)", |s: &Self, _| s.outputs.thrust)
-                    .output(Dependencies::Inputs(&["R", "w"]))
+                    .output(Dependencies::Inputs(THRUST_INPUTS))
                     .unit("N"),
             )
             .add(
@@ -135,20 +154,15 @@ impl Model for ToolRotator {
             )
             .add(
                 Declaration::real("theta", Shape::Scalar, "Measured tool angle about the chosen axis, from R", |s: &Self, _| s.outputs.theta)
-                    .output(Dependencies::Inputs(&["R"]))
-                    .unit("rad"),
+                    .output(Dependencies::Inputs(ANGLE_INPUTS))
+                    .unit("rad")
+                    .display_unit(DEGREES),
             )
             .add(
                 Declaration::real("theta_d", Shape::Scalar, "Desired tool angle theta_max sin(omega t) (18)", |s: &Self, _| s.outputs.theta_d)
                     .output(Dependencies::None)
-                    .unit("rad"),
-            )
-            .add(
-                Declaration::real("omega_n", Shape::Scalar, "Natural frequency sqrt(g/|d3|) of the internal pendulum mode", |s: &Self, _| {
-                    s.outputs.omega_n
-                })
-                .output(Dependencies::None)
-                .unit("rad/s"),
+                    .unit("rad")
+                    .display_unit(DEGREES),
             );
     }
 

@@ -1,14 +1,16 @@
 //! `ToolTipTracker`: the tool-tip tracking law of Sec. 4.1, (14), (8), (15).
 
-use fmi2_export::{
-    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
-    VariableTable,
-};
+use fmi2_export::variables::Input;
+use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, StepOutcome, VariableTable};
 use nalgebra::Vector3;
 use quadtool_core::tracker::{self, TrackerInputs, TrackerOutputs, TrackerParameters};
 use serde::{Deserialize, Serialize};
 
-use crate::common::{CONTROLLER_VEHICLE, VECTOR, refusal};
+use crate::common::{
+    ANGULAR_VELOCITY, CONTACT_FORCE, CONTROLLER_VEHICLE, REFERENCE_ACCELERATION,
+    REFERENCE_POSITION, REFERENCE_VELOCITY, ROTATION, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR,
+    model_info, parameter, refusal,
+};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ToolTipTracker {
@@ -22,16 +24,12 @@ pub struct ToolTipTracker {
 }
 
 impl Model for ToolTipTracker {
-    const INFO: ModelInfo = ModelInfo {
-        model_identifier: "ToolTipTracker",
-        description: "Tool-tip trajectory tracking law of Lee & Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 20.0,
-            step_size: 1e-3,
-        },
-        documentation_html: include_str!("../doc/ToolTipTracker.html"),
-    };
+    const INFO: ModelInfo = model_info(
+        "ToolTipTracker",
+        "Tool-tip trajectory tracking law of Lee & Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)",
+        20.0,
+        include_str!("../doc/ToolTipTracker.html"),
+    );
 
     fn new() -> Self {
         let mut model = ToolTipTracker {
@@ -47,88 +45,67 @@ impl Model for ToolTipTracker {
 
     fn declare_variables(table: &mut VariableTable<Self>) {
         declare_vehicle!(table, ToolTipTracker, parameters, CONTROLLER_VEHICLE);
-        let gain = |name,
-                    description,
-                    unit,
-                    get: fn(&Self, usize) -> f64,
-                    set: fn(&mut Self, usize, f64)| {
-            Declaration::real(name, Shape::Scalar, description, get)
-                .parameter()
-                .unit(unit)
-                .set_real(set)
-        };
         table
-            .add(gain("k", "Position gain of the desired force (14)", "N/m", |s, _| s.parameters.position_gain, |s, _, v| {
-                s.parameters.position_gain = v
-            }))
-            .add(gain("b", "Velocity gain of the desired force (14)", "N.s/m", |s, _| s.parameters.velocity_gain, |s, _, v| {
-                s.parameters.velocity_gain = v
-            }))
-            .add(gain("alpha", "Angular-rate gain alpha of the attitude torque (15)", "1/s", |s, _| s.parameters.rate_gain, |s, _, v| {
-                s.parameters.rate_gain = v
-            }))
-            .add(gain("beta", "Angular damping beta of the attitude torque (15)", "N.m.s", |s, _| s.parameters.angular_damping, |s, _, v| {
-                s.parameters.angular_damping = v
-            }))
             .add(
-                Declaration::real(
-                    "force_sensor_gain",
-                    Shape::Scalar,
-                    "The force sensor reads force_sensor_gain * f_e (1 = exact); the reading is cancelled in (14)",
-                    |s: &Self, _| s.parameters.force_sensor_gain,
-                )
-                .parameter()
-                .set_real(|s, _, v| s.parameters.force_sensor_gain = v),
-            )
-            .add(gain(
-                "yaw_acceleration",
-                "Desired yaw angular acceleration w_dot_d[3], kept in row 2 of the allocation (8)",
-                "rad/s2",
-                |s, _| s.parameters.yaw_acceleration,
-                |s, _, v| s.parameters.yaw_acceleration = v,
-            ))
-            .add(gain(
-                "swing_damping",
-                "Swing damping c beyond the paper: adds c m (x_dot - y_dot) to the desired force (14), damping the centre of mass's swing about the tool tip; 0 = the paper's law",
-                "1/s",
-                |s, _| s.parameters.swing_damping,
-                |s, _, v| s.parameters.swing_damping = v,
-            ))
-            .add(
-                Declaration::real("y", VECTOR, "Measured tool-tip position, in {O}", |s: &Self, i| s.inputs.tool_tip_position[i])
-                    .input()
-                    .unit("m")
-                    .set_real(|s, i, v| s.inputs.tool_tip_position[i] = v),
-            )
-            .add(
-                Declaration::real("y_dot", VECTOR, "Measured tool-tip velocity, in {O}", |s: &Self, i| s.inputs.tool_tip_velocity[i])
-                    .input()
-                    .unit("m/s")
-                    .set_real(|s, i, v| s.inputs.tool_tip_velocity[i] = v),
-            )
-            .add(rotation_input!(Self))
-            .add(angular_velocity_input!(Self))
-            .add(
-                Declaration::real("y_d", VECTOR, "Desired tool-tip position, in {O}", |s: &Self, i| s.inputs.reference_position[i])
-                    .input()
-                    .unit("m")
-                    .set_real(|s, i, v| s.inputs.reference_position[i] = v),
-            )
-            .add(
-                Declaration::real("y_d_dot", VECTOR, "Desired tool-tip velocity, in {O}", |s: &Self, i| s.inputs.reference_velocity[i])
-                    .input()
-                    .unit("m/s")
-                    .set_real(|s, i, v| s.inputs.reference_velocity[i] = v),
-            )
-            .add(
-                Declaration::real("y_d_ddot", VECTOR, "Desired tool-tip acceleration, in {O}", |s: &Self, i| {
-                    s.inputs.reference_acceleration[i]
+                parameter("k", "Position gain of the desired force (14)", |s: &Self, _| s.parameters.position_gain, |s, _, v| {
+                    s.parameters.position_gain = v
                 })
-                .input()
-                .unit("m/s2")
-                .set_real(|s, i, v| s.inputs.reference_acceleration[i] = v),
+                .unit("N/m")
+                .min(0.0),
             )
-            .add(contact_force_input!(Self))
+            .add(
+                parameter("b", "Velocity gain of the desired force (14)", |s: &Self, _| s.parameters.velocity_gain, |s, _, v| {
+                    s.parameters.velocity_gain = v
+                })
+                .unit("N.s/m")
+                .min(0.0),
+            )
+            .add(
+                parameter("alpha", "Angular-rate gain alpha of the attitude torque (15)", |s: &Self, _| s.parameters.rate_gain, |s, _, v| {
+                    s.parameters.rate_gain = v
+                })
+                .unit("1/s")
+                .min(0.0),
+            )
+            .add(
+                parameter("beta", "Angular damping beta of the attitude torque (15)", |s: &Self, _| s.parameters.angular_damping, |s, _, v| {
+                    s.parameters.angular_damping = v
+                })
+                .unit("N.m.s")
+                .min(0.0),
+            )
+            .add(parameter(
+                "force_sensor_gain",
+                "The force sensor reads force_sensor_gain * f_e (1 = exact); the reading is cancelled in (14)",
+                |s: &Self, _| s.parameters.force_sensor_gain,
+                |s, _, v| s.parameters.force_sensor_gain = v,
+            ))
+            .add(
+                parameter(
+                    "yaw_acceleration",
+                    "Desired yaw angular acceleration w_dot_d[3], kept in row 2 of the allocation (8)",
+                    |s: &Self, _| s.parameters.yaw_acceleration,
+                    |s, _, v| s.parameters.yaw_acceleration = v,
+                )
+                .unit("rad/s2"),
+            )
+            .add(
+                parameter(
+                    "swing_damping",
+                    "Swing damping c beyond the paper: adds c m (x_dot - y_dot) to the desired force (14), damping the centre of mass's swing about the tool tip; 0 = the paper's law",
+                    |s: &Self, _| s.parameters.swing_damping,
+                    |s, _, v| s.parameters.swing_damping = v,
+                )
+                .unit("1/s"),
+            )
+            .add(input!(TOOL_TIP_POSITION, Self, inputs.tool_tip_position))
+            .add(input!(TOOL_TIP_VELOCITY, Self, inputs.tool_tip_velocity))
+            .add(input!(ROTATION, Self, inputs.rotation))
+            .add(input!(ANGULAR_VELOCITY, Self, inputs.angular_velocity))
+            .add(input!(REFERENCE_POSITION, Self, inputs.reference_position))
+            .add(input!(REFERENCE_VELOCITY, Self, inputs.reference_velocity))
+            .add(input!(REFERENCE_ACCELERATION, Self, inputs.reference_acceleration))
+            .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
             .add(
                 Declaration::real("lambda", Shape::Scalar, "Thrust command, from (8)", |s: &Self, _| s.outputs.thrust)
                     .output(Dependencies::AllInputs)
@@ -140,20 +117,43 @@ impl Model for ToolTipTracker {
                     .unit("N.m"),
             )
             .add(
-                Declaration::real("w_dot_d", VECTOR, "Desired angular acceleration, from (8), in {B}", |s: &Self, i| {
-                    s.outputs.desired_angular_acceleration[i]
-                })
-                .output(Dependencies::AllInputs)
+                Declaration::real(
+                    "w_dot_d",
+                    VECTOR,
+                    "Desired angular acceleration, from (8), in {B}; w_dot_d[3] = yaw_acceleration",
+                    |s: &Self, i| s.outputs.desired_angular_acceleration[i],
+                )
+                .output(Dependencies::PerElement(&[
+                    Dependencies::AllInputs,
+                    Dependencies::AllInputs,
+                    Dependencies::None,
+                ]))
                 .unit("rad/s2"),
             )
             .add(
-                Declaration::real("u", VECTOR, "Desired tool-tip force (14), in {O}", |s: &Self, i| s.outputs.desired_force[i])
-                    .output(Dependencies::Inputs(&["y", "y_dot", "y_d", "y_d_dot", "y_d_ddot", "f_e"]))
-                    .unit("N"),
+                Declaration::real(
+                    "u",
+                    VECTOR,
+                    "Tool-tip force the allocation (8) commands, in {O}: m y_d_ddot - b (y_dot - y_d_dot) - k e of (14), \
+                     minus the sensed force force_sensor_gain * f_e, plus the swing term c m (x_dot - y_dot)",
+                    |s: &Self, i| s.outputs.desired_force[i],
+                )
+                .output(Dependencies::Inputs(&[
+                    Input::SameElement("y"),
+                    Input::SameElement("y_dot"),
+                    Input::SameElement("y_d"),
+                    Input::SameElement("y_d_dot"),
+                    Input::SameElement("y_d_ddot"),
+                    Input::SameElement("f_e"),
+                    // The swing term c m R (w x d), present when swing_damping != 0.
+                    Input::SameRow("R"),
+                    Input::All("w"),
+                ]))
+                .unit("N"),
             )
             .add(
                 Declaration::real("e", VECTOR, "Tracking error e = y - y_d, in {O}", |s: &Self, i| s.outputs.tracking_error[i])
-                    .output(Dependencies::Inputs(&["y", "y_d"]))
+                    .output(Dependencies::Inputs(&[Input::SameElement("y"), Input::SameElement("y_d")]))
                     .unit("m"),
             );
     }

@@ -1,13 +1,13 @@
 //! `ToolTipTrajectory`: the desired tool-tip path (Fig. 5's saddle, hold, approach).
 
-use fmi2_export::{
-    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
-    VariableTable,
-};
+use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
 use quadtool_core::trajectory::{self, Reference, TrajectoryParameters, TrajectoryShape};
 use serde::{Deserialize, Serialize};
 
-use crate::common::{VECTOR, refusal};
+use crate::common::{
+    REFERENCE_ACCELERATION, REFERENCE_POSITION, REFERENCE_VELOCITY, VECTOR, model_info, parameter,
+    refusal,
+};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ToolTipTrajectory {
@@ -25,16 +25,12 @@ impl ToolTipTrajectory {
 }
 
 impl Model for ToolTipTrajectory {
-    const INFO: ModelInfo = ModelInfo {
-        model_identifier: "ToolTipTrajectory",
-        description: "Desired tool-tip trajectory: saddle (Fig. 5), hold, or minimum-jerk approach; analytic derivatives",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 20.0,
-            step_size: 1e-3,
-        },
-        documentation_html: include_str!("../doc/ToolTipTrajectory.html"),
-    };
+    const INFO: ModelInfo = model_info(
+        "ToolTipTrajectory",
+        "Desired tool-tip trajectory: saddle (Fig. 5), hold, or minimum-jerk approach; analytic derivatives",
+        20.0,
+        include_str!("../doc/ToolTipTrajectory.html"),
+    );
 
     fn new() -> Self {
         let parameters = TrajectoryParameters::default();
@@ -51,10 +47,14 @@ impl Model for ToolTipTrajectory {
     fn declare_variables(table: &mut VariableTable<Self>) {
         table
             .add(
-                Declaration::integer("shape", "1 = saddle (Fig. 5), 2 = hold at center, 3 = minimum-jerk approach from center to target", |s: &Self| {
-                    s.shape
-                })
+                Declaration::integer(
+                    "shape",
+                    "1 = saddle (Fig. 5), 2 = hold at center, 3 = minimum-jerk approach from center to target",
+                    |s: &Self| s.shape,
+                )
                 .parameter()
+                .min(1.0)
+                .max(3.0)
                 .set_integer(|s, v| s.shape = v),
             )
             .add(
@@ -66,24 +66,22 @@ impl Model for ToolTipTrajectory {
                 .set_real(|s, i, v| s.parameters.center[i] = v),
             )
             .add(
-                Declaration::real("radius", Shape::Scalar, "Saddle radius r", |s: &Self, _| s.parameters.radius)
-                    .parameter()
+                parameter("radius", "Saddle radius r", |s: &Self, _| s.parameters.radius, |s, _, v| s.parameters.radius = v)
                     .unit("m")
-                    .set_real(|s, _, v| s.parameters.radius = v),
+                    .min(0.0),
             )
             .add(
-                Declaration::real("omega", Shape::Scalar, "Saddle angular frequency", |s: &Self, _| s.parameters.omega)
-                    .parameter()
-                    .unit("rad/s")
-                    .set_real(|s, _, v| s.parameters.omega = v),
+                parameter("omega", "Saddle angular frequency", |s: &Self, _| s.parameters.omega, |s, _, v| s.parameters.omega = v)
+                    .unit("rad/s"),
             )
             .add(
-                Declaration::real("amplitude", Shape::Scalar, "Saddle height amplitude a: y_d[3] = center[3] - a cos(2 omega t)", |s: &Self, _| {
-                    s.parameters.amplitude
-                })
-                .parameter()
-                .unit("m")
-                .set_real(|s, _, v| s.parameters.amplitude = v),
+                parameter(
+                    "amplitude",
+                    "Saddle height amplitude a: y_d[3] = center[3] - a cos(2 omega t)",
+                    |s: &Self, _| s.parameters.amplitude,
+                    |s, _, v| s.parameters.amplitude = v,
+                )
+                .unit("m"),
             )
             .add(
                 Declaration::real("target", VECTOR, "End point of the approach, in {O}", |s: &Self, i| s.parameters.target[i])
@@ -92,25 +90,26 @@ impl Model for ToolTipTrajectory {
                     .set_real(|s, i, v| s.parameters.target[i] = v),
             )
             .add(
-                Declaration::real("duration", Shape::Scalar, "Duration of the approach", |s: &Self, _| s.parameters.duration)
-                    .parameter()
-                    .unit("s")
-                    .set_real(|s, _, v| s.parameters.duration = v),
+                // No min: the saddle and the hold ignore it, and their checks accept any value.
+                parameter("duration", "Duration of the approach (shape 3; > 0 there)", |s: &Self, _| s.parameters.duration, |s, _, v| {
+                    s.parameters.duration = v
+                })
+                .unit("s"),
             )
             .add(
-                Declaration::real("y_d", VECTOR, "Desired tool-tip position, in {O}", |s: &Self, i| s.reference.position[i])
-                    .output(Dependencies::None)
-                    .unit("m"),
+                REFERENCE_POSITION
+                    .declaration(|s: &Self, i| s.reference.position[i])
+                    .output(Dependencies::None),
             )
             .add(
-                Declaration::real("y_d_dot", VECTOR, "Desired tool-tip velocity, in {O}", |s: &Self, i| s.reference.velocity[i])
-                    .output(Dependencies::None)
-                    .unit("m/s"),
+                REFERENCE_VELOCITY
+                    .declaration(|s: &Self, i| s.reference.velocity[i])
+                    .output(Dependencies::None),
             )
             .add(
-                Declaration::real("y_d_ddot", VECTOR, "Desired tool-tip acceleration, in {O}", |s: &Self, i| s.reference.acceleration[i])
-                    .output(Dependencies::None)
-                    .unit("m/s2"),
+                REFERENCE_ACCELERATION
+                    .declaration(|s: &Self, i| s.reference.acceleration[i])
+                    .output(Dependencies::None),
             );
     }
 

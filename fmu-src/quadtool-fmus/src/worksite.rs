@@ -1,14 +1,15 @@
 //! `Worksite`: the spring-damper contact between the tool tip and the work site (Sec. 4.2).
 
-use fmi2_export::{
-    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
-    VariableTable,
-};
+use fmi2_export::variables::Input;
+use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
 use nalgebra::{Matrix3, Vector3};
 use quadtool_core::worksite::{self, Contact, WorksiteParameters};
 use serde::{Deserialize, Serialize};
 
-use crate::common::{VECTOR, refusal};
+use crate::common::{
+    ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, ROTATION, TOOL_TIP_POSITION,
+    TOOL_TIP_VELOCITY, VECTOR, model_info, parameter, refusal,
+};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Inputs {
@@ -27,16 +28,12 @@ pub struct Worksite {
 }
 
 impl Model for Worksite {
-    const INFO: ModelInfo = ModelInfo {
-        model_identifier: "Worksite",
-        description: "Worksite contact of Lee & Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 10.0,
-            step_size: 1e-3,
-        },
-        documentation_html: include_str!("../doc/Worksite.html"),
-    };
+    const INFO: ModelInfo = model_info(
+        "Worksite",
+        "Worksite contact of Lee & Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w",
+        10.0,
+        include_str!("../doc/Worksite.html"),
+    );
 
     fn new() -> Self {
         let mut model = Worksite {
@@ -60,20 +57,24 @@ impl Model for Worksite {
     fn declare_variables(table: &mut VariableTable<Self>) {
         table
             .add(
-                Declaration::real("K", Shape::Scalar, "Contact stiffness", |s: &Self, _| {
-                    s.parameters.stiffness
-                })
-                .parameter()
+                parameter(
+                    "K",
+                    "Contact stiffness",
+                    |s: &Self, _| s.parameters.stiffness,
+                    |s, _, v| s.parameters.stiffness = v,
+                )
                 .unit("N/m")
-                .set_real(|s, _, v| s.parameters.stiffness = v),
+                .min(0.0),
             )
             .add(
-                Declaration::real("B", Shape::Scalar, "Contact damping", |s: &Self, _| {
-                    s.parameters.damping
-                })
-                .parameter()
+                parameter(
+                    "B",
+                    "Contact damping",
+                    |s: &Self, _| s.parameters.damping,
+                    |s, _, v| s.parameters.damping = v,
+                )
                 .unit("N.s/m")
-                .set_real(|s, _, v| s.parameters.damping = v),
+                .min(0.0),
             )
             .add(
                 Declaration::real(
@@ -87,56 +88,34 @@ impl Model for Worksite {
                 .set_real(|s, i, v| s.parameters.anchor[i] = v),
             )
             .add(
-                Declaration::real(
+                parameter(
                     "B_rot",
-                    Shape::Scalar,
                     "Rotational friction of the tool in the work site",
                     |s: &Self, _| s.parameters.rotational_damping,
+                    |s, _, v| s.parameters.rotational_damping = v,
                 )
-                .parameter()
                 .unit("N.m.s")
-                .set_real(|s, _, v| s.parameters.rotational_damping = v),
+                .min(0.0),
+            )
+            .add(input!(TOOL_TIP_POSITION, Self, inputs.tool_tip_position))
+            .add(input!(TOOL_TIP_VELOCITY, Self, inputs.tool_tip_velocity))
+            .add(input!(ROTATION, Self, inputs.rotation))
+            .add(input!(ANGULAR_VELOCITY, Self, inputs.angular_velocity))
+            .add(
+                CONTACT_FORCE
+                    .declaration(|s: &Self, i| s.contact.force[i])
+                    .output(Dependencies::Inputs(&[
+                        Input::SameElement("y"),
+                        Input::SameElement("y_dot"),
+                    ])),
             )
             .add(
-                Declaration::real("y", VECTOR, "Tool-tip position, in {O}", |s: &Self, i| {
-                    s.inputs.tool_tip_position[i]
-                })
-                .input()
-                .unit("m")
-                .set_real(|s, i, v| s.inputs.tool_tip_position[i] = v),
-            )
-            .add(
-                Declaration::real(
-                    "y_dot",
-                    VECTOR,
-                    "Tool-tip velocity, in {O}",
-                    |s: &Self, i| s.inputs.tool_tip_velocity[i],
-                )
-                .input()
-                .unit("m/s")
-                .set_real(|s, i, v| s.inputs.tool_tip_velocity[i] = v),
-            )
-            .add(rotation_input!(Self))
-            .add(angular_velocity_input!(Self))
-            .add(
-                Declaration::real(
-                    "f_e",
-                    VECTOR,
-                    "Force of the work site on the tool tip, in {O}",
-                    |s: &Self, i| s.contact.force[i],
-                )
-                .output(Dependencies::Inputs(&["y", "y_dot"]))
-                .unit("N"),
-            )
-            .add(
-                Declaration::real(
-                    "tau_e",
-                    VECTOR,
-                    "Torque of the work site on the tool, in {O}",
-                    |s: &Self, i| s.contact.torque[i],
-                )
-                .output(Dependencies::Inputs(&["R", "w"]))
-                .unit("N.m"),
+                CONTACT_TORQUE
+                    .declaration(|s: &Self, i| s.contact.torque[i])
+                    .output(Dependencies::Inputs(&[
+                        Input::SameRow("R"),
+                        Input::All("w"),
+                    ])),
             );
     }
 
