@@ -130,36 +130,74 @@ def test_rotator_commands_m_g_at_rest_and_follows_theta_d():
         assert np.all(result["theta"] == 0.0), "R input stays I: theta = 0"
 
 
+def set_parameter(fmu, instance, parameter, value):
+    if fmu.variables[parameter].type == "Integer":
+        return instance.set_integer([parameter], [int(value)])
+    return instance.set_real([parameter], [float(value)])
+
+
+# Inside the declared min/max, but refused by the model's own checks (strict bounds, J's
+# symmetry, Prop. 1's d3 = 0).
 @pytest.mark.parametrize(
     "name, parameter, value, phrase",
     [
-        ("ToolRotator", "axis", 3, "axis"),
         ("ToolRotator", "theta_max", 0.0, "theta_max"),
         ("ToolRotator", "theta_max", math.pi / 2, "theta_max"),
         ("ToolRotator", "d[3]", 0.0, "d[3]"),
         ("ToolRotator", "alpha", 0.0, "alpha"),
-        ("ToolRotator", "beta", -1.0, "beta"),
         ("ToolRotator", "omega_ratio", 0.0, "omega_ratio"),
-        ("ToolTipTrajectory", "shape", 4, "shape"),
-        ("ToolTipTrajectory", "radius", -0.1, "radius"),
-        ("Worksite", "K", -1.0, "K"),
-        ("Worksite", "B", -1.0, "B"),
-        ("Worksite", "B_rot", -1.0, "B_rot"),
+        ("ToolRotator", "g", 0.0, "g"),
         ("ToolTipTracker", "m", 0.0, "m"),
         ("ToolTipTracker", "J[1,2]", 0.01, "J"),
-        ("ToolTipTracker", "k", -4.0, "k"),
+        ("ToolTipTracker", "k", 0.0, "k"),
     ],
 )
 def test_out_of_range_parameters_are_refused_at_initialization(fmu_cache, new_instance, name, parameter, value, phrase):
-    instance = new_instance(fmu_cache.get(name))
+    fmu = fmu_cache.get(name)
+    instance = new_instance(fmu)
     assert instance.setup_experiment() == OK
-    if isinstance(value, int) and fmu_cache.get(name).variables[parameter].type == "Integer":
-        assert instance.set_integer([parameter], [value]) == OK
-    else:
-        assert instance.set_real([parameter], [float(value)]) == OK
+    assert set_parameter(fmu, instance, parameter, value) == OK
     assert instance.enter_initialization_mode() == OK
     assert instance.exit_initialization_mode() == ERROR
     instance.log.expect("logStatusError", "fmi2ExitInitializationMode", f"parameter {phrase}")
+
+
+# Outside the declared min/max: the layer refuses the value where it is set, naming the
+# variable and the bound, and keeps the start value.
+@pytest.mark.parametrize(
+    "name, parameter, value, bound",
+    [
+        ("ToolRotator", "axis", 3, "max"),
+        ("ToolRotator", "axis", 0, "min"),
+        ("ToolRotator", "theta_max", 1.6, "max"),
+        ("ToolRotator", "beta", -1.0, "min"),
+        ("ToolTipTrajectory", "shape", 4, "max"),
+        ("ToolTipTrajectory", "radius", -0.1, "min"),
+        ("Worksite", "K", -1.0, "min"),
+        ("Worksite", "B", -1.0, "min"),
+        ("Worksite", "B_rot", -1.0, "min"),
+        ("ToolTipTracker", "m", -1.0, "min"),
+        ("ToolTipTracker", "k", -4.0, "min"),
+    ],
+)
+def test_values_outside_the_declared_range_are_refused_when_set(fmu_cache, new_instance, name, parameter, value, bound):
+    fmu = fmu_cache.get(name)
+    declared = getattr(fmu.variables[parameter], bound)
+    assert declared is not None, f"{parameter} declares no {bound}"
+    declared = float(declared)
+    assert value > declared if bound == "max" else value < declared
+    instance = new_instance(fmu)
+    assert instance.setup_experiment() == OK
+    function = "fmi2SetInteger" if fmu.variables[parameter].type == "Integer" else "fmi2SetReal"
+    assert set_parameter(fmu, instance, parameter, value) == ERROR
+    instance.log.expect("logStatusError", function, parameter)
+    start = float(fmu.variables[parameter].start)
+    if fmu.variables[parameter].type == "Integer":
+        assert instance.get_integer([parameter]) == (OK, [int(start)])
+    else:
+        assert instance.get_real([parameter]) == (OK, [start])
+    assert instance.enter_initialization_mode() == OK
+    assert instance.exit_initialization_mode() in (OK, WARNING)
 
 
 def test_trajectory_saddle_values_and_derivatives():

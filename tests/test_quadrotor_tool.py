@@ -350,12 +350,11 @@ def test_a_saved_state_rolls_back_an_escape(plant, new_instance):
     assert instance.real(["w[1]"])[0] == pytest.approx(45.0, abs=1e-9)
 
 
+# Values inside the declared min/max that the plant's checks refuse (strict > 0, J's symmetry).
 @pytest.mark.parametrize("name, value, phrase", [
     ("m", 0.0, "m = 0 must be a finite number > 0"),
     ("J[1,2]", 1e-3, "J"),
-    ("g", -9.81, "g = -9.81"),
-    ("max_internal_step", 0.0, "max_internal_step = 0"),
-    ("max_angular_rate", -1.0, "max_angular_rate = -1"),
+    ("max_angular_rate", 0.0, "max_angular_rate = 0"),
 ])
 def test_an_invalid_parameter_is_refused_at_initialization_and_can_be_corrected(plant, new_instance, name, value, phrase):
     instance = new_instance(plant)
@@ -370,6 +369,22 @@ def test_an_invalid_parameter_is_refused_at_initialization_and_can_be_corrected(
     assert instance.set_real([name], [default]) == OK
     assert instance.exit_initialization_mode() == OK
     assert instance.do_step(0.0, H) == OK
+
+
+@pytest.mark.parametrize("name, value", [
+    ("m", -1.0), ("g", -9.81), ("max_internal_step", 0.0), ("max_internal_step", 1e-300),
+    ("max_angular_rate", -1.0),
+])
+def test_a_value_below_the_declared_min_is_refused_when_set(plant, new_instance, name, value):
+    minimum = float(plant.variables[name].min)
+    assert value < minimum
+    instance = new_instance(plant)
+    assert instance.setup_experiment() == OK
+    assert instance.set_real([name], [value]) == ERROR
+    instance.log.expect("logStatusError", "fmi2SetReal", name, "below its minimum")
+    assert instance.get_real([name]) == (OK, [float(plant.variables[name].start)])
+    assert instance.enter_initialization_mode() == OK
+    assert instance.exit_initialization_mode() == OK
 
 
 def test_outputs_do_not_depend_on_the_inputs_until_a_step(plant, new_instance):

@@ -354,7 +354,9 @@ fn check_dependencies<M>(table: &VariableTable<M>, output: &Variable<M>) -> Resu
     ) -> Result<(), String> {
         match dependencies {
             Dependencies::None | Dependencies::AllInputs => Ok(()),
-            Dependencies::PerElement(elements) if elements.len() != output.shape.element_count() => {
+            Dependencies::PerElement(elements)
+                if elements.len() != output.shape.element_count() =>
+            {
                 Err(format!(
                     "{}: {} per-element dependencies for {} elements",
                     output.name,

@@ -914,36 +914,24 @@ fn times_outside_the_experiment_are_refused() {
     }
 }
 
-/// Row "parameters out of range": accepted by fmi2Set*, refused at
-/// fmi2ExitInitializationMode with the parameter's name and what to change; the instance
-/// stays in InitializationMode and initializes once the value is fixed.
+/// Row "parameters out of range", inside the declared min/max: accepted by fmi2Set*,
+/// refused at fmi2ExitInitializationMode with the parameter's name and what to change; the
+/// instance stays in InitializationMode and initializes once the value is fixed.
 #[test]
 fn out_of_range_parameters_are_refused_at_initialization() {
-    let cases: [(&str, &str, f64, &str); 5] = [
+    let cases: [(&str, &str, f64, &str); 3] = [
         (
             "QuadrotorTool",
             "m",
-            -1.0,
-            "parameter m refused: m = -1 must be a finite number > 0",
+            0.0,
+            "parameter m refused: m = 0 must be a finite number > 0",
         ),
         ("ToolTipTracker", "d[3]", 0.0, "parameter d[3] refused"),
         (
             "ToolRotator",
-            "axis",
-            3.0,
-            "parameter axis refused: axis = 3 must be 1",
-        ),
-        (
-            "ToolTipTrajectory",
-            "shape",
-            4.0,
-            "parameter shape refused: shape = 4 must be 1 (saddle), 2 (hold) or 3 (approach)",
-        ),
-        (
-            "Worksite",
-            "K",
-            -1.0,
-            "parameter K refused: K = -1 must be a finite number >= 0",
+            "omega_ratio",
+            0.0,
+            "parameter omega_ratio refused: omega_ratio = 0 must be a finite number > 0",
         ),
     ];
     for (id, name, value, phrase) in cases {
@@ -966,6 +954,59 @@ fn out_of_range_parameters_are_refused_at_initialization() {
             ],
         );
         assert_eq!(set(&mut i, old.parse().unwrap()), Status::Ok);
+        assert_eq!(
+            i.exit_initialization_mode(),
+            Status::Ok,
+            "{id}: {:?}",
+            i.log()
+        );
+    }
+}
+
+/// Row "parameters outside the declared min/max": refused by fmi2Set* itself, naming the
+/// variable and the bound, with the old value kept; initialization then succeeds.
+#[test]
+fn parameters_outside_their_declared_range_are_refused_when_set() {
+    let cases: [(&str, &str, f64, &str); 4] = [
+        (
+            "QuadrotorTool",
+            "m",
+            -1.0,
+            "fmi2SetReal: value[0]: m (value reference 0) = -1 is below its minimum 0",
+        ),
+        (
+            "ToolRotator",
+            "axis",
+            3.0,
+            "fmi2SetInteger: value[0]: axis (value reference 0) = 3 is outside its range 1 to 2",
+        ),
+        (
+            "ToolTipTrajectory",
+            "shape",
+            4.0,
+            "fmi2SetInteger: value[0]: shape (value reference 0) = 4 is outside its range 1 to 3",
+        ),
+        (
+            "Worksite",
+            "K",
+            -1.0,
+            "fmi2SetReal: value[0]: K (value reference 0) = -1 is below its minimum 0",
+        ),
+    ];
+    for (id, name, value, phrase) in cases {
+        let fmu = fmu(id);
+        let (mut i, _) = in_phase(&fmu, Phase::InitializationMode, "range");
+        let v = fmu.description.variable(name).unwrap();
+        let status = match v.base_type {
+            BaseType::Integer => i.set_integer(&[v.value_reference], &[value as i32]),
+            _ => i.set_real(&[v.value_reference], &[value]),
+        };
+        assert_refused(
+            &format!("{id} {name} = {value}"),
+            status,
+            &i.log(),
+            &[phrase],
+        );
         assert_eq!(
             i.exit_initialization_mode(),
             Status::Ok,

@@ -32,10 +32,19 @@ pub const fn model_info(
     }
 }
 
-/// Element `i` of a vector or matrix variable, matrices row-major as FMI names them.
+/// Element `i` of a scalar, vector or matrix variable, matrices row-major as FMI names them.
 pub trait Elements {
     fn at(&self, i: usize) -> f64;
     fn set_at(&mut self, i: usize, value: f64);
+}
+
+impl Elements for f64 {
+    fn at(&self, _: usize) -> f64 {
+        *self
+    }
+    fn set_at(&mut self, _: usize, value: f64) {
+        *self = value;
+    }
 }
 
 impl Elements for Vector3<f64> {
@@ -59,6 +68,11 @@ impl Elements for Matrix3<f64> {
 /// The message of a refused parameter, as `fmi2ExitInitializationMode` logs it.
 pub fn refusal(error: ParameterError) -> String {
     format!("parameter {} refused: {}", error.parameter, error.message)
+}
+
+/// The shape of a `parameters!` entry: the one given, or scalar.
+pub fn given_or_scalar(given: &[Shape]) -> Shape {
+    given.first().copied().unwrap_or(Shape::Scalar)
 }
 
 /// A scalar Real parameter; the caller adds its unit and range.
@@ -92,60 +106,57 @@ impl Signal {
     }
 }
 
-pub const ROTATION: Signal = Signal {
-    name: "R",
-    shape: MATRIX,
-    description: "Rotation from {B} to {O}, row-major",
-    unit: None,
-};
-pub const ANGULAR_VELOCITY: Signal = Signal {
-    name: "w",
-    shape: VECTOR,
-    description: "Angular velocity of {B} relative to {O}, in {B}",
-    unit: Some("rad/s"),
-};
-pub const TOOL_TIP_POSITION: Signal = Signal {
-    name: "y",
-    shape: VECTOR,
-    description: "Tool-tip position y = x + R d, in {O}",
-    unit: Some("m"),
-};
-pub const TOOL_TIP_VELOCITY: Signal = Signal {
-    name: "y_dot",
-    shape: VECTOR,
-    description: "Tool-tip velocity, in {O}",
-    unit: Some("m/s"),
-};
-pub const CONTACT_FORCE: Signal = Signal {
-    name: "f_e",
-    shape: VECTOR,
-    description: "Worksite force on the tool tip, in {O}",
-    unit: Some("N"),
-};
-pub const CONTACT_TORQUE: Signal = Signal {
-    name: "tau_e",
-    shape: VECTOR,
-    description: "Worksite torque on the tool, in {O}",
-    unit: Some("N.m"),
-};
-pub const REFERENCE_POSITION: Signal = Signal {
-    name: "y_d",
-    shape: VECTOR,
-    description: "Desired tool-tip position, in {O}",
-    unit: Some("m"),
-};
-pub const REFERENCE_VELOCITY: Signal = Signal {
-    name: "y_d_dot",
-    shape: VECTOR,
-    description: "Desired tool-tip velocity, in {O}",
-    unit: Some("m/s"),
-};
-pub const REFERENCE_ACCELERATION: Signal = Signal {
-    name: "y_d_ddot",
-    shape: VECTOR,
-    description: "Desired tool-tip acceleration, in {O}",
-    unit: Some("m/s2"),
-};
+/// Declares each `CONSTANT = "name", shape, "description", unit;` as a [`Signal`].
+macro_rules! signals {
+    ($($constant:ident = $name:literal, $shape:expr, $description:literal, $unit:expr;)*) => {
+        $(
+            pub const $constant: Signal = Signal {
+                name: $name,
+                shape: $shape,
+                description: $description,
+                unit: $unit,
+            };
+        )*
+    };
+}
+
+signals! {
+    ROTATION = "R", MATRIX, "Rotation from {B} to {O}, row-major", None;
+    ANGULAR_VELOCITY = "w", VECTOR, "Angular velocity of {B} relative to {O}, in {B}", Some("rad/s");
+    TOOL_TIP_POSITION = "y", VECTOR, "Tool-tip position y = x + R d, in {O}", Some("m");
+    TOOL_TIP_VELOCITY = "y_dot", VECTOR, "Tool-tip velocity, in {O}", Some("m/s");
+    CONTACT_FORCE = "f_e", VECTOR, "Worksite force on the tool tip, in {O}", Some("N");
+    CONTACT_TORQUE = "tau_e", VECTOR, "Worksite torque on the tool, in {O}", Some("N.m");
+    REFERENCE_POSITION = "y_d", VECTOR, "Desired tool-tip position, in {O}", Some("m");
+    REFERENCE_VELOCITY = "y_d_dot", VECTOR, "Desired tool-tip velocity, in {O}", Some("m/s");
+    REFERENCE_ACCELERATION = "y_d_ddot", VECTOR, "Desired tool-tip acceleration, in {O}", Some("m/s2");
+}
+
+/// Declares Real parameters held in fields of `$model` (`f64`, `Vector3` or `Matrix3`),
+/// one per line: `name[SHAPE] => field.path, "description" [, unit "u"] [, display "du"]
+/// [, min x] [, max x];`, the shape left out for a scalar.
+macro_rules! parameters {
+    ($table:expr, $model:ty; $(
+        $name:ident $([$shape:expr])? => $($field:ident).+, $description:expr
+        $(, unit $unit:literal)? $(, display $display:expr)? $(, min $min:expr)? $(, max $max:expr)?;
+    )*) => {{
+        $(
+            let declaration = fmi2_export::Declaration::real(
+                stringify!($name),
+                $crate::common::given_or_scalar(&[$($shape)?]),
+                $description,
+                |s: &$model, i| $crate::common::Elements::at(&s.$($field).+, i),
+            )
+            .parameter()
+            .set_real(|s, i, v| $crate::common::Elements::set_at(&mut s.$($field).+, i, v));
+            $(let declaration = declaration.unit($unit);)?
+            $(let declaration = declaration.display_unit($display);)?
+            $(let declaration = declaration.min($min);)?
+            $(let declaration = declaration.max($max);)?
+            $table.add(declaration);
+        )*
+    }};
+}
 
 /// `signal` as an input of `$model`, held in the vector or matrix at `$($field).+`.
 macro_rules! input {
@@ -177,31 +188,12 @@ pub const CONTROLLER_VEHICLE: [&str; 4] = [
 /// positive and `g` not negative in every model (their checks refuse `m = 0` too).
 macro_rules! declare_vehicle {
     ($table:expr, $model:ty, $($field:ident).+, $descriptions:expr) => {{
-        use fmi2_export::Declaration;
-        use $crate::common::{Elements, MATRIX, VECTOR, parameter};
         let [m, j, d, g] = $descriptions;
-        $table
-            .add(
-                parameter("m", m, |s: &$model, _| s.$($field).+.mass, |s, _, v| s.$($field).+.mass = v)
-                    .unit("kg")
-                    .min(0.0),
-            )
-            .add(
-                Declaration::real("J", MATRIX, j, |s: &$model, i| s.$($field).+.inertia.at(i))
-                    .parameter()
-                    .unit("kg.m2")
-                    .set_real(|s, i, v| s.$($field).+.inertia.set_at(i, v)),
-            )
-            .add(
-                Declaration::real("d", VECTOR, d, |s: &$model, i| s.$($field).+.tool_offset[i])
-                    .parameter()
-                    .unit("m")
-                    .set_real(|s, i, v| s.$($field).+.tool_offset[i] = v),
-            )
-            .add(
-                parameter("g", g, |s: &$model, _| s.$($field).+.gravity, |s, _, v| s.$($field).+.gravity = v)
-                    .unit("m/s2")
-                    .min(0.0),
-            );
+        parameters!($table, $model;
+            m => $($field).+.mass, m, unit "kg", min 0.0;
+            J[$crate::common::MATRIX] => $($field).+.inertia, j, unit "kg.m2";
+            d[$crate::common::VECTOR] => $($field).+.tool_offset, d, unit "m";
+            g => $($field).+.gravity, g, unit "m/s2", min 0.0;
+        );
     }};
 }

@@ -69,46 +69,44 @@ impl Model for QuadrotorTool {
         declare_vehicle!(table, QuadrotorTool, parameters, PLANT_VEHICLE);
         table
             .add(
-                parameter("roll_start", "Initial roll angle (ZYX Euler)", |s: &Self, _| s.attitude_start[0], |s, _, v| {
-                    s.set_attitude_start(0, v)
-                })
-                .unit("rad")
-                .display_unit(DEGREES),
-            )
-            .add(
-                parameter("pitch_start", "Initial pitch angle (ZYX Euler)", |s: &Self, _| s.attitude_start[1], |s, _, v| {
-                    s.set_attitude_start(1, v)
-                })
-                .unit("rad")
-                .display_unit(DEGREES),
-            )
-            .add(
-                parameter("yaw_start", "Initial yaw angle (ZYX Euler)", |s: &Self, _| s.attitude_start[2], |s, _, v| {
-                    s.set_attitude_start(2, v)
-                })
+                parameter(
+                    "roll_start",
+                    "Initial roll angle (ZYX Euler)",
+                    |s: &Self, _| s.attitude_start[0],
+                    |s, _, v| s.set_attitude_start(0, v),
+                )
                 .unit("rad")
                 .display_unit(DEGREES),
             )
             .add(
                 parameter(
-                    "max_angular_rate",
-                    "Escape threshold: |w| above it ends the simulation with fmi2Discard and diverged = true",
-                    |s: &Self, _| s.parameters.max_angular_rate,
-                    |s, _, v| s.parameters.max_angular_rate = v,
+                    "pitch_start",
+                    "Initial pitch angle (ZYX Euler)",
+                    |s: &Self, _| s.attitude_start[1],
+                    |s, _, v| s.set_attitude_start(1, v),
                 )
-                .unit("rad/s")
-                .min(0.0),
+                .unit("rad")
+                .display_unit(DEGREES),
             )
             .add(
                 parameter(
-                    "max_internal_step",
-                    "Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this",
-                    |s: &Self, _| s.parameters.max_internal_step,
-                    |s, _, v| s.parameters.max_internal_step = v,
+                    "yaw_start",
+                    "Initial yaw angle (ZYX Euler)",
+                    |s: &Self, _| s.attitude_start[2],
+                    |s, _, v| s.set_attitude_start(2, v),
                 )
-                .unit("s")
-                .min(plant::MIN_INTERNAL_STEP),
-            )
+                .unit("rad")
+                .display_unit(DEGREES),
+            );
+        parameters!(table, Self;
+            max_angular_rate => parameters.max_angular_rate,
+                "Escape threshold: |w| above it ends the simulation with fmi2Discard and diverged = true",
+                unit "rad/s", min 0.0;
+            max_internal_step => parameters.max_internal_step,
+                "Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this",
+                unit "s", min plant::MIN_INTERNAL_STEP;
+        );
+        table
             .add(
                 Declaration::real("lambda", Shape::Scalar, "Thrust, along -D of {B}", |s: &Self, _| s.inputs.thrust)
                     .input()

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, CONTROLLER_VEHICLE, DEGREES, ROTATION, VECTOR,
-    model_info, parameter, refusal,
+    model_info, refusal,
 };
 
 /// The elements of `R` that the measured angle reads: `R[3,2]`, `R[3,3]` about N,
@@ -84,50 +84,23 @@ impl Model for ToolRotator {
                 .min(1.0)
                 .max(2.0)
                 .set_integer(|s, v| s.axis = v),
-            )
-            .add(
-                parameter(
-                    "theta_max",
-                    "Amplitude of the desired angle theta_d = theta_max sin(omega t) (18), in (0, pi/2)",
-                    |s: &Self, _| s.parameters.theta_max,
-                    |s, _, v| s.parameters.theta_max = v,
-                )
-                .unit("rad")
-                .display_unit(DEGREES)
-                .min(0.0)
-                .max(FRAC_PI_2),
-            )
-            .add(
-                parameter(
-                    "omega_ratio",
-                    "Frequency of theta_d as a multiple of omega_n = sqrt(g/|d3|) (1: the paper's (18))",
-                    |s: &Self, _| s.parameters.omega_ratio,
-                    |s, _, v| s.parameters.omega_ratio = v,
-                )
-                .min(0.0),
             );
+        parameters!(table, Self;
+            theta_max => parameters.theta_max,
+                "Amplitude of the desired angle theta_d = theta_max sin(omega t) (18), in (0, pi/2)",
+                unit "rad", display DEGREES, min 0.0, max FRAC_PI_2;
+            omega_ratio => parameters.omega_ratio,
+                "Frequency of theta_d as a multiple of omega_n = sqrt(g/|d3|) (1: the paper's (18))", min 0.0;
+        );
         declare_vehicle!(table, ToolRotator, parameters, CONTROLLER_VEHICLE);
+        parameters!(table, Self;
+            alpha => parameters.alpha, "Angular-rate gain of the attitude torque (19)", unit "1/s", min 0.0;
+            beta => parameters.beta, "Angle gain of the attitude torque (19)", unit "1/s2", min 0.0;
+            force_sensor_gain => parameters.force_sensor_gain,
+                "The sensors read force_sensor_gain * f_e and * tau_e (1 = exact); the reaction tau_c (4) is \
+                 compensated from the readings";
+        );
         table
-            .add(
-                parameter("alpha", "Angular-rate gain of the attitude torque (19)", |s: &Self, _| s.parameters.alpha, |s, _, v| {
-                    s.parameters.alpha = v
-                })
-                .unit("1/s")
-                .min(0.0),
-            )
-            .add(
-                parameter("beta", "Angle gain of the attitude torque (19)", |s: &Self, _| s.parameters.beta, |s, _, v| {
-                    s.parameters.beta = v
-                })
-                .unit("1/s2")
-                .min(0.0),
-            )
-            .add(parameter(
-                "force_sensor_gain",
-                "The sensors read force_sensor_gain * f_e and * tau_e (1 = exact); the reaction tau_c (4) is compensated from the readings",
-                |s: &Self, _| s.parameters.force_sensor_gain,
-                |s, _, v| s.parameters.force_sensor_gain = v,
-            ))
             .add(
                 Declaration::real(
                     "omega_n",
@@ -143,26 +116,46 @@ impl Model for ToolRotator {
             .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
             .add(input!(CONTACT_TORQUE, Self, inputs.contact_torque))
             .add(
-                Declaration::real("lambda", Shape::Scalar, "Thrust command: row 3 of (17) or of (20)", |s: &Self, _| s.outputs.thrust)
-                    .output(Dependencies::Inputs(THRUST_INPUTS))
-                    .unit("N"),
+                Declaration::real(
+                    "lambda",
+                    Shape::Scalar,
+                    "Thrust command: row 3 of (17) or of (20)",
+                    |s: &Self, _| s.outputs.thrust,
+                )
+                .output(Dependencies::Inputs(THRUST_INPUTS))
+                .unit("N"),
             )
             .add(
-                Declaration::real("tau", VECTOR, "Torque command (19), in {B}", |s: &Self, i| s.outputs.torque[i])
-                    .output(Dependencies::AllInputs)
-                    .unit("N.m"),
+                Declaration::real(
+                    "tau",
+                    VECTOR,
+                    "Torque command (19), in {B}",
+                    |s: &Self, i| s.outputs.torque[i],
+                )
+                .output(Dependencies::AllInputs)
+                .unit("N.m"),
             )
             .add(
-                Declaration::real("theta", Shape::Scalar, "Measured tool angle about the chosen axis, from R", |s: &Self, _| s.outputs.theta)
-                    .output(Dependencies::Inputs(ANGLE_INPUTS))
-                    .unit("rad")
-                    .display_unit(DEGREES),
+                Declaration::real(
+                    "theta",
+                    Shape::Scalar,
+                    "Measured tool angle about the chosen axis, from R",
+                    |s: &Self, _| s.outputs.theta,
+                )
+                .output(Dependencies::Inputs(ANGLE_INPUTS))
+                .unit("rad")
+                .display_unit(DEGREES),
             )
             .add(
-                Declaration::real("theta_d", Shape::Scalar, "Desired tool angle theta_max sin(omega t) (18)", |s: &Self, _| s.outputs.theta_d)
-                    .output(Dependencies::None)
-                    .unit("rad")
-                    .display_unit(DEGREES),
+                Declaration::real(
+                    "theta_d",
+                    Shape::Scalar,
+                    "Desired tool angle theta_max sin(omega t) (18)",
+                    |s: &Self, _| s.outputs.theta_d,
+                )
+                .output(Dependencies::None)
+                .unit("rad")
+                .display_unit(DEGREES),
             );
     }
 

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTROLLER_VEHICLE, REFERENCE_ACCELERATION,
     REFERENCE_POSITION, REFERENCE_VELOCITY, ROTATION, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR,
-    model_info, parameter, refusal,
+    model_info, refusal,
 };
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -45,59 +45,23 @@ impl Model for ToolTipTracker {
 
     fn declare_variables(table: &mut VariableTable<Self>) {
         declare_vehicle!(table, ToolTipTracker, parameters, CONTROLLER_VEHICLE);
+        parameters!(table, Self;
+            k => parameters.position_gain, "Position gain of the desired force (14)", unit "N/m", min 0.0;
+            b => parameters.velocity_gain, "Velocity gain of the desired force (14)", unit "N.s/m", min 0.0;
+            alpha => parameters.rate_gain, "Angular-rate gain alpha of the attitude torque (15)",
+                unit "1/s", min 0.0;
+            beta => parameters.angular_damping, "Angular damping beta of the attitude torque (15)",
+                unit "N.m.s", min 0.0;
+            force_sensor_gain => parameters.force_sensor_gain,
+                "The force sensor reads force_sensor_gain * f_e (1 = exact); the reading is cancelled in (14)";
+            yaw_acceleration => parameters.yaw_acceleration,
+                "Desired yaw angular acceleration w_dot_d[3], kept in row 2 of the allocation (8)", unit "rad/s2";
+            swing_damping => parameters.swing_damping,
+                "Swing damping c beyond the paper: adds c m (x_dot - y_dot) to the desired force (14), damping the \
+                 centre of mass's swing about the tool tip; 0 = the paper's law",
+                unit "1/s";
+        );
         table
-            .add(
-                parameter("k", "Position gain of the desired force (14)", |s: &Self, _| s.parameters.position_gain, |s, _, v| {
-                    s.parameters.position_gain = v
-                })
-                .unit("N/m")
-                .min(0.0),
-            )
-            .add(
-                parameter("b", "Velocity gain of the desired force (14)", |s: &Self, _| s.parameters.velocity_gain, |s, _, v| {
-                    s.parameters.velocity_gain = v
-                })
-                .unit("N.s/m")
-                .min(0.0),
-            )
-            .add(
-                parameter("alpha", "Angular-rate gain alpha of the attitude torque (15)", |s: &Self, _| s.parameters.rate_gain, |s, _, v| {
-                    s.parameters.rate_gain = v
-                })
-                .unit("1/s")
-                .min(0.0),
-            )
-            .add(
-                parameter("beta", "Angular damping beta of the attitude torque (15)", |s: &Self, _| s.parameters.angular_damping, |s, _, v| {
-                    s.parameters.angular_damping = v
-                })
-                .unit("N.m.s")
-                .min(0.0),
-            )
-            .add(parameter(
-                "force_sensor_gain",
-                "The force sensor reads force_sensor_gain * f_e (1 = exact); the reading is cancelled in (14)",
-                |s: &Self, _| s.parameters.force_sensor_gain,
-                |s, _, v| s.parameters.force_sensor_gain = v,
-            ))
-            .add(
-                parameter(
-                    "yaw_acceleration",
-                    "Desired yaw angular acceleration w_dot_d[3], kept in row 2 of the allocation (8)",
-                    |s: &Self, _| s.parameters.yaw_acceleration,
-                    |s, _, v| s.parameters.yaw_acceleration = v,
-                )
-                .unit("rad/s2"),
-            )
-            .add(
-                parameter(
-                    "swing_damping",
-                    "Swing damping c beyond the paper: adds c m (x_dot - y_dot) to the desired force (14), damping the centre of mass's swing about the tool tip; 0 = the paper's law",
-                    |s: &Self, _| s.parameters.swing_damping,
-                    |s, _, v| s.parameters.swing_damping = v,
-                )
-                .unit("1/s"),
-            )
             .add(input!(TOOL_TIP_POSITION, Self, inputs.tool_tip_position))
             .add(input!(TOOL_TIP_VELOCITY, Self, inputs.tool_tip_velocity))
             .add(input!(ROTATION, Self, inputs.rotation))

@@ -5,8 +5,7 @@ use quadtool_core::trajectory::{self, Reference, TrajectoryParameters, Trajector
 use serde::{Deserialize, Serialize};
 
 use crate::common::{
-    REFERENCE_ACCELERATION, REFERENCE_POSITION, REFERENCE_VELOCITY, VECTOR, model_info, parameter,
-    refusal,
+    REFERENCE_ACCELERATION, REFERENCE_POSITION, REFERENCE_VELOCITY, VECTOR, model_info, refusal,
 };
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -56,46 +55,19 @@ impl Model for ToolTipTrajectory {
                 .min(1.0)
                 .max(3.0)
                 .set_integer(|s, v| s.shape = v),
-            )
-            .add(
-                Declaration::real("center", VECTOR, "Centre of the saddle; hold point; start of the approach, in {O}", |s: &Self, i| {
-                    s.parameters.center[i]
-                })
-                .parameter()
-                .unit("m")
-                .set_real(|s, i, v| s.parameters.center[i] = v),
-            )
-            .add(
-                parameter("radius", "Saddle radius r", |s: &Self, _| s.parameters.radius, |s, _, v| s.parameters.radius = v)
-                    .unit("m")
-                    .min(0.0),
-            )
-            .add(
-                parameter("omega", "Saddle angular frequency", |s: &Self, _| s.parameters.omega, |s, _, v| s.parameters.omega = v)
-                    .unit("rad/s"),
-            )
-            .add(
-                parameter(
-                    "amplitude",
-                    "Saddle height amplitude a: y_d[3] = center[3] - a cos(2 omega t)",
-                    |s: &Self, _| s.parameters.amplitude,
-                    |s, _, v| s.parameters.amplitude = v,
-                )
-                .unit("m"),
-            )
-            .add(
-                Declaration::real("target", VECTOR, "End point of the approach, in {O}", |s: &Self, i| s.parameters.target[i])
-                    .parameter()
-                    .unit("m")
-                    .set_real(|s, i, v| s.parameters.target[i] = v),
-            )
-            .add(
-                // No min: the saddle and the hold ignore it, and their checks accept any value.
-                parameter("duration", "Duration of the approach (shape 3; > 0 there)", |s: &Self, _| s.parameters.duration, |s, _, v| {
-                    s.parameters.duration = v
-                })
-                .unit("s"),
-            )
+            );
+        parameters!(table, Self;
+            center[VECTOR] => parameters.center, "Centre of the saddle; hold point; start of the approach, in {O}",
+                unit "m";
+            radius => parameters.radius, "Saddle radius r", unit "m", min 0.0;
+            omega => parameters.omega, "Saddle angular frequency", unit "rad/s";
+            amplitude => parameters.amplitude,
+                "Saddle height amplitude a: y_d[3] = center[3] - a cos(2 omega t)", unit "m";
+            target[VECTOR] => parameters.target, "End point of the approach, in {O}", unit "m";
+            // No min: the saddle and the hold ignore it, and their checks accept any value.
+            duration => parameters.duration, "Duration of the approach (shape 3; > 0 there)", unit "s";
+        );
+        table
             .add(
                 REFERENCE_POSITION
                     .declaration(|s: &Self, i| s.reference.position[i])

@@ -1,14 +1,14 @@
 //! `Worksite`: the spring-damper contact between the tool tip and the work site (Sec. 4.2).
 
 use fmi2_export::variables::Input;
-use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
+use fmi2_export::{Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
 use nalgebra::{Matrix3, Vector3};
 use quadtool_core::worksite::{self, Contact, WorksiteParameters};
 use serde::{Deserialize, Serialize};
 
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, ROTATION, TOOL_TIP_POSITION,
-    TOOL_TIP_VELOCITY, VECTOR, model_info, parameter, refusal,
+    TOOL_TIP_VELOCITY, VECTOR, model_info, refusal,
 };
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -55,48 +55,14 @@ impl Model for Worksite {
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
+        parameters!(table, Self;
+            K => parameters.stiffness, "Contact stiffness", unit "N/m", min 0.0;
+            B => parameters.damping, "Contact damping", unit "N.s/m", min 0.0;
+            y_s[VECTOR] => parameters.anchor, "Anchor of the contact (the keyed hole's end), in {O}", unit "m";
+            B_rot => parameters.rotational_damping, "Rotational friction of the tool in the work site",
+                unit "N.m.s", min 0.0;
+        );
         table
-            .add(
-                parameter(
-                    "K",
-                    "Contact stiffness",
-                    |s: &Self, _| s.parameters.stiffness,
-                    |s, _, v| s.parameters.stiffness = v,
-                )
-                .unit("N/m")
-                .min(0.0),
-            )
-            .add(
-                parameter(
-                    "B",
-                    "Contact damping",
-                    |s: &Self, _| s.parameters.damping,
-                    |s, _, v| s.parameters.damping = v,
-                )
-                .unit("N.s/m")
-                .min(0.0),
-            )
-            .add(
-                Declaration::real(
-                    "y_s",
-                    VECTOR,
-                    "Anchor of the contact (the keyed hole's end), in {O}",
-                    |s: &Self, i| s.parameters.anchor[i],
-                )
-                .parameter()
-                .unit("m")
-                .set_real(|s, i, v| s.parameters.anchor[i] = v),
-            )
-            .add(
-                parameter(
-                    "B_rot",
-                    "Rotational friction of the tool in the work site",
-                    |s: &Self, _| s.parameters.rotational_damping,
-                    |s, _, v| s.parameters.rotational_damping = v,
-                )
-                .unit("N.m.s")
-                .min(0.0),
-            )
             .add(input!(TOOL_TIP_POSITION, Self, inputs.tool_tip_position))
             .add(input!(TOOL_TIP_VELOCITY, Self, inputs.tool_tip_velocity))
             .add(input!(ROTATION, Self, inputs.rotation))
