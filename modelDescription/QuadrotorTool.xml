@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorTool"
-  guid="{2d334760-237f-b87d-6543-7fbe2215e038}"
+  guid="{c43ba0c8-d4ab-d0eb-8b10-baf2ef51a4e2}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -43,6 +43,7 @@
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
@@ -63,7 +64,7 @@
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="m" valueReference="0" description="Mass of the vehicle with its tool" causality="parameter" variability="fixed">
-      <Real unit="kg" start="1"/>
+      <Real unit="kg" min="0" start="1"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="J[1,1]" valueReference="1" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
@@ -115,27 +116,27 @@
     </ScalarVariable>
     <!-- 14 -->
     <ScalarVariable name="g" valueReference="13" description="Gravitational acceleration, along +D" causality="parameter" variability="fixed">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" min="0" start="9.81"/>
     </ScalarVariable>
     <!-- 15 -->
     <ScalarVariable name="roll_start" valueReference="14" description="Initial roll angle (ZYX Euler)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="pitch_start" valueReference="15" description="Initial pitch angle (ZYX Euler)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- 17 -->
     <ScalarVariable name="yaw_start" valueReference="16" description="Initial yaw angle (ZYX Euler)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- 18 -->
     <ScalarVariable name="max_angular_rate" valueReference="17" description="Escape threshold: |w| above it ends the simulation with fmi2Discard and diverged = true" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="50"/>
+      <Real unit="rad/s" min="0" start="50"/>
     </ScalarVariable>
     <!-- 19 -->
     <ScalarVariable name="max_internal_step" valueReference="18" description="Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this" causality="parameter" variability="fixed">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" min="1e-7" start="0.001"/>
     </ScalarVariable>
     <!-- 20 -->
     <ScalarVariable name="lambda" valueReference="19" description="Thrust, along -D of {B}" causality="input" variability="continuous">
@@ -275,15 +276,15 @@
     </ScalarVariable>
     <!-- 54 -->
     <ScalarVariable name="roll" valueReference="53" description="Roll angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad"/>
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- 55 -->
     <ScalarVariable name="pitch" valueReference="54" description="Pitch angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad"/>
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- 56 -->
     <ScalarVariable name="yaw" valueReference="55" description="Yaw angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad"/>
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- 57 -->
     <ScalarVariable name="diverged" valueReference="56" description="True once the motion escaped (non-finite state or |w| &gt; max_angular_rate); the state is the last good one" causality="output" variability="discrete" initial="calculated">

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolRotator"
-  guid="{d2239870-c190-dd00-d312-b328e52f35b3}"
+  guid="{7545fcad-227f-72e3-720b-e0a8637bce1e}"
   description="Tool-rotation laws of Lee &amp; Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -46,6 +46,7 @@
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
@@ -63,19 +64,19 @@
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="axis" valueReference="0" description="Rotation axis: 1 = N-axis (screwdriver, (17)-(19)), 2 = E-axis (vertical jack, (20))" causality="parameter" variability="fixed">
-      <Integer start="1"/>
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="theta_max" valueReference="1" description="Amplitude of the desired angle theta_d = theta_max sin(omega t) (18), in (0, pi/2)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.5235987755982989"/>
+      <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.5235987755982989"/>
     </ScalarVariable>
     <!-- 3 -->
     <ScalarVariable name="omega_ratio" valueReference="2" description="Frequency of theta_d as a multiple of omega_n = sqrt(g/|d3|) (1: the paper's (18))" causality="parameter" variability="fixed">
-      <Real start="1"/>
+      <Real min="0" start="1"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="m" valueReference="3" description="The controller's estimate of the vehicle's mass" causality="parameter" variability="fixed">
-      <Real unit="kg" start="1"/>
+      <Real unit="kg" min="0" start="1"/>
     </ScalarVariable>
     <!-- 5 -->
     <ScalarVariable name="J[1,1]" valueReference="4" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
@@ -127,90 +128,90 @@
     </ScalarVariable>
     <!-- 17 -->
     <ScalarVariable name="g" valueReference="16" description="The controller's value of the gravitational acceleration" causality="parameter" variability="fixed">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" min="0" start="9.81"/>
     </ScalarVariable>
     <!-- 18 -->
     <ScalarVariable name="alpha" valueReference="17" description="Angular-rate gain of the attitude torque (19)" causality="parameter" variability="fixed">
-      <Real unit="1/s" start="20"/>
+      <Real unit="1/s" min="0" start="20"/>
     </ScalarVariable>
     <!-- 19 -->
     <ScalarVariable name="beta" valueReference="18" description="Angle gain of the attitude torque (19)" causality="parameter" variability="fixed">
-      <Real unit="1/s2" start="100"/>
+      <Real unit="1/s2" min="0" start="100"/>
     </ScalarVariable>
     <!-- 20 -->
     <ScalarVariable name="force_sensor_gain" valueReference="19" description="The sensors read force_sensor_gain * f_e and * tau_e (1 = exact); the reaction tau_c (4) is compensated from the readings" causality="parameter" variability="fixed">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="R[1,1]" valueReference="20" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,1]" valueReference="20" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="R[1,2]" valueReference="21" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,2]" valueReference="21" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="R[1,3]" valueReference="22" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,3]" valueReference="22" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="R[2,1]" valueReference="23" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,1]" valueReference="23" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="R[2,2]" valueReference="24" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,2]" valueReference="24" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 26 -->
-    <ScalarVariable name="R[2,3]" valueReference="25" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,3]" valueReference="25" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 27 -->
-    <ScalarVariable name="R[3,1]" valueReference="26" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,1]" valueReference="26" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 28 -->
-    <ScalarVariable name="R[3,2]" valueReference="27" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,2]" valueReference="27" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="R[3,3]" valueReference="28" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,3]" valueReference="28" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 30 -->
-    <ScalarVariable name="w[1]" valueReference="29" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="w[1]" valueReference="29" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 31 -->
-    <ScalarVariable name="w[2]" valueReference="30" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="w[2]" valueReference="30" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 32 -->
-    <ScalarVariable name="w[3]" valueReference="31" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="w[3]" valueReference="31" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 33 -->
-    <ScalarVariable name="f_e[1]" valueReference="32" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[1]" valueReference="32" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 34 -->
-    <ScalarVariable name="f_e[2]" valueReference="33" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[2]" valueReference="33" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 35 -->
-    <ScalarVariable name="f_e[3]" valueReference="34" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[3]" valueReference="34" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 36 -->
-    <ScalarVariable name="tau_e[1]" valueReference="35" description="Worksite torque on the tool, in {O}, before the sensor gain" causality="input" variability="continuous">
+    <ScalarVariable name="tau_e[1]" valueReference="35" description="Worksite torque on the tool, in {O}" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- 37 -->
-    <ScalarVariable name="tau_e[2]" valueReference="36" description="Worksite torque on the tool, in {O}, before the sensor gain" causality="input" variability="continuous">
+    <ScalarVariable name="tau_e[2]" valueReference="36" description="Worksite torque on the tool, in {O}" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- 38 -->
-    <ScalarVariable name="tau_e[3]" valueReference="37" description="Worksite torque on the tool, in {O}, before the sensor gain" causality="input" variability="continuous">
+    <ScalarVariable name="tau_e[3]" valueReference="37" description="Worksite torque on the tool, in {O}" causality="input" variability="continuous">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- 39 -->
@@ -231,26 +232,25 @@
     </ScalarVariable>
     <!-- 43 -->
     <ScalarVariable name="theta" valueReference="42" description="Measured tool angle about the chosen axis, from R" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad"/>
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- 44 -->
     <ScalarVariable name="theta_d" valueReference="43" description="Desired tool angle theta_max sin(omega t) (18)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad"/>
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- 45 -->
-    <ScalarVariable name="omega_n" valueReference="44" description="Natural frequency sqrt(g/|d3|) of the internal pendulum mode" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="omega_n" valueReference="44" description="Natural frequency sqrt(g/|d3|) of the internal pendulum mode" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="39" dependencies="21 22 23 24 25 26 27 28 29 30 31 32" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="39" dependencies="21 23 28 29 30 31" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="40" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="41" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="42" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="43" dependencies="21 22 23 24 25 26 27 28 29" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="43" dependencies="21 23 28 29" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="44" dependencies=""/>
-      <Unknown index="45" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="39"/>

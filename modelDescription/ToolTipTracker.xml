@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolTipTracker"
-  guid="{c8768fd1-3a20-109a-dcdf-9b1e4f905293}"
+  guid="{c58c3e00-9d83-cecc-ada6-c585962bbd37}"
   description="Tool-tip trajectory tracking law of Lee &amp; Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -72,7 +72,7 @@
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="m" valueReference="0" description="The controller's estimate of the vehicle's mass" causality="parameter" variability="fixed">
-      <Real unit="kg" start="1"/>
+      <Real unit="kg" min="0" start="1"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="J[1,1]" valueReference="1" description="The controller's estimate of the rotational inertia J, in {B}; symmetric positive definite" causality="parameter" variability="fixed">
@@ -124,23 +124,23 @@
     </ScalarVariable>
     <!-- 14 -->
     <ScalarVariable name="g" valueReference="13" description="The controller's value of the gravitational acceleration" causality="parameter" variability="fixed">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" min="0" start="9.81"/>
     </ScalarVariable>
     <!-- 15 -->
     <ScalarVariable name="k" valueReference="14" description="Position gain of the desired force (14)" causality="parameter" variability="fixed">
-      <Real unit="N/m" start="4"/>
+      <Real unit="N/m" min="0" start="4"/>
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="b" valueReference="15" description="Velocity gain of the desired force (14)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="4"/>
+      <Real unit="N.s/m" min="0" start="4"/>
     </ScalarVariable>
     <!-- 17 -->
     <ScalarVariable name="alpha" valueReference="16" description="Angular-rate gain alpha of the attitude torque (15)" causality="parameter" variability="fixed">
-      <Real unit="1/s" start="10"/>
+      <Real unit="1/s" min="0" start="10"/>
     </ScalarVariable>
     <!-- 18 -->
     <ScalarVariable name="beta" valueReference="17" description="Angular damping beta of the attitude torque (15)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" start="0.02"/>
+      <Real unit="N.m.s" min="0" start="0.02"/>
     </ScalarVariable>
     <!-- 19 -->
     <ScalarVariable name="force_sensor_gain" valueReference="18" description="The force sensor reads force_sensor_gain * f_e (1 = exact); the reading is cancelled in (14)" causality="parameter" variability="fixed">
@@ -155,75 +155,75 @@
       <Real unit="1/s" start="0"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="y[1]" valueReference="21" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y[1]" valueReference="21" description="Tool-tip position y = x + R d, in {O}" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="y[2]" valueReference="22" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y[2]" valueReference="22" description="Tool-tip position y = x + R d, in {O}" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="y[3]" valueReference="23" description="Measured tool-tip position, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y[3]" valueReference="23" description="Tool-tip position y = x + R d, in {O}" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="y_dot[1]" valueReference="24" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_dot[1]" valueReference="24" description="Tool-tip velocity, in {O}" causality="input" variability="continuous">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 26 -->
-    <ScalarVariable name="y_dot[2]" valueReference="25" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_dot[2]" valueReference="25" description="Tool-tip velocity, in {O}" causality="input" variability="continuous">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 27 -->
-    <ScalarVariable name="y_dot[3]" valueReference="26" description="Measured tool-tip velocity, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y_dot[3]" valueReference="26" description="Tool-tip velocity, in {O}" causality="input" variability="continuous">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 28 -->
-    <ScalarVariable name="R[1,1]" valueReference="27" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,1]" valueReference="27" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="R[1,2]" valueReference="28" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,2]" valueReference="28" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 30 -->
-    <ScalarVariable name="R[1,3]" valueReference="29" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,3]" valueReference="29" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 31 -->
-    <ScalarVariable name="R[2,1]" valueReference="30" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,1]" valueReference="30" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 32 -->
-    <ScalarVariable name="R[2,2]" valueReference="31" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,2]" valueReference="31" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 33 -->
-    <ScalarVariable name="R[2,3]" valueReference="32" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,3]" valueReference="32" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 34 -->
-    <ScalarVariable name="R[3,1]" valueReference="33" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,1]" valueReference="33" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 35 -->
-    <ScalarVariable name="R[3,2]" valueReference="34" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,2]" valueReference="34" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 36 -->
-    <ScalarVariable name="R[3,3]" valueReference="35" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,3]" valueReference="35" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 37 -->
-    <ScalarVariable name="w[1]" valueReference="36" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="w[1]" valueReference="36" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 38 -->
-    <ScalarVariable name="w[2]" valueReference="37" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="w[2]" valueReference="37" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 39 -->
-    <ScalarVariable name="w[3]" valueReference="38" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="w[3]" valueReference="38" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 40 -->
@@ -263,15 +263,15 @@
       <Real unit="m/s2" start="0"/>
     </ScalarVariable>
     <!-- 49 -->
-    <ScalarVariable name="f_e[1]" valueReference="48" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[1]" valueReference="48" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 50 -->
-    <ScalarVariable name="f_e[2]" valueReference="49" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[2]" valueReference="49" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 51 -->
-    <ScalarVariable name="f_e[3]" valueReference="50" description="Worksite force on the tool tip, in {O}, before the force sensor's gain" causality="input" variability="continuous">
+    <ScalarVariable name="f_e[3]" valueReference="50" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <!-- 52 -->
@@ -291,27 +291,27 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- 56 -->
-    <ScalarVariable name="w_dot_d[1]" valueReference="55" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="w_dot_d[1]" valueReference="55" description="Desired angular acceleration, from (8), in {B}; w_dot_d[3] = yaw_acceleration" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- 57 -->
-    <ScalarVariable name="w_dot_d[2]" valueReference="56" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="w_dot_d[2]" valueReference="56" description="Desired angular acceleration, from (8), in {B}; w_dot_d[3] = yaw_acceleration" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- 58 -->
-    <ScalarVariable name="w_dot_d[3]" valueReference="57" description="Desired angular acceleration, from (8), in {B}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="w_dot_d[3]" valueReference="57" description="Desired angular acceleration, from (8), in {B}; w_dot_d[3] = yaw_acceleration" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s2"/>
     </ScalarVariable>
     <!-- 59 -->
-    <ScalarVariable name="u[1]" valueReference="58" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u[1]" valueReference="58" description="Tool-tip force the allocation (8) commands, in {O}: m y_d_ddot - b (y_dot - y_d_dot) - k e of (14), minus the sensed force force_sensor_gain * f_e, plus the swing term c m (x_dot - y_dot)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 60 -->
-    <ScalarVariable name="u[2]" valueReference="59" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u[2]" valueReference="59" description="Tool-tip force the allocation (8) commands, in {O}: m y_d_ddot - b (y_dot - y_d_dot) - k e of (14), minus the sensed force force_sensor_gain * f_e, plus the swing term c m (x_dot - y_dot)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 61 -->
-    <ScalarVariable name="u[3]" valueReference="60" description="Desired tool-tip force (14), in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u[3]" valueReference="60" description="Tool-tip force the allocation (8) commands, in {O}: m y_d_ddot - b (y_dot - y_d_dot) - k e of (14), minus the sensed force force_sensor_gain * f_e, plus the swing term c m (x_dot - y_dot)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 62 -->
@@ -335,13 +335,13 @@
       <Unknown index="55" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="56" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="57" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="58" dependencies="22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="59" dependencies="22 23 24 25 26 27 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="60" dependencies="22 23 24 25 26 27 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="61" dependencies="22 23 24 25 26 27 40 41 42 43 44 45 46 47 48 49 50 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="62" dependencies="22 23 24 40 41 42" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="63" dependencies="22 23 24 40 41 42" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="64" dependencies="22 23 24 40 41 42" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies="22 25 28 29 30 37 38 39 40 43 46 49" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="60" dependencies="23 26 31 32 33 37 38 39 41 44 47 50" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="61" dependencies="24 27 34 35 36 37 38 39 42 45 48 51" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="62" dependencies="22 40" dependenciesKind="dependent dependent"/>
+      <Unknown index="63" dependencies="23 41" dependenciesKind="dependent dependent"/>
+      <Unknown index="64" dependencies="24 42" dependenciesKind="dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="52"/>

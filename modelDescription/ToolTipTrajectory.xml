@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolTipTrajectory"
-  guid="{f49d9994-8382-b0a7-66c2-25c5c42ecb9e}"
+  guid="{345ce6b4-c004-4178-2a9f-5d686c20582d}"
   description="Desired tool-tip trajectory: saddle (Fig. 5), hold, or minimum-jerk approach; analytic derivatives"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -48,7 +48,7 @@
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="shape" valueReference="0" description="1 = saddle (Fig. 5), 2 = hold at center, 3 = minimum-jerk approach from center to target" causality="parameter" variability="fixed">
-      <Integer start="1"/>
+      <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="center[1]" valueReference="1" description="Centre of the saddle; hold point; start of the approach, in {O}" causality="parameter" variability="fixed">
@@ -64,7 +64,7 @@
     </ScalarVariable>
     <!-- 5 -->
     <ScalarVariable name="radius" valueReference="4" description="Saddle radius r" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="omega" valueReference="5" description="Saddle angular frequency" causality="parameter" variability="fixed">
@@ -87,7 +87,7 @@
       <Real unit="m" start="-1.5"/>
     </ScalarVariable>
     <!-- 11 -->
-    <ScalarVariable name="duration" valueReference="10" description="Duration of the approach" causality="parameter" variability="fixed">
+    <ScalarVariable name="duration" valueReference="10" description="Duration of the approach (shape 3; &gt; 0 there)" causality="parameter" variability="fixed">
       <Real unit="s" start="5"/>
     </ScalarVariable>
     <!-- 12 -->

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Worksite"
-  guid="{85c098af-c9cb-9cc2-d883-29157eee669d}"
+  guid="{fdb97fdf-d26d-b456-05e8-c0212deb3875}"
   description="Worksite contact of Lee &amp; Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -57,11 +57,11 @@
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="K" valueReference="0" description="Contact stiffness" causality="parameter" variability="fixed">
-      <Real unit="N/m" start="500"/>
+      <Real unit="N/m" min="0" start="500"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="B" valueReference="1" description="Contact damping" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="20"/>
+      <Real unit="N.s/m" min="0" start="20"/>
     </ScalarVariable>
     <!-- 3 -->
     <ScalarVariable name="y_s[1]" valueReference="2" description="Anchor of the contact (the keyed hole's end), in {O}" causality="parameter" variability="fixed">
@@ -77,18 +77,18 @@
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="B_rot" valueReference="5" description="Rotational friction of the tool in the work site" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" start="0"/>
+      <Real unit="N.m.s" min="0" start="0"/>
     </ScalarVariable>
     <!-- 7 -->
-    <ScalarVariable name="y[1]" valueReference="6" description="Tool-tip position, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y[1]" valueReference="6" description="Tool-tip position y = x + R d, in {O}" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 8 -->
-    <ScalarVariable name="y[2]" valueReference="7" description="Tool-tip position, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y[2]" valueReference="7" description="Tool-tip position y = x + R d, in {O}" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 9 -->
-    <ScalarVariable name="y[3]" valueReference="8" description="Tool-tip position, in {O}" causality="input" variability="continuous">
+    <ScalarVariable name="y[3]" valueReference="8" description="Tool-tip position y = x + R d, in {O}" causality="input" variability="continuous">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- 10 -->
@@ -104,86 +104,86 @@
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- 13 -->
-    <ScalarVariable name="R[1,1]" valueReference="12" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,1]" valueReference="12" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 14 -->
-    <ScalarVariable name="R[1,2]" valueReference="13" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,2]" valueReference="13" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 15 -->
-    <ScalarVariable name="R[1,3]" valueReference="14" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[1,3]" valueReference="14" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 16 -->
-    <ScalarVariable name="R[2,1]" valueReference="15" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,1]" valueReference="15" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 17 -->
-    <ScalarVariable name="R[2,2]" valueReference="16" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,2]" valueReference="16" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 18 -->
-    <ScalarVariable name="R[2,3]" valueReference="17" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[2,3]" valueReference="17" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 19 -->
-    <ScalarVariable name="R[3,1]" valueReference="18" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,1]" valueReference="18" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 20 -->
-    <ScalarVariable name="R[3,2]" valueReference="19" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,2]" valueReference="19" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="R[3,3]" valueReference="20" description="Rotation from {B} to {O}, row-major (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="R[3,3]" valueReference="20" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous">
       <Real start="1"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="w[1]" valueReference="21" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="w[1]" valueReference="21" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="w[2]" valueReference="22" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="w[2]" valueReference="22" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="w[3]" valueReference="23" description="Angular velocity of {B} relative to {O}, in {B} (as measured)" causality="input" variability="continuous">
+    <ScalarVariable name="w[3]" valueReference="23" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="f_e[1]" valueReference="24" description="Force of the work site on the tool tip, in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_e[1]" valueReference="24" description="Worksite force on the tool tip, in {O}" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 26 -->
-    <ScalarVariable name="f_e[2]" valueReference="25" description="Force of the work site on the tool tip, in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_e[2]" valueReference="25" description="Worksite force on the tool tip, in {O}" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 27 -->
-    <ScalarVariable name="f_e[3]" valueReference="26" description="Force of the work site on the tool tip, in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_e[3]" valueReference="26" description="Worksite force on the tool tip, in {O}" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 28 -->
-    <ScalarVariable name="tau_e[1]" valueReference="27" description="Torque of the work site on the tool, in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau_e[1]" valueReference="27" description="Worksite torque on the tool, in {O}" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="tau_e[2]" valueReference="28" description="Torque of the work site on the tool, in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau_e[2]" valueReference="28" description="Worksite torque on the tool, in {O}" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- 30 -->
-    <ScalarVariable name="tau_e[3]" valueReference="29" description="Torque of the work site on the tool, in {O}" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau_e[3]" valueReference="29" description="Worksite torque on the tool, in {O}" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="25" dependencies="7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="26" dependencies="7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="27" dependencies="7 8 9 10 11 12" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="28" dependencies="13 14 15 16 17 18 19 20 21 22 23 24" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="29" dependencies="13 14 15 16 17 18 19 20 21 22 23 24" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="30" dependencies="13 14 15 16 17 18 19 20 21 22 23 24" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="25" dependencies="7 10" dependenciesKind="dependent dependent"/>
+      <Unknown index="26" dependencies="8 11" dependenciesKind="dependent dependent"/>
+      <Unknown index="27" dependencies="9 12" dependenciesKind="dependent dependent"/>
+      <Unknown index="28" dependencies="13 14 15 22 23 24" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="29" dependencies="16 17 18 22 23 24" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="30" dependencies="19 20 21 22 23 24" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="25"/>

@@ -191,12 +191,12 @@ def test_values_outside_the_declared_range_are_refused_when_set(fmu_cache, new_i
     function = "fmi2SetInteger" if fmu.variables[parameter].type == "Integer" else "fmi2SetReal"
     assert set_parameter(fmu, instance, parameter, value) == ERROR
     instance.log.expect("logStatusError", function, parameter)
+    assert instance.enter_initialization_mode() == OK
     start = float(fmu.variables[parameter].start)
     if fmu.variables[parameter].type == "Integer":
         assert instance.get_integer([parameter]) == (OK, [int(start)])
     else:
         assert instance.get_real([parameter]) == (OK, [start])
-    assert instance.enter_initialization_mode() == OK
     assert instance.exit_initialization_mode() in (OK, WARNING)
 
 

@@ -382,8 +382,8 @@ def test_a_value_below_the_declared_min_is_refused_when_set(plant, new_instance,
     assert instance.setup_experiment() == OK
     assert instance.set_real([name], [value]) == ERROR
     instance.log.expect("logStatusError", "fmi2SetReal", name, "below its minimum")
-    assert instance.get_real([name]) == (OK, [float(plant.variables[name].start)])
     assert instance.enter_initialization_mode() == OK
+    assert instance.get_real([name]) == (OK, [float(plant.variables[name].start)])
     assert instance.exit_initialization_mode() == OK
 
 

@@ -101,16 +101,6 @@ impl Model for ToolRotator {
                  compensated from the readings";
         );
         table
-            .add(
-                Declaration::real(
-                    "omega_n",
-                    Shape::Scalar,
-                    "Natural frequency sqrt(g/|d3|) of the internal pendulum mode",
-                    |s: &Self, _| s.parameters.natural_frequency(),
-                )
-                .calculated_parameter()
-                .unit("rad/s"),
-            )
             .add(input!(ROTATION, Self, inputs.rotation))
             .add(input!(ANGULAR_VELOCITY, Self, inputs.angular_velocity))
             .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
@@ -156,6 +146,16 @@ impl Model for ToolRotator {
                 .output(Dependencies::None)
                 .unit("rad")
                 .display_unit(DEGREES),
+            )
+            .add(
+                Declaration::real(
+                    "omega_n",
+                    Shape::Scalar,
+                    "Natural frequency sqrt(g/|d3|) of the internal pendulum mode",
+                    |s: &Self, _| s.parameters.natural_frequency(),
+                )
+                .calculated_parameter()
+                .unit("rad/s"),
             );
     }
 
