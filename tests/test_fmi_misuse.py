@@ -355,7 +355,9 @@ def test_setting_a_fixed_parameter_after_initialization_is_refused(fmu, new_inst
     instance = new_instance(fmu)
     bring_to(instance, "StepComplete")
     before = instance.real([parameter.name])
-    assert instance.set_real([parameter.name], [before[0] * 1.5 + 1.0]) == ERROR
+    # A value inside the declared range, so that the only reason to refuse is the phase.
+    other = before[0] * 1.5 + 1.0 if parameter.max is None else (before[0] + float(parameter.max)) / 2
+    assert instance.set_real([parameter.name], [other]) == ERROR
     instance.log.expect("logStatusError", "fmi2SetReal", *phrase_for(parameter), "fixed parameter", "StepComplete")
     assert instance.real([parameter.name]) == before
 
