@@ -997,16 +997,26 @@ fn parameters_outside_their_declared_range_are_refused_when_set() {
         let fmu = fmu(id);
         let (mut i, _) = in_phase(&fmu, Phase::InitializationMode, "range");
         let v = fmu.description.variable(name).unwrap();
-        let status = match v.base_type {
-            BaseType::Integer => i.set_integer(&[v.value_reference], &[value as i32]),
-            _ => i.set_real(&[v.value_reference], &[value]),
+        let vr = v.value_reference;
+        let start: f64 = v.start.clone().unwrap().parse().unwrap();
+        let (refused, kept) = match v.base_type {
+            BaseType::Integer => (
+                i.set_integer(&[vr], &[value as i32]),
+                i.get_integer(&[vr])
+                    .1
+                    .iter()
+                    .map(|&x| f64::from(x))
+                    .collect(),
+            ),
+            _ => (i.set_real(&[vr], &[value]), i.get_real(&[vr]).1),
         };
         assert_refused(
             &format!("{id} {name} = {value}"),
-            status,
+            refused,
             &i.log(),
             &[phrase],
         );
+        assert_eq!(kept, vec![start], "{id}: {name} keeps its start value");
         assert_eq!(
             i.exit_initialization_mode(),
             Status::Ok,

@@ -67,37 +67,35 @@ impl Model for QuadrotorTool {
 
     fn declare_variables(table: &mut VariableTable<Self>) {
         declare_vehicle!(table, QuadrotorTool, parameters, PLANT_VEHICLE);
+        // The Euler angles of the initial attitude: each write sets state.attitude.
+        macro_rules! attitude_start {
+            ($name:literal, $axis:literal, $description:literal) => {
+                parameter(
+                    $name,
+                    $description,
+                    |s: &Self, _| s.attitude_start[$axis],
+                    |s, _, v| s.set_attitude_start($axis, v),
+                )
+                .unit("rad")
+                .display_unit(DEGREES)
+            };
+        }
         table
-            .add(
-                parameter(
-                    "roll_start",
-                    "Initial roll angle (ZYX Euler)",
-                    |s: &Self, _| s.attitude_start[0],
-                    |s, _, v| s.set_attitude_start(0, v),
-                )
-                .unit("rad")
-                .display_unit(DEGREES),
-            )
-            .add(
-                parameter(
-                    "pitch_start",
-                    "Initial pitch angle (ZYX Euler)",
-                    |s: &Self, _| s.attitude_start[1],
-                    |s, _, v| s.set_attitude_start(1, v),
-                )
-                .unit("rad")
-                .display_unit(DEGREES),
-            )
-            .add(
-                parameter(
-                    "yaw_start",
-                    "Initial yaw angle (ZYX Euler)",
-                    |s: &Self, _| s.attitude_start[2],
-                    |s, _, v| s.set_attitude_start(2, v),
-                )
-                .unit("rad")
-                .display_unit(DEGREES),
-            );
+            .add(attitude_start!(
+                "roll_start",
+                0,
+                "Initial roll angle (ZYX Euler)"
+            ))
+            .add(attitude_start!(
+                "pitch_start",
+                1,
+                "Initial pitch angle (ZYX Euler)"
+            ))
+            .add(attitude_start!(
+                "yaw_start",
+                2,
+                "Initial yaw angle (ZYX Euler)"
+            ));
         parameters!(table, Self;
             max_angular_rate => parameters.max_angular_rate,
                 "Escape threshold: |w| above it ends the simulation with fmi2Discard and diverged = true",
