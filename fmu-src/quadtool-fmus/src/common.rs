@@ -1,7 +1,7 @@
 //! Declarations shared by several FMUs, so that one signal has one name, unit and
 //! description everywhere.
 
-use fmi2_export::{Declaration, DefaultExperiment, ModelInfo, Shape};
+use fmi2_export::{Declaration, Shape};
 use nalgebra::{Matrix3, Vector3};
 use quadtool_core::ParameterError;
 
@@ -13,23 +13,28 @@ pub const MATRIX: Shape = Shape::Matrix(3, 3);
 /// The display unit of every angle (declared in `rad`).
 pub const DEGREES: &str = "deg";
 
-/// The identity of one of the five FMUs: all start at 0 with steps of 1 ms.
-pub const fn model_info(
-    model_identifier: &'static str,
-    description: &'static str,
-    stop_time: f64,
-    documentation_html: &'static str,
-) -> ModelInfo {
-    ModelInfo {
-        model_identifier,
-        description,
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time,
-            step_size: 1e-3,
-        },
-        documentation_html,
-    }
+/// The identity of one of the five FMUs: all start at 0 with steps of 1 ms, and their
+/// documentation is `doc/<model identifier>.html`.
+macro_rules! model_info {
+    ($model_identifier:literal, $stop_time:expr, $description:expr) => {
+        fmi2_export::ModelInfo {
+            model_identifier: $model_identifier,
+            description: $description,
+            default_experiment: fmi2_export::DefaultExperiment {
+                start_time: 0.0,
+                stop_time: $stop_time,
+                step_size: 1e-3,
+            },
+            documentation_html: include_str!(concat!("../doc/", $model_identifier, ".html")),
+        }
+    };
+}
+
+/// `model` with its calculated values brought up to date at t = 0 (what `Model::new`
+/// returns).
+pub fn calculated<M: fmi2_export::Model>(mut model: M) -> M {
+    model.calculate_values(0.0).expect("the defaults are valid");
+    model
 }
 
 /// Element `i` of a scalar, vector or matrix variable, matrices row-major as FMI names them.

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, DEGREES, Elements, PLANT_VEHICLE, ROTATION,
-    TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR, model_info, parameter, refusal,
+    TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR, calculated, parameter, refusal,
 };
 
 /// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
@@ -44,25 +44,21 @@ impl QuadrotorTool {
     }
 }
 
+/// `modelDescription`'s one-line description.
+const DESCRIPTION: &str = "Quadrotor with a rigidly attached tool (Lee & Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4";
+
 impl Model for QuadrotorTool {
-    const INFO: ModelInfo = model_info(
-        "QuadrotorTool",
-        "Quadrotor with a rigidly attached tool (Lee & Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4",
-        10.0,
-        include_str!("../doc/QuadrotorTool.html"),
-    );
+    const INFO: ModelInfo = model_info!("QuadrotorTool", 10.0, DESCRIPTION);
 
     fn new() -> Self {
-        let mut model = QuadrotorTool {
+        calculated(QuadrotorTool {
             parameters: PlantParameters::default(),
             attitude_start: [0.0; 3],
             state: PlantState::default(),
             inputs: PlantInputs::default(),
             diverged: false,
             outputs: Outputs::default(),
-        };
-        model.calculate_values(0.0).expect("the defaults are valid");
-        model
+        })
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {

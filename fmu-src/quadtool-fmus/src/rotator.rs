@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, CONTROLLER_VEHICLE, DEGREES, ROTATION, VECTOR,
-    model_info, refusal,
+    calculated, refusal,
 };
 
 /// The elements of `R` that the measured angle reads: `R[3,2]`, `R[3,3]` about N,
@@ -51,25 +51,21 @@ impl ToolRotator {
     }
 }
 
+/// `modelDescription`'s one-line description.
+const DESCRIPTION: &str = "Tool-rotation laws of Lee & Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)";
+
 impl Model for ToolRotator {
-    const INFO: ModelInfo = model_info(
-        "ToolRotator",
-        "Tool-rotation laws of Lee & Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)",
-        10.0,
-        include_str!("../doc/ToolRotator.html"),
-    );
+    const INFO: ModelInfo = model_info!("ToolRotator", 10.0, DESCRIPTION);
 
     fn new() -> Self {
         let parameters = RotatorParameters::default();
-        let mut model = ToolRotator {
+        calculated(ToolRotator {
             axis: parameters.axis.into(),
             parameters,
             inputs: RotatorInputs::default(),
             validated: false,
             outputs: RotatorOutputs::default(),
-        };
-        model.calculate_values(0.0).expect("the defaults are valid");
-        model
+        })
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTROLLER_VEHICLE, REFERENCE_ACCELERATION,
     REFERENCE_POSITION, REFERENCE_VELOCITY, ROTATION, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR,
-    model_info, refusal,
+    calculated, refusal,
 };
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -23,24 +23,20 @@ pub struct ToolTipTracker {
     outputs: TrackerOutputs,
 }
 
+/// `modelDescription`'s one-line description.
+const DESCRIPTION: &str = "Tool-tip trajectory tracking law of Lee & Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)";
+
 impl Model for ToolTipTracker {
-    const INFO: ModelInfo = model_info(
-        "ToolTipTracker",
-        "Tool-tip trajectory tracking law of Lee & Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)",
-        20.0,
-        include_str!("../doc/ToolTipTracker.html"),
-    );
+    const INFO: ModelInfo = model_info!("ToolTipTracker", 20.0, DESCRIPTION);
 
     fn new() -> Self {
-        let mut model = ToolTipTracker {
+        calculated(ToolTipTracker {
             parameters: TrackerParameters::default(),
             inputs: TrackerInputs::default(),
             rate_integral: Vector3::zeros(),
             validated: false,
             outputs: TrackerOutputs::default(),
-        };
-        model.calculate_values(0.0).expect("the defaults are valid");
-        model
+        })
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {

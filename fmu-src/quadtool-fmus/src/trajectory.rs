@@ -5,7 +5,7 @@ use quadtool_core::trajectory::{self, Reference, TrajectoryParameters, Trajector
 use serde::{Deserialize, Serialize};
 
 use crate::common::{
-    REFERENCE_ACCELERATION, REFERENCE_POSITION, REFERENCE_VELOCITY, VECTOR, model_info, refusal,
+    REFERENCE_ACCELERATION, REFERENCE_POSITION, REFERENCE_VELOCITY, VECTOR, calculated, refusal,
 };
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -23,24 +23,20 @@ impl ToolTipTrajectory {
     }
 }
 
+/// `modelDescription`'s one-line description.
+const DESCRIPTION: &str = "Desired tool-tip trajectory: saddle (Fig. 5), hold, or minimum-jerk approach; analytic derivatives";
+
 impl Model for ToolTipTrajectory {
-    const INFO: ModelInfo = model_info(
-        "ToolTipTrajectory",
-        "Desired tool-tip trajectory: saddle (Fig. 5), hold, or minimum-jerk approach; analytic derivatives",
-        20.0,
-        include_str!("../doc/ToolTipTrajectory.html"),
-    );
+    const INFO: ModelInfo = model_info!("ToolTipTrajectory", 20.0, DESCRIPTION);
 
     fn new() -> Self {
         let parameters = TrajectoryParameters::default();
-        let mut model = ToolTipTrajectory {
+        calculated(ToolTipTrajectory {
             shape: parameters.shape.into(),
             parameters,
             validated: false,
             reference: trajectory::reference(&parameters, 0.0),
-        };
-        model.calculate_values(0.0).expect("the defaults are valid");
-        model
+        })
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, ROTATION, TOOL_TIP_POSITION,
-    TOOL_TIP_VELOCITY, VECTOR, model_info, refusal,
+    TOOL_TIP_VELOCITY, VECTOR, calculated, refusal,
 };
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -27,16 +27,15 @@ pub struct Worksite {
     contact: Contact,
 }
 
+/// `modelDescription`'s one-line description.
+const DESCRIPTION: &str =
+    "Worksite contact of Lee & Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w";
+
 impl Model for Worksite {
-    const INFO: ModelInfo = model_info(
-        "Worksite",
-        "Worksite contact of Lee & Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w",
-        10.0,
-        include_str!("../doc/Worksite.html"),
-    );
+    const INFO: ModelInfo = model_info!("Worksite", 10.0, DESCRIPTION);
 
     fn new() -> Self {
-        let mut model = Worksite {
+        calculated(Worksite {
             parameters: WorksiteParameters::default(),
             inputs: Inputs {
                 tool_tip_position: Vector3::zeros(),
@@ -49,9 +48,7 @@ impl Model for Worksite {
                 force: Vector3::zeros(),
                 torque: Vector3::zeros(),
             },
-        };
-        model.calculate_values(0.0).expect("the defaults are valid");
-        model
+        })
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
