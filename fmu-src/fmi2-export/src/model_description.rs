@@ -251,13 +251,13 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
         }
         xml.push_str("    </Outputs>\n");
     }
-    // FMI 2.0, 2.2.8: outputs with initial approx/calculated and calculated parameters.
+    // FMI 2.0, 2.2.8: outputs with initial calculated (approx is never declared) and
+    // calculated parameters.
     // Their dependencies are left out, meaning "may depend on every known".
     let initial_unknowns: Vec<usize> = (0..table.len())
         .filter(|&i| {
             let v = &table.variables()[i];
-            (v.causality == Causality::Output
-                && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+            (v.causality == Causality::Output && v.initial == Some(Initial::Calculated))
                 || v.causality == Causality::CalculatedParameter
         })
         .collect();

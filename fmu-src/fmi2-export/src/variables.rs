@@ -21,11 +21,11 @@ pub enum Variability {
     Continuous,
 }
 
-/// `initial` of a scalar variable.
+/// `initial` of a scalar variable: the ones the builder declares (no `approx`: every
+/// start value the models give is exact or absent).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Initial {
     Exact,
-    Approx,
     Calculated,
 }
 
@@ -55,7 +55,6 @@ impl Initial {
     pub fn name(self) -> &'static str {
         match self {
             Initial::Exact => "exact",
-            Initial::Approx => "approx",
             Initial::Calculated => "calculated",
         }
     }
@@ -205,7 +204,7 @@ impl<M> Variable<M> {
     pub fn has_start(&self) -> bool {
         match self.causality {
             Causality::Parameter | Causality::Input => true,
-            _ => matches!(self.initial, Some(Initial::Exact | Initial::Approx)),
+            _ => self.initial == Some(Initial::Exact),
         }
     }
 
