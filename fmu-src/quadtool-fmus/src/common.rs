@@ -1,8 +1,8 @@
 //! Declarations shared by several FMUs, so that one signal has one name, unit and
 //! description everywhere.
 
-use fmi2_export::Shape;
-use nalgebra::Matrix3;
+use fmi2_export::{Declaration, Shape};
+use nalgebra::{Matrix3, Vector3};
 use quadtool_core::ParameterError;
 
 /// `Shape` of a 3-vector signal.
@@ -10,18 +10,167 @@ pub const VECTOR: Shape = Shape::Vector(3);
 /// `Shape` of a 3×3 matrix signal, row-major.
 pub const MATRIX: Shape = Shape::Matrix(3, 3);
 
-/// Row-major element `i` of a 3×3 matrix.
-pub fn element(matrix: &Matrix3<f64>, i: usize) -> f64 {
-    matrix[(i / 3, i % 3)]
+/// The display unit of every angle (declared in `rad`).
+pub const DEGREES: &str = "deg";
+
+/// The identity of one of the five FMUs: all start at 0 with steps of 1 ms, and their
+/// documentation is `doc/<model identifier>.html`.
+macro_rules! model_info {
+    ($model_identifier:literal, $stop_time:expr, $description:expr) => {
+        fmi2_export::ModelInfo {
+            model_identifier: $model_identifier,
+            description: $description,
+            default_experiment: fmi2_export::DefaultExperiment {
+                start_time: 0.0,
+                stop_time: $stop_time,
+                step_size: 1e-3,
+            },
+            documentation_html: include_str!(concat!("../doc/", $model_identifier, ".html")),
+        }
+    };
 }
 
-pub fn set_element(matrix: &mut Matrix3<f64>, i: usize, value: f64) {
-    matrix[(i / 3, i % 3)] = value;
+/// `model` with its calculated values brought up to date at t = 0 (what `Model::new`
+/// returns).
+pub fn calculated<M: fmi2_export::Model>(mut model: M) -> M {
+    model.calculate_values(0.0).expect("the defaults are valid");
+    model
+}
+
+/// Element `i` of a scalar, vector or matrix variable, matrices row-major as FMI names them.
+pub trait Elements {
+    fn at(&self, i: usize) -> f64;
+    fn set_at(&mut self, i: usize, value: f64);
+}
+
+impl Elements for f64 {
+    fn at(&self, _: usize) -> f64 {
+        *self
+    }
+    fn set_at(&mut self, _: usize, value: f64) {
+        *self = value;
+    }
+}
+
+impl Elements for Vector3<f64> {
+    fn at(&self, i: usize) -> f64 {
+        self[i]
+    }
+    fn set_at(&mut self, i: usize, value: f64) {
+        self[i] = value;
+    }
+}
+
+impl Elements for Matrix3<f64> {
+    fn at(&self, i: usize) -> f64 {
+        self[(i / 3, i % 3)]
+    }
+    fn set_at(&mut self, i: usize, value: f64) {
+        self[(i / 3, i % 3)] = value;
+    }
 }
 
 /// The message of a refused parameter, as `fmi2ExitInitializationMode` logs it.
 pub fn refusal(error: ParameterError) -> String {
     format!("parameter {} refused: {}", error.parameter, error.message)
+}
+
+/// The shape of a `parameters!` entry: the one given, or scalar.
+pub fn given_or_scalar(given: &[Shape]) -> Shape {
+    given.first().copied().unwrap_or(Shape::Scalar)
+}
+
+/// A scalar Real parameter; the caller adds its unit and range.
+pub fn parameter<M>(
+    name: &'static str,
+    description: &'static str,
+    get: fn(&M, usize) -> f64,
+    set: fn(&mut M, usize, f64),
+) -> Declaration<M> {
+    Declaration::real(name, Shape::Scalar, description, get)
+        .parameter()
+        .set_real(set)
+}
+
+/// A signal that one FMU writes and others read: declared from here by each of them.
+pub struct Signal {
+    pub name: &'static str,
+    pub shape: Shape,
+    pub description: &'static str,
+    pub unit: Option<&'static str>,
+}
+
+impl Signal {
+    /// The signal's declaration, read by `get`; the caller makes it an input or output.
+    pub fn declaration<M>(&self, get: fn(&M, usize) -> f64) -> Declaration<M> {
+        let declaration = Declaration::real(self.name, self.shape, self.description, get);
+        match self.unit {
+            Some(unit) => declaration.unit(unit),
+            None => declaration,
+        }
+    }
+}
+
+/// Declares each `CONSTANT = "name", shape, "description", unit;` as a [`Signal`].
+macro_rules! signals {
+    ($($constant:ident = $name:literal, $shape:expr, $description:literal, $unit:expr;)*) => {
+        $(
+            pub const $constant: Signal = Signal {
+                name: $name,
+                shape: $shape,
+                description: $description,
+                unit: $unit,
+            };
+        )*
+    };
+}
+
+signals! {
+    ROTATION = "R", MATRIX, "Rotation from {B} to {O}, row-major", None;
+    ANGULAR_VELOCITY = "w", VECTOR, "Angular velocity of {B} relative to {O}, in {B}", Some("rad/s");
+    TOOL_TIP_POSITION = "y", VECTOR, "Tool-tip position y = x + R d, in {O}", Some("m");
+    TOOL_TIP_VELOCITY = "y_dot", VECTOR, "Tool-tip velocity, in {O}", Some("m/s");
+    CONTACT_FORCE = "f_e", VECTOR, "Worksite force on the tool tip, in {O}", Some("N");
+    CONTACT_TORQUE = "tau_e", VECTOR, "Worksite torque on the tool, in {O}", Some("N.m");
+    REFERENCE_POSITION = "y_d", VECTOR, "Desired tool-tip position, in {O}", Some("m");
+    REFERENCE_VELOCITY = "y_d_dot", VECTOR, "Desired tool-tip velocity, in {O}", Some("m/s");
+    REFERENCE_ACCELERATION = "y_d_ddot", VECTOR, "Desired tool-tip acceleration, in {O}", Some("m/s2");
+}
+
+/// Declares Real parameters held in fields of `$model` (`f64`, `Vector3` or `Matrix3`),
+/// one per line: `name[SHAPE] => field.path, "description" [, unit "u"] [, display "du"]
+/// [, min x] [, max x];`, the shape left out for a scalar.
+macro_rules! parameters {
+    ($table:expr, $model:ty; $(
+        $name:ident $([$shape:expr])? => $($field:ident).+, $description:expr
+        $(, unit $unit:literal)? $(, display $display:expr)? $(, min $min:expr)? $(, max $max:expr)?;
+    )*) => {{
+        $(
+            let declaration = fmi2_export::Declaration::real(
+                stringify!($name),
+                $crate::common::given_or_scalar(&[$($shape)?]),
+                $description,
+                |s: &$model, i| $crate::common::Elements::at(&s.$($field).+, i),
+            )
+            .parameter()
+            .set_real(|s, i, v| $crate::common::Elements::set_at(&mut s.$($field).+, i, v));
+            $(let declaration = declaration.unit($unit);)?
+            $(let declaration = declaration.display_unit($display);)?
+            $(let declaration = declaration.min($min);)?
+            $(let declaration = declaration.max($max);)?
+            $table.add(declaration);
+        )*
+    }};
+}
+
+/// `signal` as an input of `$model`, held in the vector or matrix at `$($field).+`.
+macro_rules! input {
+    ($signal:expr, $model:ty, $($field:ident).+) => {
+        $signal
+            .declaration(|s: &$model, i| $crate::common::Elements::at(&s.$($field).+, i))
+            .input()
+            .set_real(|s, i, v| $crate::common::Elements::set_at(&mut s.$($field).+, i, v))
+    };
 }
 
 pub const PLANT_VEHICLE: [&str; 4] = [
@@ -40,82 +189,16 @@ pub const CONTROLLER_VEHICLE: [&str; 4] = [
 
 /// Declares the vehicle parameters `m`, `J[i,j]`, `d[i]`, `g` of a model whose parameter
 /// struct (at `$($field).+`) has `mass`, `inertia`, `tool_offset` and `gravity`. Each
-/// controller carries its own estimates (no FMU reads another's parameters).
+/// controller carries its own estimates (no FMU reads another's parameters). `m` must be
+/// positive and `g` not negative in every model (their checks refuse `m = 0` too).
 macro_rules! declare_vehicle {
     ($table:expr, $model:ty, $($field:ident).+, $descriptions:expr) => {{
-        use fmi2_export::{Declaration, Shape};
-        use $crate::common::{MATRIX, VECTOR, element, set_element};
         let [m, j, d, g] = $descriptions;
-        $table
-            .add(
-                Declaration::real("m", Shape::Scalar, m, |s: &$model, _| s.$($field).+.mass)
-                    .parameter()
-                    .unit("kg")
-                    .set_real(|s, _, v| s.$($field).+.mass = v),
-            )
-            .add(
-                Declaration::real("J", MATRIX, j, |s: &$model, i| element(&s.$($field).+.inertia, i))
-                    .parameter()
-                    .unit("kg.m2")
-                    .set_real(|s, i, v| set_element(&mut s.$($field).+.inertia, i, v)),
-            )
-            .add(
-                Declaration::real("d", VECTOR, d, |s: &$model, i| s.$($field).+.tool_offset[i])
-                    .parameter()
-                    .unit("m")
-                    .set_real(|s, i, v| s.$($field).+.tool_offset[i] = v),
-            )
-            .add(
-                Declaration::real("g", Shape::Scalar, g, |s: &$model, _| s.$($field).+.gravity)
-                    .parameter()
-                    .unit("m/s2")
-                    .set_real(|s, _, v| s.$($field).+.gravity = v),
-            );
+        parameters!($table, $model;
+            m => $($field).+.mass, m, unit "kg", min 0.0;
+            J[$crate::common::MATRIX] => $($field).+.inertia, j, unit "kg.m2";
+            d[$crate::common::VECTOR] => $($field).+.tool_offset, d, unit "m";
+            g => $($field).+.gravity, g, unit "m/s2", min 0.0;
+        );
     }};
-}
-
-/// The measured rotation `R` (input), for a model with `inputs.rotation`: one declaration,
-/// so every FMU that reads `R` describes it alike.
-macro_rules! rotation_input {
-    ($model:ty) => {
-        fmi2_export::Declaration::real(
-            "R",
-            $crate::common::MATRIX,
-            "Rotation from {B} to {O}, row-major (as measured)",
-            |s: &$model, i| $crate::common::element(&s.inputs.rotation, i),
-        )
-        .input()
-        .set_real(|s, i, v| $crate::common::set_element(&mut s.inputs.rotation, i, v))
-    };
-}
-
-/// The measured angular velocity `w` (input), for a model with `inputs.angular_velocity`.
-macro_rules! angular_velocity_input {
-    ($model:ty) => {
-        fmi2_export::Declaration::real(
-            "w",
-            $crate::common::VECTOR,
-            "Angular velocity of {B} relative to {O}, in {B} (as measured)",
-            |s: &$model, i| s.inputs.angular_velocity[i],
-        )
-        .input()
-        .unit("rad/s")
-        .set_real(|s, i, v| s.inputs.angular_velocity[i] = v)
-    };
-}
-
-/// The worksite's force on the tool tip `f_e` (input of a controller that reads it through
-/// its force sensor), for a model with `inputs.contact_force`.
-macro_rules! contact_force_input {
-    ($model:ty) => {
-        fmi2_export::Declaration::real(
-            "f_e",
-            $crate::common::VECTOR,
-            "Worksite force on the tool tip, in {O}, before the force sensor's gain",
-            |s: &$model, i| s.inputs.contact_force[i],
-        )
-        .input()
-        .unit("N")
-        .set_real(|s, i, v| s.inputs.contact_force[i] = v)
-    };
 }

@@ -5,7 +5,7 @@ use super::{Instance, Mask, Refusal, describe_real, masks};
 use crate::ffi::{self, Status};
 use crate::model::Model;
 use crate::state::Phase;
-use crate::variables::{Access, BaseType, Causality, Initial, Variability, Variable};
+use crate::variables::{Access, BaseType, Causality, Initial, Variable};
 
 /// Whether the model computes `variable` in `calculate_values`: all but the parameters,
 /// the inputs and the states (the variables with `initial="exact"`).
@@ -17,7 +17,6 @@ fn is_computed<M>(variable: &Variable<M>) -> bool {
 /// Why a variable cannot be written now.
 #[derive(Clone, Copy)]
 enum NotSettable {
-    Constant,
     FixedParameter,
     /// An output's start value after initialization.
     StartAfterInitialization,
@@ -218,14 +217,9 @@ impl<M: Model> Instance<M> {
     fn not_settable(&self, variable: &Variable<M>) -> Option<NotSettable> {
         let before_initialization =
             matches!(self.phase, Phase::Instantiated | Phase::InitializationMode);
-        if variable.variability == Variability::Constant {
-            return Some(NotSettable::Constant);
-        }
         match variable.causality {
             Causality::Input => None,
-            Causality::Parameter => (variable.variability != Variability::Tunable
-                && !before_initialization)
-                .then_some(NotSettable::FixedParameter),
+            Causality::Parameter => (!before_initialization).then_some(NotSettable::FixedParameter),
             _ if variable.initial == Some(Initial::Exact) => {
                 (!before_initialization).then_some(NotSettable::StartAfterInitialization)
             }
@@ -244,7 +238,6 @@ impl<M: Model> Instance<M> {
     ) -> Refusal {
         let named = format!("{} (value reference {value_reference})", variable.name);
         match reason {
-            NotSettable::Constant => format!("{named} is a constant and cannot be set"),
             NotSettable::FixedParameter => format!(
                 "{named} is a fixed parameter: it can be set only before fmi2ExitInitializationMode, and the instance is in {}; \
                  call fmi2Reset to change it",
@@ -255,8 +248,12 @@ impl<M: Model> Instance<M> {
                 self.phase.name()
             ),
             NotSettable::Computed => format!(
-                "{named} is an {} computed by the FMU and cannot be set",
-                variable.causality.name()
+                "{named} is {} computed by the FMU and cannot be set",
+                match variable.causality {
+                    Causality::Output => "an output",
+                    Causality::CalculatedParameter => "a calculatedParameter",
+                    _ => "a local variable",
+                }
             ),
         }
     }
