@@ -10,13 +10,12 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::ffi::{CString, c_char};
-use std::sync::LazyLock;
 
+use fmi2_export::Model;
 use fmi2_export::exports::{self, StaticFmu};
 use fmi2_export::ffi::{
     CallbackFunctions, CallbackLogger, Component, FMI2_CO_SIMULATION, FMI2_TRUE, Status,
 };
-use fmi2_export::{Fmu, Model};
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;
 use quadtool_fmus::tracker::ToolTipTracker;
@@ -217,11 +216,11 @@ impl<M: Model> Drop for Driven<M> {
     }
 }
 
-static PLANT: StaticFmu<QuadrotorTool> = LazyLock::new(Fmu::new);
-static TRACKER: StaticFmu<ToolTipTracker> = LazyLock::new(Fmu::new);
-static ROTATOR: StaticFmu<ToolRotator> = LazyLock::new(Fmu::new);
-static TRAJECTORY: StaticFmu<ToolTipTrajectory> = LazyLock::new(Fmu::new);
-static WORKSITE: StaticFmu<Worksite> = LazyLock::new(Fmu::new);
+static PLANT: StaticFmu<QuadrotorTool> = StaticFmu::new();
+static TRACKER: StaticFmu<ToolTipTracker> = StaticFmu::new();
+static ROTATOR: StaticFmu<ToolRotator> = StaticFmu::new();
+static TRAJECTORY: StaticFmu<ToolTipTrajectory> = StaticFmu::new();
+static WORKSITE: StaticFmu<Worksite> = StaticFmu::new();
 
 const PLANT_OUT: [&str; 18] = [
     "y[1]", "y[2]", "y[3]", "y_dot[1]", "y_dot[2]", "y_dot[3]", "R[1,1]", "R[1,2]", "R[1,3]",

@@ -4,10 +4,10 @@
 //! panics stop.
 
 use std::any::Any;
-use std::cell::{Cell, RefCell};
+use std::cell::Cell;
 use std::ffi::{CStr, c_char, c_int};
 use std::panic::{self, AssertUnwindSafe};
-use std::sync::{LazyLock, Once};
+use std::sync::Once;
 
 use crate::ffi::{
     Boolean, CallbackFunctions, Component, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_MODEL_EXCHANGE,
@@ -58,18 +58,21 @@ impl<M: Model> Default for Fmu<M> {
     }
 }
 
-pub type StaticFmu<M> = LazyLock<Fmu<M>>;
+pub use crate::unload::StaticFmu;
 
 thread_local! {
     /// Set while this binary runs an FMI call on this thread: its panics are reported
     /// through the FMI logger instead of the host's stderr.
     static INSIDE_FMI_CALL: Cell<bool> = const { Cell::new(false) };
-    static PANIC_MESSAGE: RefCell<Option<String>> = const { RefCell::new(None) };
+    /// The message of the panic being caught, from `Box::into_raw`: a raw pointer, because
+    /// a thread-local with a destructor would make this thread run code of the binary at
+    /// its exit, after the importer may have unloaded it.
+    static PANIC_MESSAGE: Cell<*mut String> = const { Cell::new(std::ptr::null_mut()) };
 }
 
 /// Chains a panic hook in front of the host's: panics inside this binary's FMI calls are
-/// recorded for the logger; all others go to the previous hook. The binary is linked with
-/// `-z nodelete`, so the hook's code stays mapped after the importer unloads the FMU.
+/// recorded for the logger; all others go to the previous hook. The hook lives in this
+/// binary's own std; `unload::release` frees it when the binary is unloaded.
 fn install_panic_hook() {
     static INSTALL: Once = Once::new();
     INSTALL.call_once(|| {
@@ -81,7 +84,12 @@ fn install_panic_hook() {
                     .map(|l| format!(" at {}:{}", l.file(), l.line()))
                     .unwrap_or_default();
                 let text = payload_text(info.payload());
-                PANIC_MESSAGE.with(|m| *m.borrow_mut() = Some(format!("{text}{location}")));
+                let message = Box::into_raw(Box::new(format!("{text}{location}")));
+                let earlier = PANIC_MESSAGE.replace(message);
+                if !earlier.is_null() {
+                    // SAFETY: from `Box::into_raw` above, replaced and so no longer shared.
+                    drop(unsafe { Box::from_raw(earlier) });
+                }
             } else {
                 previous(info);
             }
@@ -105,9 +113,13 @@ fn catch_panic<T>(body: impl FnOnce() -> T) -> Result<T, String> {
     let result = panic::catch_unwind(AssertUnwindSafe(body));
     INSIDE_FMI_CALL.with(|flag| flag.set(outer));
     result.map_err(|payload| {
-        PANIC_MESSAGE
-            .with(|m| m.borrow_mut().take())
-            .unwrap_or_else(|| payload_text(&*payload))
+        let message = PANIC_MESSAGE.replace(std::ptr::null_mut());
+        if message.is_null() {
+            payload_text(&*payload)
+        } else {
+            // SAFETY: from `Box::into_raw` in the hook, taken out of the cell just now.
+            *unsafe { Box::from_raw(message) }
+        }
     })
 }
 
@@ -310,6 +322,7 @@ pub unsafe fn instantiate<M: Model>(
         let instance = Box::new(Instance::new(&fmu.table, expected, logger_named(name)));
         instance
             .trace(|| format!("fmi2Instantiate(instanceName={name:?}, loggingOn={logging_on})"));
+        crate::unload::instance_created();
         Box::into_raw(instance) as Component
     });
     outcome.unwrap_or(std::ptr::null_mut())
@@ -337,6 +350,7 @@ pub unsafe fn free_instance<M: Model>(fmu: &StaticFmu<M>, c: Component) {
         instance.retire();
         // SAFETY: made by `Box::into_raw` in `instantiate`; the importer gives it up here.
         drop(unsafe { Box::from_raw(pointer) });
+        crate::unload::instance_freed();
     });
 }
 

@@ -13,6 +13,7 @@ pub mod logging;
 pub mod model;
 pub mod model_description;
 pub mod state;
+pub mod unload;
 pub mod variables;
 
 pub use exports::Fmu;
@@ -25,8 +26,10 @@ pub use variables::{Declaration, Dependencies, Shape, VariableTable};
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        static FMU: $crate::exports::StaticFmu<$model> =
-            ::std::sync::LazyLock::new($crate::Fmu::new);
+        static FMU: $crate::exports::StaticFmu<$model> = $crate::exports::StaticFmu::new();
+
+        // SAFETY: the loader runs this at unload or exit, after the last FMI call.
+        $crate::on_unload!(unsafe { $crate::unload::release::<$model>(&FMU) });
 
         mod fmi2_functions {
             #![allow(non_snake_case)]

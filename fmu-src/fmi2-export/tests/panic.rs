@@ -3,14 +3,14 @@
 //! Error state, from which fmi2Reset recovers it.
 
 use std::ffi::{CStr, c_char, c_void};
-use std::sync::{LazyLock, Mutex};
+use std::sync::Mutex;
 
 use fmi2_export::ffi::{
     CallbackFunctions, CallbackLogger, ComponentEnvironment, FMI2_CO_SIMULATION, Status,
 };
 use fmi2_export::{
-    Declaration, DefaultExperiment, Dependencies, Fmu, Model, ModelInfo, Shape, StepOutcome,
-    VariableTable, exports,
+    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
+    VariableTable, exports, exports::StaticFmu,
 };
 use serde::{Deserialize, Serialize};
 
@@ -61,7 +61,7 @@ impl Model for Panicky {
     }
 }
 
-static FMU: LazyLock<Fmu<Panicky>> = LazyLock::new(Fmu::new);
+static FMU: StaticFmu<Panicky> = StaticFmu::new();
 
 /// What the logger received: (status, category, message).
 type Lines = Mutex<Vec<(Status, String, String)>>;
