@@ -1,8 +1,17 @@
 #!/usr/bin/env bash
 # Builds every FMU of the workspace into dist/<modelIdentifier>.fmu and refreshes
 # modelDescription/ from the variable tables.
+#
+# The shared objects are linked against the glibc 2.17 symbol floor (manylinux2014: RHEL/
+# CentOS 7, Ubuntu 14.04 and later) with cargo-zigbuild, zig as the linker; both are pinned
+# in requirements.txt and come from the project venv (./build-scripts/python-env.sh). They
+# land in target/x86_64-unknown-linux-gnu/release/, where fmi2-host's tests load them.
+# ./build-scripts/check-glibc-floor.sh checks the result.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+./build-scripts/python-env.sh
+export PATH="$PWD/.venv/bin:$PATH"
+shipped_target=x86_64-unknown-linux-gnu
 fmus=(quadrotor-tool-fmu tool-tip-tracker-fmu tool-rotator-fmu tool-tip-trajectory-fmu worksite-fmu)
-cargo build --release --locked $(printf -- '-p %s ' "${fmus[@]}")
-cargo run --release --locked -q -p fmu-build -- package "${CARGO_TARGET_DIR:-target}/release" dist
+cargo zigbuild --release --locked --target "$shipped_target.2.17" $(printf -- '-p %s ' "${fmus[@]}")
+cargo run --release --locked -q -p fmu-build -- package "${CARGO_TARGET_DIR:-target}/$shipped_target/release" dist

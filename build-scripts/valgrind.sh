@@ -20,9 +20,11 @@ if ! command -v valgrind >/dev/null; then
     echo "valgrind.sh: valgrind is not installed (apt-get install -y valgrind)" >&2
     exit 2
 fi
+# The shipped binaries, where build-fmus.sh puts them (fmi2_host::fmu::library_dir).
+shipped=${CARGO_TARGET_DIR:-target}/x86_64-unknown-linux-gnu/release
 for id in QuadrotorTool ToolTipTracker ToolRotator ToolTipTrajectory Worksite; do
-    if [[ ! -f "target/release/lib$id.so" ]]; then
-        echo "valgrind.sh: target/release/lib$id.so is missing: run ./build-scripts/build-fmus.sh first" >&2
+    if [[ ! -f "$shipped/lib$id.so" ]]; then
+        echo "valgrind.sh: $shipped/lib$id.so is missing: run ./build-scripts/build-fmus.sh first" >&2
         exit 2
     fi
 done

@@ -23,16 +23,20 @@ pub fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// Where the shared objects are: `$FMI2_HOST_LIB_DIR`, else `$CARGO_TARGET_DIR/release`,
-/// else `<workspace>/target/release`.
+/// The cargo target the shipped binaries are built for by `build-scripts/build-fmus.sh`
+/// (`cargo zigbuild --target x86_64-unknown-linux-gnu.2.17`: the glibc 2.17 symbol floor);
+/// cargo puts them under `<target dir>/x86_64-unknown-linux-gnu/release`.
+pub const SHIPPED_TARGET: &str = "x86_64-unknown-linux-gnu";
+
+/// Where the shared objects are: `$FMI2_HOST_LIB_DIR`, else the shipped binaries under
+/// `$CARGO_TARGET_DIR` (else `<workspace>/target`): the tests load what the .fmu files hold.
 pub fn library_dir() -> PathBuf {
     if let Some(dir) = std::env::var_os("FMI2_HOST_LIB_DIR") {
         return PathBuf::from(dir);
     }
-    if let Some(dir) = std::env::var_os("CARGO_TARGET_DIR") {
-        return PathBuf::from(dir).join("release");
-    }
-    workspace_root().join("target/release")
+    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map_or_else(|| workspace_root().join("target"), PathBuf::from);
+    target_dir.join(SHIPPED_TARGET).join("release")
 }
 
 /// `lib<Id>.so` as cargo builds it (the .fmu holds the same file as `<Id>.so`).
