@@ -1,0 +1,181 @@
+//! Load/instantiate/step/free/unload cycles of one FMU binary, in a process of their own, for
+//! `tests/unload.rs`. Each cycle copies the binary into a fresh directory (as FMPy does for
+//! every FMU it opens), `dlopen`s the copy, runs one instance through initialization and ten
+//! steps, frees it and `dlclose`s the copy. With `--helper-thread` the last step runs on a
+//! thread of its own, which exits only after the unload.
+//!
+//! ```text
+//! unload-cycles <Id> <shared object> <modelDescription.xml> <cycles> [--helper-thread]
+//! ```
+//!
+//! After a few warm-up cycles (the loader's and libc's one-time allocations) it runs
+//! `<cycles>` measured ones and prints `rss_before_kib=… rss_after_kib=… mappings_left=…`:
+//! VmRSS before and after them, and how many lines of `/proc/self/maps` still name a copy.
+//! Exits 1 when a copy is still mapped right after its `dlclose`. Linux only (`/proc`).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::{Arc, mpsc};
+
+use fmi2_host::fmu::temp_dir;
+use fmi2_host::library::{Library, LoadMode};
+use fmi2_host::model_description::ModelDescription;
+use fmi2_host::{Fmu, Instance, Status};
+
+const WARM_UP_CYCLES: usize = 10;
+const STEPS: usize = 10;
+const H: f64 = 1e-3;
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (id, binary, xml, cycles, helper_thread) = match args.as_slice() {
+        [id, binary, xml, cycles, rest @ ..] if rest.len() <= 1 => {
+            let Ok(cycles) = cycles.parse::<usize>() else {
+                return usage();
+            };
+            let helper_thread = match rest {
+                [] => false,
+                [flag] if flag == "--helper-thread" => true,
+                _ => return usage(),
+            };
+            (
+                id,
+                PathBuf::from(binary),
+                PathBuf::from(xml),
+                cycles,
+                helper_thread,
+            )
+        }
+        _ => return usage(),
+    };
+    let description = match ModelDescription::from_file(&xml) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("unload-cycles: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let root = temp_dir(&format!("unload-{id}"));
+    let cycle = |k: usize| -> Result<(), String> {
+        let dir = root.join(format!("cycle-{k}"));
+        run_cycle(id, &binary, &description, &dir, helper_thread)?;
+        std::fs::remove_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))
+    };
+    let result = (|| {
+        for k in 0..WARM_UP_CYCLES {
+            cycle(k)?;
+        }
+        let before = rss_kib()?;
+        for k in WARM_UP_CYCLES..WARM_UP_CYCLES + cycles {
+            cycle(k)?;
+        }
+        let after = rss_kib()?;
+        let left = mappings_under(&root)?;
+        println!("rss_before_kib={before} rss_after_kib={after} mappings_left={left}");
+        Ok::<(), String>(())
+    })();
+    let _ = std::fs::remove_dir_all(&root);
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("unload-cycles: {id}: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn usage() -> ExitCode {
+    eprintln!(
+        "usage: unload-cycles <Id> <shared object> <modelDescription.xml> <cycles> [--helper-thread]"
+    );
+    ExitCode::from(2)
+}
+
+/// One load/instantiate/step/free/unload cycle of a fresh copy of `binary` in `dir`.
+fn run_cycle(
+    id: &str,
+    binary: &Path,
+    description: &ModelDescription,
+    dir: &Path,
+    helper_thread: bool,
+) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let copy = dir.join(format!("{id}.so"));
+    std::fs::copy(binary, &copy).map_err(|e| format!("copying {}: {e}", binary.display()))?;
+    let fmu = Arc::new(Fmu {
+        id: id.to_owned(),
+        library: Library::load(&copy, LoadMode::Local)?,
+        description: description.clone(),
+    });
+    let mut instance = Instance::new(&fmu, "cycle", false)
+        .map_err(|lines| format!("fmi2Instantiate refused: {lines:?}"))?;
+    let status = instance.initialize(0.0, |_| Status::Ok);
+    if status != Status::Ok {
+        return Err(format!("initialization: {status:?}"));
+    }
+    for k in 0..STEPS - 1 {
+        let status = instance.do_step(k as f64 * H, H);
+        if status != Status::Ok {
+            return Err(format!("step {k}: {status:?}"));
+        }
+    }
+    let last_step_time = (STEPS - 1) as f64 * H;
+    // The helper thread steps, hands the instance back and waits until the binary is
+    // unloaded before it exits.
+    let mut helper = None;
+    let last_step = if helper_thread {
+        let (back, returned) = mpsc::channel();
+        let (unloaded, wait_for_unload) = mpsc::channel::<()>();
+        let thread = std::thread::spawn(move || {
+            let status = instance.do_step(last_step_time, H);
+            back.send((instance, status))
+                .expect("the main thread waits");
+            let _ = wait_for_unload.recv();
+        });
+        let (returned, status) = returned
+            .recv()
+            .map_err(|_| "the helper thread died".to_owned())?;
+        instance = returned;
+        helper = Some((thread, unloaded));
+        status
+    } else {
+        instance.do_step(last_step_time, H)
+    };
+    drop(instance);
+    // The last reference: `dlclose`.
+    drop(fmu);
+    let left = mappings_under(dir)?;
+    if let Some((thread, unloaded)) = helper {
+        let _ = unloaded.send(());
+        thread
+            .join()
+            .map_err(|_| "the helper thread panicked".to_owned())?;
+    }
+    if last_step != Status::Ok {
+        return Err(format!("the last step: {last_step:?}"));
+    }
+    if left != 0 {
+        return Err(format!(
+            "{left} mappings of {} remain after dlclose",
+            copy.display()
+        ));
+    }
+    Ok(())
+}
+
+/// VmRSS of this process, in KiB.
+fn rss_kib() -> Result<u64, String> {
+    let status = std::fs::read_to_string("/proc/self/status").map_err(|e| e.to_string())?;
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+        .ok_or_else(|| "no VmRSS in /proc/self/status".to_owned())
+}
+
+/// Lines of `/proc/self/maps` that map a file under `dir`.
+fn mappings_under(dir: &Path) -> Result<usize, String> {
+    let maps = std::fs::read_to_string("/proc/self/maps").map_err(|e| e.to_string())?;
+    let dir = dir.to_string_lossy();
+    Ok(maps.lines().filter(|l| l.contains(dir.as_ref())).count())
+}

@@ -1,0 +1,108 @@
+//! The FMUs unload cleanly. Each FMU goes through load/instantiate/step/free/unload cycles,
+//! every load from a fresh copy of the file (what FMPy does for every FMU it opens, a Dask
+//! worker running a sweep hundreds of times), in a child process (`unload-cycles`): after
+//! every `dlclose` no mapping of the copy is left, and the resident memory the cycles add is
+//! within 5 KiB per cycle of what a do-nothing C FMU (`tests/fixtures/trivial_fmu.c`) adds.
+//! In one variant the last step of each cycle runs on a helper thread that exits only after
+//! the unload: it must exit without a crash (nothing of the FMU runs at its exit).
+#![cfg(target_os = "linux")]
+
+use std::path::Path;
+use std::process::Command;
+
+use fmi2_host::FMU_IDS;
+use fmi2_host::fmu::{library_path, model_description_path};
+
+const CYCLES: u64 = 200;
+/// What an FMU may add per cycle beyond the C FMU (issue 10).
+const MARGIN_BYTES: i64 = 5 * 1024;
+
+const TRIVIAL_XML: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/fixtures/trivial_fmu.xml"
+);
+
+/// What the cycles left: resident memory added per cycle, mappings of the copies left.
+#[derive(Debug)]
+struct Left {
+    bytes_per_cycle: i64,
+    mappings: usize,
+}
+
+fn cycles(id: &str, binary: &Path, xml: &Path, helper_thread: bool) -> Left {
+    assert!(
+        binary.exists(),
+        "{} is missing: {}",
+        binary.display(),
+        fmi2_host::fmu::BUILD_HINT
+    );
+    let mut command = Command::new(env!("CARGO_BIN_EXE_unload-cycles"));
+    command.arg(id).arg(binary).arg(xml).arg(CYCLES.to_string());
+    if helper_thread {
+        command.arg("--helper-thread");
+    }
+    let output = command.output().expect("runs unload-cycles");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "unload-cycles {id} (helper thread: {helper_thread}) failed ({}): {stdout} {}",
+        output.status,
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let field = |name: &str| -> i64 {
+        stdout
+            .split_whitespace()
+            .find_map(|w| w.strip_prefix(name)?.strip_prefix('='))
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("no {name} in {stdout:?}"))
+    };
+    let added_kib = field("rss_after_kib") - field("rss_before_kib");
+    Left {
+        bytes_per_cycle: added_kib * 1024 / CYCLES as i64,
+        mappings: field("mappings_left") as usize,
+    }
+}
+
+fn c_floor(helper_thread: bool) -> Left {
+    let floor = cycles(
+        "TrivialC",
+        Path::new(env!("TRIVIAL_FMU")),
+        Path::new(TRIVIAL_XML),
+        helper_thread,
+    );
+    assert_eq!(floor.mappings, 0, "the C FMU stays mapped: {floor:?}");
+    floor
+}
+
+fn every_fmu_unloads_to_the_c_floor(helper_thread: bool) {
+    let floor = c_floor(helper_thread);
+    for id in FMU_IDS {
+        let left = cycles(
+            id,
+            &library_path(id),
+            &model_description_path(id),
+            helper_thread,
+        );
+        println!("{id} (helper thread: {helper_thread}): {left:?}; C FMU: {floor:?}");
+        assert_eq!(
+            left.mappings, 0,
+            "{id}: mappings left after {CYCLES} cycles"
+        );
+        assert!(
+            left.bytes_per_cycle <= floor.bytes_per_cycle + MARGIN_BYTES,
+            "{id}: {} B of resident memory per load/unload cycle, the C FMU {} B (margin {MARGIN_BYTES} B)",
+            left.bytes_per_cycle,
+            floor.bytes_per_cycle
+        );
+    }
+}
+
+#[test]
+fn load_step_unload_cycles_leave_no_mapping_and_no_more_memory_than_a_c_fmu() {
+    every_fmu_unloads_to_the_c_floor(false);
+}
+
+#[test]
+fn a_thread_that_stepped_the_fmu_exits_after_the_unload_without_a_crash() {
+    every_fmu_unloads_to_the_c_floor(true);
+}
