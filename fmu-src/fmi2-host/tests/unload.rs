@@ -4,7 +4,10 @@
 //! every `dlclose` no mapping of the copy is left, and the resident memory the cycles add is
 //! within 5 KiB per cycle of what a do-nothing C FMU (`tests/fixtures/trivial_fmu.c`) adds.
 //! In one variant the last step of each cycle runs on a helper thread that exits only after
-//! the unload: it must exit without a crash (nothing of the FMU runs at its exit).
+//! the unload: it must exit without a crash (nothing of the FMU runs at its exit). In a third
+//! the helper thread makes the `Panicking` fixture FMU (`fmu-src/test-fixtures`, built like
+//! the shipped FMUs) panic: the panic's message reaches the FMI logger, and the panic leaves
+//! nothing behind either.
 #![cfg(target_os = "linux")]
 
 use std::path::Path;
@@ -21,6 +24,11 @@ const TRIVIAL_XML: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/tests/fixtures/trivial_fmu.xml"
 );
+const PANICKING_XML: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../test-fixtures/panicking-fmu/modelDescription.xml"
+);
+const HELPER_THREAD: &[&str] = &["--helper-thread"];
 
 /// What the cycles left: resident memory added per cycle, mappings of the copies left.
 #[derive(Debug)]
@@ -29,23 +37,26 @@ struct Left {
     mappings: usize,
 }
 
-fn cycles(id: &str, binary: &Path, xml: &Path, helper_thread: bool) -> Left {
+/// `unload-cycles` on `binary` with `options` (see src/bin/unload-cycles.rs).
+fn cycles(id: &str, binary: &Path, xml: &Path, options: &[&str]) -> Left {
     assert!(
         binary.exists(),
         "{} is missing: {}",
         binary.display(),
         fmi2_host::fmu::BUILD_HINT
     );
-    let mut command = Command::new(env!("CARGO_BIN_EXE_unload-cycles"));
-    command.arg(id).arg(binary).arg(xml).arg(CYCLES.to_string());
-    if helper_thread {
-        command.arg("--helper-thread");
-    }
-    let output = command.output().expect("runs unload-cycles");
+    let output = Command::new(env!("CARGO_BIN_EXE_unload-cycles"))
+        .arg(id)
+        .arg(binary)
+        .arg(xml)
+        .arg(CYCLES.to_string())
+        .args(options)
+        .output()
+        .expect("runs unload-cycles");
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(
         output.status.success(),
-        "unload-cycles {id} (helper thread: {helper_thread}) failed ({}): {stdout} {}",
+        "unload-cycles {id} {options:?} failed ({}): {stdout} {}",
         output.status,
         String::from_utf8_lossy(&output.stderr)
     );
@@ -63,46 +74,55 @@ fn cycles(id: &str, binary: &Path, xml: &Path, helper_thread: bool) -> Left {
     }
 }
 
-fn c_floor(helper_thread: bool) -> Left {
+fn c_floor(options: &[&str]) -> Left {
     let floor = cycles(
         "TrivialC",
         Path::new(env!("TRIVIAL_FMU")),
         Path::new(TRIVIAL_XML),
-        helper_thread,
+        options,
     );
     assert_eq!(floor.mappings, 0, "the C FMU stays mapped: {floor:?}");
     floor
 }
 
-fn every_fmu_unloads_to_the_c_floor(helper_thread: bool) {
-    let floor = c_floor(helper_thread);
+#[track_caller]
+fn assert_at_the_c_floor(id: &str, left: &Left, floor: &Left) {
+    println!("{id}: {left:?}; C FMU: {floor:?}");
+    assert_eq!(
+        left.mappings, 0,
+        "{id}: mappings left after {CYCLES} cycles"
+    );
+    assert!(
+        left.bytes_per_cycle <= floor.bytes_per_cycle + MARGIN_BYTES,
+        "{id}: {} B of resident memory per load/unload cycle, the C FMU {} B (margin {MARGIN_BYTES} B)",
+        left.bytes_per_cycle,
+        floor.bytes_per_cycle
+    );
+}
+
+fn every_fmu_unloads_to_the_c_floor(options: &[&str]) {
+    let floor = c_floor(options);
     for id in FMU_IDS {
-        let left = cycles(
-            id,
-            &library_path(id),
-            &model_description_path(id),
-            helper_thread,
-        );
-        println!("{id} (helper thread: {helper_thread}): {left:?}; C FMU: {floor:?}");
-        assert_eq!(
-            left.mappings, 0,
-            "{id}: mappings left after {CYCLES} cycles"
-        );
-        assert!(
-            left.bytes_per_cycle <= floor.bytes_per_cycle + MARGIN_BYTES,
-            "{id}: {} B of resident memory per load/unload cycle, the C FMU {} B (margin {MARGIN_BYTES} B)",
-            left.bytes_per_cycle,
-            floor.bytes_per_cycle
-        );
+        let left = cycles(id, &library_path(id), &model_description_path(id), options);
+        assert_at_the_c_floor(id, &left, &floor);
     }
 }
 
 #[test]
 fn load_step_unload_cycles_leave_no_mapping_and_no_more_memory_than_a_c_fmu() {
-    every_fmu_unloads_to_the_c_floor(false);
+    every_fmu_unloads_to_the_c_floor(&[]);
 }
 
 #[test]
 fn a_thread_that_stepped_the_fmu_exits_after_the_unload_without_a_crash() {
-    every_fmu_unloads_to_the_c_floor(true);
+    every_fmu_unloads_to_the_c_floor(HELPER_THREAD);
+}
+
+#[test]
+fn a_panic_on_a_helper_thread_reaches_the_logger_and_leaves_nothing_after_the_unload() {
+    let floor = c_floor(HELPER_THREAD);
+    let id = "Panicking";
+    let options = ["--helper-thread", "--panic-input", "trigger"];
+    let left = cycles(id, &library_path(id), Path::new(PANICKING_XML), &options);
+    assert_at_the_c_floor(id, &left, &floor);
 }

@@ -2,10 +2,12 @@
 //! `tests/unload.rs`. Each cycle copies the binary into a fresh directory (as FMPy does for
 //! every FMU it opens), `dlopen`s the copy, runs one instance through initialization and ten
 //! steps, frees it and `dlclose`s the copy. With `--helper-thread` the last step runs on a
-//! thread of its own, which exits only after the unload.
+//! thread of its own, which exits only after the unload. With `--panic-input NAME` that
+//! thread first sets the real input NAME to 1, on which the FMU panics (the `Panicking`
+//! fixture): the step must return fmi2Error with the panic's message in the FMI log.
 //!
 //! ```text
-//! unload-cycles <Id> <shared object> <modelDescription.xml> <cycles> [--helper-thread]
+//! unload-cycles <Id> <shared object> <modelDescription.xml> <cycles> [--helper-thread] [--panic-input NAME]
 //! ```
 //!
 //! After a few warm-up cycles (the loader's and libc's one-time allocations) it runs
@@ -28,26 +30,26 @@ const H: f64 = 1e-3;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let (id, binary, xml, cycles, helper_thread) = match args.as_slice() {
-        [id, binary, xml, cycles, rest @ ..] if rest.len() <= 1 => {
-            let Ok(cycles) = cycles.parse::<usize>() else {
-                return usage();
-            };
-            let helper_thread = match rest {
-                [] => false,
-                [flag] if flag == "--helper-thread" => true,
-                _ => return usage(),
-            };
-            (
-                id,
-                PathBuf::from(binary),
-                PathBuf::from(xml),
-                cycles,
-                helper_thread,
-            )
-        }
-        _ => return usage(),
+    let [id, binary, xml, cycles, options @ ..] = args.as_slice() else {
+        return usage();
     };
+    let (binary, xml) = (PathBuf::from(binary), PathBuf::from(xml));
+    let Ok(cycles) = cycles.parse::<usize>() else {
+        return usage();
+    };
+    let mut helper = Helper::None;
+    let mut options = options.iter();
+    while let Some(option) = options.next() {
+        helper = match (option.as_str(), helper) {
+            ("--helper-thread", Helper::Panics(name)) => Helper::Panics(name),
+            ("--helper-thread", _) => Helper::Steps,
+            ("--panic-input", _) => match options.next() {
+                Some(name) => Helper::Panics(name.clone()),
+                None => return usage(),
+            },
+            _ => return usage(),
+        };
+    }
     let description = match ModelDescription::from_file(&xml) {
         Ok(d) => d,
         Err(e) => {
@@ -58,7 +60,7 @@ fn main() -> ExitCode {
     let root = temp_dir(&format!("unload-{id}"));
     let cycle = |k: usize| -> Result<(), String> {
         let dir = root.join(format!("cycle-{k}"));
-        run_cycle(id, &binary, &description, &dir, helper_thread)?;
+        run_cycle(id, &binary, &description, &dir, &helper)?;
         std::fs::remove_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))
     };
     let result = (|| {
@@ -86,9 +88,19 @@ fn main() -> ExitCode {
 
 fn usage() -> ExitCode {
     eprintln!(
-        "usage: unload-cycles <Id> <shared object> <modelDescription.xml> <cycles> [--helper-thread]"
+        "usage: unload-cycles <Id> <shared object> <modelDescription.xml> <cycles> [--helper-thread] [--panic-input NAME]"
     );
     ExitCode::from(2)
+}
+
+/// What the last step of a cycle runs on.
+enum Helper {
+    /// The main thread.
+    None,
+    /// A helper thread that exits after the unload.
+    Steps,
+    /// A helper thread that sets this input to 1 first, making the FMU panic.
+    Panics(String),
 }
 
 /// One load/instantiate/step/free/unload cycle of a fresh copy of `binary` in `dir`.
@@ -97,7 +109,7 @@ fn run_cycle(
     binary: &Path,
     description: &ModelDescription,
     dir: &Path,
-    helper_thread: bool,
+    helper: &Helper,
 ) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let copy = dir.join(format!("{id}.so"));
@@ -122,12 +134,26 @@ fn run_cycle(
     let last_step_time = (STEPS - 1) as f64 * H;
     // The helper thread steps, hands the instance back and waits until the binary is
     // unloaded before it exits.
-    let mut helper = None;
-    let last_step = if helper_thread {
+    let trigger = match helper {
+        Helper::Panics(name) => Some(
+            description
+                .variable(name)
+                .ok_or_else(|| format!("no variable {name}"))?
+                .value_reference,
+        ),
+        _ => None,
+    };
+    let mut thread = None;
+    let last_step = if let Helper::None = helper {
+        instance.do_step(last_step_time, H)
+    } else {
         let (back, returned) = mpsc::channel();
         let (unloaded, wait_for_unload) = mpsc::channel::<()>();
-        let thread = std::thread::spawn(move || {
-            let status = instance.do_step(last_step_time, H);
+        let helper = std::thread::spawn(move || {
+            let status = match trigger.map(|vr| instance.set_real(&[vr], &[1.0])) {
+                Some(refused) if refused != Status::Ok => refused,
+                _ => instance.do_step(last_step_time, H),
+            };
             back.send((instance, status))
                 .expect("the main thread waits");
             let _ = wait_for_unload.recv();
@@ -136,23 +162,38 @@ fn run_cycle(
             .recv()
             .map_err(|_| "the helper thread died".to_owned())?;
         instance = returned;
-        helper = Some((thread, unloaded));
+        thread = Some((helper, unloaded));
         status
-    } else {
-        instance.do_step(last_step_time, H)
+    };
+    let expected = match trigger {
+        None => Status::Ok,
+        Some(_) => {
+            let log = instance.log();
+            let reported = log.iter().any(|line| {
+                line.status() == Some(Status::Error)
+                    && line.text().contains("a Rust panic")
+                    && line.text().contains("the fixture's trigger is 1")
+            });
+            if !reported {
+                return Err(format!("the panic is not in the FMI log: {log:?}"));
+            }
+            Status::Error
+        }
     };
     drop(instance);
     // The last reference: `dlclose`.
     drop(fmu);
     let left = mappings_under(dir)?;
-    if let Some((thread, unloaded)) = helper {
+    if let Some((helper, unloaded)) = thread {
         let _ = unloaded.send(());
-        thread
+        helper
             .join()
             .map_err(|_| "the helper thread panicked".to_owned())?;
     }
-    if last_step != Status::Ok {
-        return Err(format!("the last step: {last_step:?}"));
+    if last_step != expected {
+        return Err(format!(
+            "the last step: {last_step:?}, expected {expected:?}"
+        ));
     }
     if left != 0 {
         return Err(format!(
