@@ -16,6 +16,7 @@ use std::marker::PhantomData;
 use std::ops::Deref;
 use std::panic::{self, AssertUnwindSafe};
 use std::ptr;
+use std::sync::OnceLock;
 use std::sync::atomic::{AtomicPtr, AtomicUsize, Ordering};
 
 use crate::exports::Fmu;
@@ -24,8 +25,9 @@ use crate::model::Model;
 /// The [`Fmu`] of a binary, built on first use and freed by [`release`].
 pub struct StaticFmu<M: Model> {
     built: AtomicPtr<Fmu<M>>,
-    /// Owns a `Box<Fmu<M>>`: `Send`/`Sync` only if that is.
-    _owns: PhantomData<Box<Fmu<M>>>,
+    /// Builds, shares and drops an `Fmu<M>` on any thread, as a `OnceLock<Fmu<M>>` does:
+    /// `Send`/`Sync` only when that is.
+    _owns: PhantomData<OnceLock<Fmu<M>>>,
 }
 
 impl<M: Model> StaticFmu<M> {
