@@ -25,6 +25,9 @@ git diff --exit-code -- modelDescription/ || {
   exit 1
 }
 
+step "glibc 2.17 floor of every binary in dist/"
+./build-scripts/check-glibc-floor.sh
+
 step "cargo test (the C-ABI tests load the shared objects just built)"
 cargo test --workspace --locked --release
 

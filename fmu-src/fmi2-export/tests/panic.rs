@@ -3,12 +3,11 @@
 //! Error state, from which fmi2Reset recovers it.
 
 use std::ffi::c_void;
-use std::sync::LazyLock;
 
 use fmi2_export::ffi::{CallbackFunctions, FMI2_CO_SIMULATION, Status};
 use fmi2_export::{
-    Declaration, DefaultExperiment, Dependencies, Fmu, Model, ModelInfo, Shape, StepOutcome,
-    VariableTable, exports,
+    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
+    VariableTable, exports, exports::StaticFmu,
 };
 use serde::{Deserialize, Serialize};
 
@@ -62,7 +61,7 @@ impl Model for Panicky {
     }
 }
 
-static FMU: LazyLock<Fmu<Panicky>> = LazyLock::new(Fmu::new);
+static FMU: StaticFmu<Panicky> = StaticFmu::new();
 
 /// Initializes the instance behind `c` and takes one good step from t = 0.
 ///
