@@ -1,0 +1,234 @@
+//! The oracle: after every call, the returned status and the log lines are checked against
+//! the model's prediction.
+
+use std::ffi::c_int;
+
+use super::Fuzzer;
+use super::model::*;
+use crate::ffi::*;
+use crate::log::LogLine;
+
+const PANIC_TEXT: &str = "a Rust panic, caught at the FMI boundary";
+
+impl Fuzzer<'_> {
+    /// Checks a returned status and the log lines of the call against the prediction.
+    pub(super) fn check(
+        &mut self,
+        function: Function,
+        target: Target,
+        raw: RawStatus,
+        p: &Prediction,
+    ) -> Result<Status, String> {
+        self.count_phase(function, target);
+        let status = Status::from_raw(raw)
+            .ok_or_else(|| format!("{} returned {raw}, which is no fmi2Status", function.name()))?;
+        self.stats.statuses[status as usize] += 1;
+        if matches!(status, Status::Pending | Status::Fatal) {
+            return Err(format!(
+                "{} returned {}: a synchronous FMU must not (and nothing here is fatal)",
+                function.name(),
+                status.name()
+            ));
+        }
+        // Lines go to the logger of the instance handed in, or nowhere.
+        let (lines, name, categories) = match target {
+            Target::Live(i) => {
+                let live = &self.lives[i];
+                (
+                    live.sink.as_ref().map(|s| s.take()),
+                    live.name.clone(),
+                    live.categories,
+                )
+            }
+            Target::Foreign => (
+                Some(self.foreign_sink.take()),
+                self.foreign_name.clone(),
+                initial_categories(false),
+            ),
+            _ => (None, String::new(), [false; 6]),
+        };
+        self.check_lines_elsewhere(target)?;
+        if !p.expect.admits(status) {
+            return Err(format!(
+                "{} returned {} but the model expects {:?}{}; log: {:?}",
+                function.name(),
+                status.name(),
+                p.expect,
+                if p.reasons.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({:?})", p.reasons)
+                },
+                lines
+            ));
+        }
+        let Some(lines) = lines else {
+            return Ok(status);
+        };
+        self.stats.log_lines += lines.len() as u64;
+        self.check_lines(function, &lines, &name, &categories)?;
+        let count = |s: Status| lines.iter().filter(|l| l.status == s as c_int).count();
+        match status {
+            Status::Error => {
+                if count(Status::Error) == 0 {
+                    return Err(format!(
+                        "{} returned fmi2Error without an error log line (lines: {lines:?})",
+                        function.name()
+                    ));
+                }
+                if !p.reasons.is_empty()
+                    && !lines.iter().any(|l| {
+                        l.status == Status::Error as c_int
+                            && p.reasons.iter().any(|r| l.text().contains(r.as_str()))
+                    })
+                {
+                    return Err(format!(
+                        "{} returned fmi2Error, but no error line gives a reason of {:?}: {lines:?}",
+                        function.name(),
+                        p.reasons
+                    ));
+                }
+            }
+            Status::Discard | Status::Warning => {
+                let category = if status == Status::Discard {
+                    "logStatusDiscard"
+                } else {
+                    "logStatusWarning"
+                };
+                if category_enabled(&categories, category) && count(status) == 0 {
+                    return Err(format!(
+                        "{} returned {} without a {category} line: {lines:?}",
+                        function.name(),
+                        status.name()
+                    ));
+                }
+            }
+            _ => {}
+        }
+        if lines.iter().any(|l| l.status > status as c_int) {
+            return Err(format!(
+                "{} returned {} but logged a worse status: {lines:?}",
+                function.name(),
+                status.name()
+            ));
+        }
+        Ok(status)
+    }
+
+    pub(super) fn check_lines(
+        &self,
+        function: Function,
+        lines: &[LogLine],
+        name: &str,
+        categories: &[bool; 6],
+    ) -> Result<(), String> {
+        for line in lines {
+            if line.text().contains(PANIC_TEXT) {
+                return Err(format!("a panic was caught inside the FMU: {line}"));
+            }
+            if line.format.as_deref() != Some("%s") {
+                return Err(format!(
+                    "a log line was not formatted with \"%s\" (format {:?}): {line}",
+                    line.format
+                ));
+            }
+            if line.instance_name.as_deref() != Some(name) {
+                return Err(format!(
+                    "a log line carries instance name {:?}, not {name:?}: {line}",
+                    line.instance_name
+                ));
+            }
+            if !category_enabled(categories, line.category()) {
+                return Err(format!(
+                    "a line of category {} was logged, which is off ({categories:?}): {line}",
+                    line.category()
+                ));
+            }
+            let expected_category = match line.status() {
+                Some(Status::Error) => "logStatusError",
+                Some(Status::Discard) => "logStatusDiscard",
+                Some(Status::Warning) => "logStatusWarning",
+                Some(Status::Ok) => "",
+                _ => return Err(format!("a log line has status {}: {line}", line.status)),
+            };
+            if !expected_category.is_empty() && line.category() != expected_category {
+                return Err(format!(
+                    "a line's category does not match its status: {line}"
+                ));
+            }
+            if line.status != 0 && !line.text().starts_with(function.name()) {
+                return Err(format!(
+                    "a {} line does not start with the function's name {}: {line}",
+                    line.status().map_or("?", Status::name),
+                    function.name()
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// No instance other than `target` may have logged anything during the call.
+    pub(super) fn check_lines_elsewhere(&self, target: Target) -> Result<(), String> {
+        for (i, live) in self.lives.iter().enumerate() {
+            if Target::Live(i) != target
+                && let Some(sink) = &live.sink
+                && !sink.is_empty()
+            {
+                return Err(format!(
+                    "instance {} logged during a call on another target: {:?}",
+                    live.name,
+                    sink.take()
+                ));
+            }
+        }
+        if target != Target::Foreign && !self.foreign_sink.is_empty() {
+            return Err(format!(
+                "the foreign instance logged during a call on another target: {:?}",
+                self.foreign_sink.take()
+            ));
+        }
+        Ok(())
+    }
+
+    pub(super) fn count_phase(&mut self, function: Function, target: Target) {
+        if let Some(phase) = self.phase_of(target) {
+            self.stats.per_phase[phase as usize] += 1;
+            self.stats.per_function_phase[function as usize][phase as usize] += 1;
+        }
+    }
+
+    /// The prediction when the target is no instance of this FMU, or (for a live target) a
+    /// NULL argument (`null`) or the state refuses the call, either reason being acceptable.
+    pub(super) fn null_or_state(
+        &mut self,
+        function: Function,
+        target: Target,
+        null: bool,
+    ) -> Option<Prediction> {
+        if self.phase_of(target).is_none() {
+            return Some(Self::not_mine(target, function));
+        }
+        let by_state = self.by_state(function, target);
+        match (null, by_state) {
+            (false, p) => p,
+            (true, None) => Some(error("is NULL")),
+            (true, Some(p)) => {
+                let mut reasons = p.reasons;
+                reasons.push("is NULL".to_owned());
+                Some(error_any(reasons))
+            }
+        }
+    }
+
+    /// The state-machine prediction for `function` on `target`, if the state refuses it.
+    pub(super) fn by_state(&mut self, function: Function, target: Target) -> Option<Prediction> {
+        match self.phase_of(target) {
+            None => Some(Self::not_mine(target, function)),
+            Some(phase) if !allowed(function, phase) => {
+                self.stats.mask_refusals += 1;
+                Some(refused_by_state(phase))
+            }
+            Some(_) => None,
+        }
+    }
+}
