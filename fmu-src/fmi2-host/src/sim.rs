@@ -4,7 +4,10 @@
 //! tests.
 
 use std::collections::BTreeMap;
+use std::hash::Hasher;
 use std::sync::Arc;
+
+use fnv::FnvHasher;
 
 use crate::ffi::Status;
 use crate::fmu::Fmu;
@@ -25,20 +28,15 @@ impl Trajectory {
     /// FNV-1a (64 bit) over the samples' bit patterns and the statuses: equal hashes mean
     /// bit-identical runs (up to a 2^-64 chance).
     pub fn hash(&self) -> u64 {
-        let mut h = 0xCBF2_9CE4_8422_2325u64;
-        let mut eat = |word: u64| {
-            for byte in word.to_le_bytes() {
-                h = (h ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01B3);
-            }
-        };
-        eat(self.samples.len() as u64);
-        for s in &self.samples {
-            eat(s.to_bits());
+        let mut h = FnvHasher::default();
+        // Little-endian words, so that the hash is the same on every platform.
+        let words = std::iter::once(self.samples.len() as u64)
+            .chain(self.samples.iter().map(|s| s.to_bits()))
+            .chain(self.statuses.iter().map(|s| *s as u64));
+        for word in words {
+            h.write(&word.to_le_bytes());
         }
-        for s in &self.statuses {
-            eat(*s as u64);
-        }
-        h
+        h.finish()
     }
 
     /// Whether two runs are bit-identical (NaN patterns included).
