@@ -12,6 +12,7 @@ use common::*;
 use fmi2_host::calls::call_plausibly;
 use fmi2_host::ffi::*;
 use fmi2_host::fuzz::{Function, Phase, allowed};
+use fmi2_host::library::Functions;
 use fmi2_host::log::LogSink;
 use fmi2_host::model_description::{BaseType, Causality, Initial, Variability};
 use fmi2_host::state_bytes;
@@ -191,6 +192,106 @@ fn a_component_of_another_fmu_is_refused_by_every_function() {
     }
 }
 
+/// The calls of row "NULL arrays with n > 0": each function with its argument that is NULL
+/// and what its refusal says after "<argument> is NULL".
+const NULL_ARGUMENTS: [(Function, &str, &str); 24] = {
+    use Function::*;
+    [
+        (GetReal, "vr", " but its length is 1"),
+        (GetReal, "value", " but its length is 1"),
+        (GetInteger, "vr", ""),
+        (GetInteger, "value", ""),
+        (GetBoolean, "vr", ""),
+        (GetBoolean, "value", ""),
+        (GetString, "value", ""),
+        (GetString, "vr", ""),
+        (SetReal, "vr", ""),
+        (SetReal, "value", ""),
+        (SetInteger, "value", ""),
+        (SetBoolean, "value", ""),
+        (SetString, "value", ""),
+        (SetDebugLogging, "categories", " but its length is 2"),
+        (GetFmuState, "FMUstate", ""),
+        (SerializedFmuStateSize, "size", ""),
+        (
+            SerializeFmuState,
+            "serializedState",
+            " but its length is 100",
+        ),
+        (
+            DeSerializeFmuState,
+            "serializedState",
+            " but its length is 100",
+        ),
+        (DeSerializeFmuState, "FMUstate", ""),
+        (GetStatus, "value", ""),
+        (GetRealStatus, "value", ""),
+        (GetIntegerStatus, "value", ""),
+        (GetBooleanStatus, "value", ""),
+        (GetStringStatus, "value", ""),
+    ]
+};
+
+/// Calls `function` on `c` with `argument` NULL and a length of one or more.
+///
+/// # Safety
+/// `c` must be a live instance of the library of `f`.
+unsafe fn call_with_null(
+    f: &Functions,
+    c: Component,
+    function: Function,
+    argument: &str,
+) -> RawStatus {
+    use Function::*;
+    let vr = [0u32];
+    let mut real = [0.0];
+    let mut int: [c_int; 1] = [0];
+    let mut strings: [FmiString; 1] = [ptr::null()];
+    let null: FmuState = ptr::null_mut();
+    // SAFETY: `c` is as the caller promises; every pointer is NULL or a local of the C type.
+    unsafe {
+        match (function, argument) {
+            (GetReal, "vr") => (f.get_real)(c, ptr::null(), 1, real.as_mut_ptr()),
+            (GetReal, "value") => (f.get_real)(c, vr.as_ptr(), 1, null.cast()),
+            (GetInteger, "vr") => (f.get_integer)(c, ptr::null(), 1, int.as_mut_ptr()),
+            (GetInteger, "value") => (f.get_integer)(c, vr.as_ptr(), 1, null.cast()),
+            (GetBoolean, "vr") => (f.get_boolean)(c, ptr::null(), 1, int.as_mut_ptr()),
+            (GetBoolean, "value") => (f.get_boolean)(c, vr.as_ptr(), 1, null.cast()),
+            (GetString, "value") => (f.get_string)(c, vr.as_ptr(), 1, null.cast()),
+            (GetString, "vr") => (f.get_string)(c, ptr::null(), 1, strings.as_mut_ptr()),
+            (SetReal, "vr") => (f.set_real)(c, ptr::null(), 1, real.as_ptr()),
+            (SetReal, "value") => (f.set_real)(c, vr.as_ptr(), 1, ptr::null()),
+            (SetInteger, "value") => (f.set_integer)(c, vr.as_ptr(), 1, ptr::null()),
+            (SetBoolean, "value") => (f.set_boolean)(c, vr.as_ptr(), 1, ptr::null()),
+            (SetString, "value") => (f.set_string)(c, vr.as_ptr(), 1, ptr::null()),
+            (SetDebugLogging, "categories") => (f.set_debug_logging)(c, 1, 2, ptr::null()),
+            (GetFmuState, "FMUstate") => (f.get_fmu_state)(c, null.cast()),
+            (SerializedFmuStateSize, "size") => (f.serialized_fmu_state_size)(c, null, null.cast()),
+            (SerializeFmuState, "serializedState") => {
+                (f.serialize_fmu_state)(c, null, null.cast(), 100)
+            }
+            (DeSerializeFmuState, "serializedState") => {
+                (f.de_serialize_fmu_state)(c, ptr::null(), 100, &mut ptr::null_mut())
+            }
+            (DeSerializeFmuState, "FMUstate") => {
+                (f.de_serialize_fmu_state)(c, [1u8].as_ptr().cast(), 1, null.cast())
+            }
+            (GetStatus, "value") => (f.get_status)(c, FMI2_DO_STEP_STATUS, null.cast()),
+            (GetRealStatus, "value") => {
+                (f.get_real_status)(c, FMI2_LAST_SUCCESSFUL_TIME, null.cast())
+            }
+            (GetIntegerStatus, "value") => {
+                (f.get_integer_status)(c, FMI2_DO_STEP_STATUS, null.cast())
+            }
+            (GetBooleanStatus, "value") => (f.get_boolean_status)(c, FMI2_TERMINATED, null.cast()),
+            (GetStringStatus, "value") => {
+                (f.get_string_status)(c, FMI2_DO_STEP_STATUS, null.cast())
+            }
+            _ => unreachable!("no NULL-argument call of {function:?} with {argument} NULL"),
+        }
+    }
+}
+
 /// Row "NULL arrays with n > 0": refused, naming the argument; with n = 0 a NULL array is fine.
 #[test]
 fn null_arrays_with_a_length_are_refused_and_empty_calls_succeed() {
@@ -198,214 +299,14 @@ fn null_arrays_with_a_length_are_refused_and_empty_calls_succeed() {
         let mut i = ready(fmu, "nulls");
         let c = i.raw();
         let f = fmu.library.f;
-        let vr = [0u32];
-        let real = [0.0];
-        let int: [c_int; 1] = [0];
-        let strings: [FmiString; 1] = [ptr::null()];
-        type Case<'a> = (&'a str, &'a str, Box<dyn Fn() -> RawStatus + 'a>);
-        let cases: Vec<Case> = vec![
-            (
-                "fmi2GetReal",
-                "vr is NULL but its length is 1",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_real)(c, ptr::null(), 1, real.as_ptr().cast_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetReal",
-                "value is NULL but its length is 1",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_real)(c, vr.as_ptr(), 1, ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetInteger",
-                "vr is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_integer)(c, ptr::null(), 1, int.as_ptr().cast_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetInteger",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_integer)(c, vr.as_ptr(), 1, ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetBoolean",
-                "vr is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_boolean)(c, ptr::null(), 1, int.as_ptr().cast_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetBoolean",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_boolean)(c, vr.as_ptr(), 1, ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetString",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_string)(c, vr.as_ptr(), 1, ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetString",
-                "vr is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_string)(c, ptr::null(), 1, strings.as_ptr().cast_mut()) }
-                }),
-            ),
-            (
-                "fmi2SetReal",
-                "vr is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.set_real)(c, ptr::null(), 1, real.as_ptr()) }
-                }),
-            ),
-            (
-                "fmi2SetReal",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.set_real)(c, vr.as_ptr(), 1, ptr::null()) }
-                }),
-            ),
-            (
-                "fmi2SetInteger",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.set_integer)(c, vr.as_ptr(), 1, ptr::null()) }
-                }),
-            ),
-            (
-                "fmi2SetBoolean",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.set_boolean)(c, vr.as_ptr(), 1, ptr::null()) }
-                }),
-            ),
-            (
-                "fmi2SetString",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.set_string)(c, vr.as_ptr(), 1, ptr::null()) }
-                }),
-            ),
-            (
-                "fmi2SetDebugLogging",
-                "categories is NULL but its length is 2",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.set_debug_logging)(c, 1, 2, ptr::null()) }
-                }),
-            ),
-            (
-                "fmi2GetFMUstate",
-                "FMUstate is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_fmu_state)(c, ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2SerializedFMUstateSize",
-                "size is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.serialized_fmu_state_size)(c, ptr::null_mut(), ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2SerializeFMUstate",
-                "serializedState is NULL but its length is 100",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.serialize_fmu_state)(c, ptr::null_mut(), ptr::null_mut(), 100) }
-                }),
-            ),
-            (
-                "fmi2DeSerializeFMUstate",
-                "serializedState is NULL but its length is 100",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.de_serialize_fmu_state)(c, ptr::null(), 100, &mut ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2DeSerializeFMUstate",
-                "FMUstate is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe {
-                        (f.de_serialize_fmu_state)(c, [1u8].as_ptr().cast(), 1, ptr::null_mut())
-                    }
-                }),
-            ),
-            (
-                "fmi2GetStatus",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_status)(c, FMI2_DO_STEP_STATUS, ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetRealStatus",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_real_status)(c, FMI2_LAST_SUCCESSFUL_TIME, ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetIntegerStatus",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_integer_status)(c, FMI2_DO_STEP_STATUS, ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetBooleanStatus",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_boolean_status)(c, FMI2_TERMINATED, ptr::null_mut()) }
-                }),
-            ),
-            (
-                "fmi2GetStringStatus",
-                "value is NULL",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_string_status)(c, FMI2_DO_STEP_STATUS, ptr::null_mut()) }
-                }),
-            ),
-        ];
-        for (function, phrase, call) in &cases {
-            let s = status(call());
+        for (function, argument, rest) in NULL_ARGUMENTS {
+            // SAFETY: a live instance of this FMU.
+            let s = status(unsafe { call_with_null(&f, c, function, argument) });
             assert_refused(
-                &format!("{} {function}", fmu.id),
+                &format!("{} {}", fmu.id, function.name()),
                 s,
                 &i.log(),
-                &[&format!("{function}: {phrase}")],
+                &[&format!("{}: {argument} is NULL{rest}", function.name())],
             );
         }
         // n = 0 with NULL arrays: nothing to read, fmi2OK.
@@ -605,6 +506,14 @@ fn set_debug_logging_refuses_null_empty_and_unknown_categories() {
     }
 }
 
+/// fmi2GetString of one value reference into one slot (the wrapper has no String calls:
+/// these FMUs have no String variables).
+fn get_string(i: &Instance, vr: u32) -> Status {
+    let mut out: [FmiString; 1] = [ptr::null()];
+    // SAFETY: a live instance, one vr, one output slot.
+    status(unsafe { (i.fmu().library.f.get_string)(i.raw(), [vr].as_ptr(), 1, out.as_mut_ptr()) })
+}
+
 /// Row "unknown value references": refused for every type, get and set.
 #[test]
 fn unknown_value_references_are_refused() {
@@ -641,14 +550,9 @@ fn unknown_value_references_are_refused() {
                 &i.log(),
                 &[&phrase],
             );
-            let mut out: [FmiString; 1] = [ptr::null()];
-            // SAFETY: a live instance, one vr, one output slot.
-            let s = status(unsafe {
-                (fmu.library.f.get_string)(i.raw(), [vr].as_ptr(), 1, out.as_mut_ptr())
-            });
             assert_refused(
                 "fmi2GetString",
-                s,
+                get_string(&i, vr),
                 &i.log(),
                 &[&format!(
                     "value reference {vr} is unknown; {} has no String variables",
@@ -701,14 +605,9 @@ fn value_references_of_another_type_are_refused() {
             &i.log(),
             &[&format!("is {} of type Real, not Boolean", real.name)],
         );
-        let mut out: [FmiString; 1] = [ptr::null()];
-        // SAFETY: a live instance, one vr, one output slot.
-        let s = status(unsafe {
-            (fmu.library.f.get_string)(i.raw(), [vr].as_ptr(), 1, out.as_mut_ptr())
-        });
         assert_refused(
             "fmi2GetString",
-            s,
+            get_string(&i, vr),
             &i.log(),
             &[&format!(
                 "value reference {vr} is {} of type Real, not String: {} has no String variables",
@@ -1064,6 +963,25 @@ fn unsupported_functions_are_refused() {
     }
 }
 
+/// One status query (`function` is one of the five fmi2Get*Status) of `kind` into a local.
+///
+/// # Safety
+/// `c` must be a live instance of the library of `f`.
+unsafe fn status_query(f: &Functions, c: Component, function: Function, kind: c_int) -> RawStatus {
+    let (mut int, mut real, mut text): (c_int, f64, FmiString) = (0, 0.0, ptr::null());
+    // SAFETY: `c` is as the caller promises; the value pointer is a local of the C type.
+    unsafe {
+        match function {
+            Function::GetStatus => (f.get_status)(c, kind, &mut int),
+            Function::GetRealStatus => (f.get_real_status)(c, kind, &mut real),
+            Function::GetIntegerStatus => (f.get_integer_status)(c, kind, &mut int),
+            Function::GetBooleanStatus => (f.get_boolean_status)(c, kind, &mut int),
+            Function::GetStringStatus => (f.get_string_status)(c, kind, &mut text),
+            other => unreachable!("{other:?} is no status query"),
+        }
+    }
+}
+
 /// Row "status queries": fmi2LastSuccessfulTime and fmi2Terminated answer; the asynchronous
 /// kinds and the wrong-type kinds are fmi2Discard with a line; a kind out of range fmi2Error.
 #[test]
@@ -1074,52 +992,35 @@ fn status_queries_answer_or_say_why_not() {
         let c = i.raw();
         assert_eq!(i.real_status(FMI2_LAST_SUCCESSFUL_TIME), (Status::Ok, 0.0));
         assert_eq!(i.boolean_status(FMI2_TERMINATED), (Status::Ok, FMI2_FALSE));
-        type Query<'a> = (&'a str, Box<dyn Fn() -> RawStatus + 'a>, &'a str);
-        let out = std::cell::Cell::new(0);
-        let discards: [Query; 5] = [
+        use Function::*;
+        let discards = [
             (
-                "fmi2GetStatus",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_status)(c, FMI2_DO_STEP_STATUS, out.as_ptr()) }
-                }),
+                GetStatus,
+                FMI2_DO_STEP_STATUS,
                 "fmi2DoStepStatus and fmi2PendingStatus exist only after fmi2DoStep returned fmi2Pending",
             ),
             (
-                "fmi2GetStringStatus",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_string_status)(c, FMI2_PENDING_STATUS, &mut ptr::null()) }
-                }),
+                GetStringStatus,
+                FMI2_PENDING_STATUS,
                 "exist only after fmi2DoStep returned fmi2Pending",
             ),
             (
-                "fmi2GetRealStatus",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_real_status)(c, FMI2_TERMINATED, &mut 0.0) }
-                }),
+                GetRealStatus,
+                FMI2_TERMINATED,
                 "fmi2Terminated is not available here; ask fmi2GetBooleanStatus",
             ),
             (
-                "fmi2GetBooleanStatus",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_boolean_status)(c, FMI2_LAST_SUCCESSFUL_TIME, out.as_ptr()) }
-                }),
+                GetBooleanStatus,
+                FMI2_LAST_SUCCESSFUL_TIME,
                 "fmi2LastSuccessfulTime is not available here; ask fmi2GetRealStatus",
             ),
-            (
-                "fmi2GetIntegerStatus",
-                Box::new(|| {
-                    // SAFETY: a live instance; every pointer is NULL or a local of the C type.
-                    unsafe { (f.get_integer_status)(c, FMI2_TERMINATED, out.as_ptr()) }
-                }),
-                "is not available here",
-            ),
+            (GetIntegerStatus, FMI2_TERMINATED, "is not available here"),
         ];
-        for (function, call, phrase) in &discards {
-            assert_eq!(status(call()), Status::Discard, "{} {function}", fmu.id);
+        for (function, kind, phrase) in discards {
+            // SAFETY: a live instance of this FMU.
+            let s = status(unsafe { status_query(&f, c, function, kind) });
+            let function = function.name();
+            assert_eq!(s, Status::Discard, "{} {function}", fmu.id);
             let lines = i.log();
             assert!(
                 lines.iter().any(|l| l.status == 2
