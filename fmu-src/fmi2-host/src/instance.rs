@@ -31,36 +31,67 @@ pub struct Instance {
 // thread-local state per instance.
 unsafe impl Send for Instance {}
 
+/// The arguments of `fmi2Instantiate` as fmi2CoSimulation with the FMU's GUID, prepared
+/// once: [`Instantiation::call`] allocates nothing on the host's side (the memory benchmark
+/// counts the FMU's own heap).
+pub struct Instantiation {
+    pub name: CString,
+    guid: CString,
+    logging_on: bool,
+    callbacks: CallbackFunctions,
+    /// Where the instance logs; `callbacks` points to it.
+    pub sink: Box<LogSink>,
+}
+
+impl Instantiation {
+    pub fn new(fmu: &Fmu, name: &str, logging_on: bool) -> Instantiation {
+        let sink = LogSink::new();
+        Instantiation {
+            name: CString::new(name).expect("instance names of tests have no NUL"),
+            guid: CString::new(fmu.description.guid.as_str()).expect("GUID"),
+            logging_on,
+            callbacks: sink.callbacks(false),
+            sink,
+        }
+    }
+
+    /// `fmi2Instantiate` of `fmu`: the component, or NULL if the FMU refused (see the sink).
+    pub fn call(&self, fmu: &Fmu) -> Component {
+        let resources = c"file:///nonexistent/resources/";
+        // SAFETY: every pointer is a live NUL-terminated string or the callback table, alive
+        // for the call; the FMU copies what it keeps, and the sink outlives its instances.
+        unsafe {
+            (fmu.library.f.instantiate)(
+                self.name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                self.guid.as_ptr(),
+                resources.as_ptr(),
+                &self.callbacks,
+                FMI2_FALSE,
+                if self.logging_on {
+                    FMI2_TRUE
+                } else {
+                    FMI2_FALSE
+                },
+            )
+        }
+    }
+}
+
 impl Instance {
     /// `fmi2Instantiate` as fmi2CoSimulation with the FMU's GUID; `Err` holds the log lines
     /// of a refusal.
     pub fn new(fmu: &Arc<Fmu>, name: &str, logging_on: bool) -> Result<Instance, Vec<LogLine>> {
-        let sink = LogSink::new();
-        let callbacks = sink.callbacks(false);
-        let name = CString::new(name).expect("instance names of tests have no NUL");
-        let guid = CString::new(fmu.description.guid.as_str()).expect("GUID");
-        let resources = c"file:///nonexistent/resources/";
-        // SAFETY: every pointer is a live NUL-terminated string or the callback table, alive
-        // for the call; the FMU copies what it keeps.
-        let component = unsafe {
-            (fmu.library.f.instantiate)(
-                name.as_ptr(),
-                FMI2_CO_SIMULATION,
-                guid.as_ptr(),
-                resources.as_ptr(),
-                &callbacks,
-                FMI2_FALSE,
-                if logging_on { FMI2_TRUE } else { FMI2_FALSE },
-            )
-        };
+        let instantiation = Instantiation::new(fmu, name, logging_on);
+        let component = instantiation.call(fmu);
         if component.is_null() {
-            return Err(sink.take());
+            return Err(instantiation.sink.take());
         }
         Ok(Instance {
             fmu: fmu.clone(),
             component,
-            name,
-            sink,
+            name: instantiation.name,
+            sink: instantiation.sink,
         })
     }
 
@@ -213,11 +244,17 @@ impl Instance {
 
     pub fn get_real(&mut self, vr: &[u32]) -> (Status, Vec<f64>) {
         let mut values = vec![f64::NAN; vr.len()];
-        // SAFETY: a live component, `vr.len()` entries behind both arrays.
-        let s = checked("fmi2GetReal", unsafe {
-            (self.f().get_real)(self.component, vr.as_ptr(), vr.len(), values.as_mut_ptr())
-        });
+        let s = self.get_real_into(vr, &mut values);
         (s, values)
+    }
+
+    /// `fmi2GetReal` into `values` (as many as `vr`): no allocation, for hot loops.
+    pub fn get_real_into(&mut self, vr: &[u32], values: &mut [f64]) -> Status {
+        assert_eq!(vr.len(), values.len());
+        // SAFETY: a live component, `vr.len()` entries behind both arrays.
+        checked("fmi2GetReal", unsafe {
+            (self.f().get_real)(self.component, vr.as_ptr(), vr.len(), values.as_mut_ptr())
+        })
     }
 
     /// `fmi2GetReal`, panicking unless it returns fmi2OK.

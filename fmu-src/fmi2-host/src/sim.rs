@@ -244,11 +244,16 @@ impl Scenario {
     }
 }
 
+/// One input exchange: the values of some outputs of one or more instances, set as inputs
+/// of another in one `fmi2SetReal`.
 struct Link {
-    from: usize,
+    /// The instance whose inputs are set, and their value references.
     to: usize,
-    from_vrs: Vec<u32>,
     to_vrs: Vec<u32>,
+    /// Where the values come from, in the order of `to_vrs`: instances and their outputs.
+    from: Vec<(usize, Vec<u32>)>,
+    /// The values in passage, allocated once: an exchange allocates nothing.
+    values: Vec<f64>,
 }
 
 fn names(prefix: &str, shape: &[&str]) -> Vec<String> {
@@ -272,7 +277,9 @@ fn set(instance: &mut Instance, values: &[(&str, f64)]) -> Status {
 }
 
 /// A closed loop of several FMUs, stepped one communication step at a time (Gauss-Seidel
-/// through the links in order, then every FMU steps by `h`).
+/// through the links in order, then every FMU steps by `h`). The FMUs are taken by the role
+/// they play (the model identifiers of [`Scenario::fmu_ids`]), so that other binaries with
+/// the same interface (the benchmark's no-work fixtures) can play it.
 pub struct Loop {
     pub scenario: Scenario,
     pub instances: Vec<Instance>,
@@ -284,6 +291,18 @@ pub struct Loop {
 impl Loop {
     /// Instantiates and initializes the scenario's FMUs from `fmus` (names `<tag>-<Id>`).
     pub fn new(scenario: Scenario, fmus: &FmuSet, tag: &str) -> Loop {
+        Self::with_parameters(scenario, fmus, tag, &[])
+    }
+
+    /// As [`Loop::new`], with more real parameters set before initialization, after the
+    /// scenario's own: `(role, name, value)`, for instance
+    /// `("ToolTipTracker", "swing_damping", 1.0)`.
+    pub fn with_parameters(
+        scenario: Scenario,
+        fmus: &FmuSet,
+        tag: &str,
+        parameters: &[(&str, &str, f64)],
+    ) -> Loop {
         let fmu = |id: &str| {
             fmus.get(id)
                 .unwrap_or_else(|| panic!("{scenario:?} needs {id}"))
@@ -307,35 +326,45 @@ impl Loop {
             ("d[3]", d3),
             ("force_sensor_gain", 1.05),
         ];
-        for instance in &mut instances {
-            let id = instance.fmu().id.clone();
-            let s = instance.initialize(0.0, |i| match (scenario, id.as_str()) {
-                (Scenario::Tracking | Scenario::Escape, "QuadrotorTool") => {
-                    // Start at rest with R = I and the tool tip at (0, 0, -1): x = y - d.
-                    set(
-                        i,
-                        &[
-                            ("d[3]", d3),
-                            ("x[1]", -0.3),
-                            ("x[2]", 0.0),
-                            ("x[3]", -1.0 - d3),
-                        ],
-                    )
-                }
-                (_, "ToolTipTracker") => set(i, &estimates),
-                (Scenario::Screwdriver, "QuadrotorTool") => {
-                    // Tool tip at the worksite anchor: x = -d.
-                    set(i, &[("x[1]", -0.3), ("x[2]", 0.0), ("x[3]", 0.2)])
-                }
-                (Scenario::Screwdriver, "ToolRotator") => {
-                    let axis = i.fmu().vr("axis");
-                    let s = i.set_integer(&[axis], &[1]);
-                    if s != Status::Ok {
-                        return s;
+        for (instance, &id) in instances.iter_mut().zip(ids) {
+            let extra: Vec<(&str, f64)> = parameters
+                .iter()
+                .filter(|(role, _, _)| *role == id)
+                .map(|&(_, name, value)| (name, value))
+                .collect();
+            let s = instance.initialize(0.0, |i| {
+                let s = match (scenario, id) {
+                    (Scenario::Tracking | Scenario::Escape, "QuadrotorTool") => {
+                        // Start at rest with R = I and the tool tip at (0, 0, -1): x = y - d.
+                        set(
+                            i,
+                            &[
+                                ("d[3]", d3),
+                                ("x[1]", -0.3),
+                                ("x[2]", 0.0),
+                                ("x[3]", -1.0 - d3),
+                            ],
+                        )
                     }
-                    set(i, &[("force_sensor_gain", 1.05), ("m", 1.03)])
+                    (_, "ToolTipTracker") => set(i, &estimates),
+                    (Scenario::Screwdriver, "QuadrotorTool") => {
+                        // Tool tip at the worksite anchor: x = -d.
+                        set(i, &[("x[1]", -0.3), ("x[2]", 0.0), ("x[3]", 0.2)])
+                    }
+                    (Scenario::Screwdriver, "ToolRotator") => {
+                        let axis = i.fmu().vr("axis");
+                        let s = i.set_integer(&[axis], &[1]);
+                        if s != Status::Ok {
+                            return s;
+                        }
+                        set(i, &[("force_sensor_gain", 1.05), ("m", 1.03)])
+                    }
+                    _ => Status::Ok,
+                };
+                if s != Status::Ok || extra.is_empty() {
+                    return s;
                 }
-                _ => Status::Ok,
+                set(i, &extra)
             });
             assert!(
                 s <= Status::Warning,
@@ -344,67 +373,57 @@ impl Loop {
             );
         }
         let position = |id: &str| ids.iter().position(|&i| i == id).expect("in the scenario");
-        let link =
-            |instances: &[Instance], from: &str, to: &str, pairs: &[(String, String)]| Link {
-                from: position(from),
-                to: position(to),
-                from_vrs: pairs
-                    .iter()
-                    .map(|(a, _)| instances[position(from)].fmu().vr(a))
-                    .collect(),
-                to_vrs: pairs
-                    .iter()
-                    .map(|(_, b)| instances[position(to)].fmu().vr(b))
-                    .collect(),
+        // Outputs and inputs of the same name: `to` takes `from`'s signals, in order.
+        let link = |instances: &[Instance], to: &str, from: &[(&str, Vec<String>)]| {
+            let to = position(to);
+            let vrs = |k: usize, names: &[String]| -> Vec<u32> {
+                names.iter().map(|n| instances[k].fmu().vr(n)).collect()
             };
-        let same = |list: Vec<String>| list.into_iter().map(|n| (n.clone(), n)).collect::<Vec<_>>();
+            let to_vrs: Vec<u32> = from.iter().flat_map(|(_, names)| vrs(to, names)).collect();
+            Link {
+                to,
+                values: vec![0.0; to_vrs.len()],
+                to_vrs,
+                from: from
+                    .iter()
+                    .map(|(id, names)| (position(id), vrs(position(id), names)))
+                    .collect(),
+            }
+        };
         let state = signals(&[("y", &V3), ("y_dot", &V3), ("R", &M33), ("w", &V3)]);
+        let command = signals(&[("lambda", &[""]), ("tau", &V3)]);
+        let contact = signals(&[("f_e", &V3), ("tau_e", &V3)]);
         let links = match scenario {
             Scenario::Tracking | Scenario::Escape => vec![
-                link(&instances, "QuadrotorTool", "ToolTipTracker", &same(state)),
-                link(
-                    &instances,
-                    "ToolTipTrajectory",
-                    "ToolTipTracker",
-                    &same(signals(&[
-                        ("y_d", &V3),
-                        ("y_d_dot", &V3),
-                        ("y_d_ddot", &V3),
-                    ])),
-                ),
                 link(
                     &instances,
                     "ToolTipTracker",
-                    "QuadrotorTool",
-                    &same(signals(&[("lambda", &[""]), ("tau", &V3)])),
+                    &[
+                        ("QuadrotorTool", state),
+                        (
+                            "ToolTipTrajectory",
+                            signals(&[("y_d", &V3), ("y_d_dot", &V3), ("y_d_ddot", &V3)]),
+                        ),
+                    ],
                 ),
+                link(&instances, "QuadrotorTool", &[("ToolTipTracker", command)]),
             ],
             Scenario::Screwdriver => vec![
-                link(&instances, "QuadrotorTool", "Worksite", &same(state)),
-                link(
-                    &instances,
-                    "Worksite",
-                    "QuadrotorTool",
-                    &same(signals(&[("f_e", &V3), ("tau_e", &V3)])),
-                ),
+                link(&instances, "Worksite", &[("QuadrotorTool", state)]),
                 link(
                     &instances,
                     "QuadrotorTool",
-                    "ToolRotator",
-                    &same(signals(&[("R", &M33), ("w", &V3)])),
-                ),
-                link(
-                    &instances,
-                    "Worksite",
-                    "ToolRotator",
-                    &same(signals(&[("f_e", &V3), ("tau_e", &V3)])),
+                    &[("Worksite", contact.clone())],
                 ),
                 link(
                     &instances,
                     "ToolRotator",
-                    "QuadrotorTool",
-                    &same(signals(&[("lambda", &[""]), ("tau", &V3)])),
+                    &[
+                        ("QuadrotorTool", signals(&[("R", &M33), ("w", &V3)])),
+                        ("Worksite", contact),
+                    ],
                 ),
+                link(&instances, "QuadrotorTool", &[("ToolRotator", command)]),
             ],
         };
         Loop {
@@ -416,17 +435,21 @@ impl Loop {
         }
     }
 
-    /// Passes every link's values at the current time.
+    /// Passes every link's values at the current time; allocates nothing.
     pub fn exchange(&mut self) {
-        for l in &self.links {
-            let values = self.instances[l.from].reals(&l.from_vrs);
-            let s = self.instances[l.to].set_real(&l.to_vrs, &values);
-            assert_eq!(
-                s,
-                Status::Ok,
-                "fmi2SetReal {:?}",
-                self.instances[l.to].log()
-            );
+        let Loop {
+            instances, links, ..
+        } = self;
+        for link in links {
+            let mut at = 0;
+            for (from, vrs) in &link.from {
+                let values = &mut link.values[at..at + vrs.len()];
+                let s = instances[*from].get_real_into(vrs, values);
+                assert_eq!(s, Status::Ok, "fmi2GetReal {:?}", instances[*from].log());
+                at += vrs.len();
+            }
+            let s = instances[link.to].set_real(&link.to_vrs, &link.values);
+            assert_eq!(s, Status::Ok, "fmi2SetReal {:?}", instances[link.to].log());
         }
     }
 
@@ -440,9 +463,29 @@ impl Loop {
     /// Steps every instance by `h`; stops at the first status that is not fmi2OK and
     /// returns it (the plant's fmi2Discard at an escape).
     pub fn step(&mut self, trajectory: &mut Trajectory) -> Status {
+        self.step_instances(|s| trajectory.statuses.push(s))
+    }
+
+    /// `steps` communication steps (exchange, then step), recording nothing and allocating
+    /// nothing: the benchmark's loop. Panics at a status that is not fmi2OK.
+    pub fn advance(&mut self, steps: usize) {
+        for _ in 0..steps {
+            self.exchange();
+            let s = self.step_instances(|_| {});
+            if s != Status::Ok {
+                let logs: Vec<_> = self.instances.iter().map(Instance::log).collect();
+                panic!(
+                    "{:?}: fmi2DoStep at t = {} returned {s:?}; logs {logs:?}",
+                    self.scenario, self.t
+                );
+            }
+        }
+    }
+
+    fn step_instances(&mut self, mut seen: impl FnMut(Status)) -> Status {
         for instance in &mut self.instances {
             let s = instance.do_step(self.t, self.h);
-            trajectory.statuses.push(s);
+            seen(s);
             if s != Status::Ok {
                 return s;
             }
@@ -451,11 +494,15 @@ impl Loop {
         Status::Ok
     }
 
+    /// The instance that plays `id` (a model identifier of [`Scenario::fmu_ids`]).
     pub fn instance(&mut self, id: &str) -> &mut Instance {
-        self.instances
-            .iter_mut()
-            .find(|i| i.fmu().id == id)
-            .unwrap_or_else(|| panic!("no {id} in the loop"))
+        let k = self
+            .scenario
+            .fmu_ids()
+            .iter()
+            .position(|&i| i == id)
+            .unwrap_or_else(|| panic!("no {id} in the loop"));
+        &mut self.instances[k]
     }
 }
 
