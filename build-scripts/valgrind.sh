@@ -10,7 +10,7 @@
 # instance in the 64-instance thread test, 50 steps in the cross-process determinism runs.
 # The 10^4 instantiate/free cycles per FMU are the same as natively. About a minute on
 # 2 cores. First it checks that memcheck catches a planted leak (an instance never freed),
-# so that a green run means something.
+# so that a green run means something (the planted-leak test is #[ignore]d otherwise).
 #
 # Needs the FMUs built (./build-scripts/build-fmus.sh) and valgrind (apt-get install valgrind).
 set -euo pipefail
@@ -57,7 +57,7 @@ for entry in "${tests[@]}"; do
     [[ ${entry%% *} == memory ]] && memory_test=${entry#* }
 done
 set +e
-FMI2_HOST_PLANT_LEAK=1 "${memcheck[@]}" "$memory_test" --exact planted_leak_when_asked >"$log_dir/planted" 2>&1
+FMI2_HOST_PLANT_LEAK=1 "${memcheck[@]}" "$memory_test" --exact planted_leak_when_asked --ignored >"$log_dir/planted" 2>&1
 planted=$?
 set -e
 # The planted block is the instance fmi2Instantiate allocated, reported definitely lost.

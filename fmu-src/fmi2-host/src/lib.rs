@@ -7,7 +7,8 @@
 //! ([`log`], `src/logger.c`: FMI's logger is variadic, which stable Rust cannot define), and
 //! offers a thin convenience wrapper ([`instance`]), the project's workloads ([`sim`]), a
 //! call-sequence fuzzer with a model of the FMI state machine ([`fuzz`]) and helpers for the
-//! serialized state format ([`state_bytes`]).
+//! serialized state format ([`state_bytes`]), and support for tests over the built FMUs
+//! ([`testing`]).
 //!
 //! Every `unsafe` block carries a `// SAFETY:` comment.
 
@@ -22,6 +23,7 @@ pub mod model_description;
 pub mod prng;
 pub mod sim;
 pub mod state_bytes;
+pub mod testing;
 
 pub use ffi::Status;
 pub use fmu::{FMU_IDS, Fmu};

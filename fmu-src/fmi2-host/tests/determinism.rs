@@ -1,12 +1,10 @@
 //! Determinism: the same inputs give bit-identical outputs across runs in one process and
 //! across processes (the `sim` binary, run twice, prints the hash of its trajectory).
 
-mod common;
-
 use std::process::Command;
 
-use common::*;
 use fmi2_host::sim::{self, Scenario};
+use fmi2_host::testing::*;
 
 fn steps() -> usize {
     scaled(2000, 50)

@@ -3,19 +3,18 @@
 //! (`fmi2_host::fuzz`). Seeded: the same calls every run. The long run (>= 10^6 calls per
 //! FMU) is `cargo run --release -p fmi2-host --bin fuzz -- --calls 1000000`.
 
-mod common;
-
 use fmi2_host::FMU_IDS;
 use fmi2_host::fuzz::{self, FuzzConfig, Phase};
+use fmi2_host::testing;
 
 const CALLS: u64 = 60_000;
 const SEEDS: [u64; 3] = [1, 2, 3];
 
 fn fuzz_one(id: &str) {
-    let target = common::fmu(id);
-    let foreign = common::other(&target);
+    let target = testing::fmu(id);
+    let foreign = testing::other(&target);
     let mut covered = [[0u64; 6]; 34];
-    let (seeds, calls) = if common::under_valgrind() {
+    let (seeds, calls) = if testing::under_valgrind() {
         (&SEEDS[..1], 20_000)
     } else {
         (&SEEDS[..], CALLS)
@@ -34,7 +33,7 @@ fn fuzz_one(id: &str) {
                 covered[f][p] += n;
             }
         }
-        if common::under_valgrind() {
+        if testing::under_valgrind() {
             // A few thousand calls, for memcheck: the coverage is the native run's.
             continue;
         }
@@ -49,7 +48,7 @@ fn fuzz_one(id: &str) {
             assert!(stats.discards > 0, "the plant escapes now and then");
         }
     }
-    if common::under_valgrind() {
+    if testing::under_valgrind() {
         return;
     }
     // Every function that takes an instance was called in every FMI state.

@@ -3,15 +3,13 @@
 //! with RTLD_GLOBAL. None interferes with another: each gives the results it gives alone,
 //! alone meaning in a process of its own (the `sim` binary).
 
-mod common;
-
 use std::process::Command;
 use std::sync::Arc;
 
-use common::*;
 use fmi2_host::fmu::{copy_library, temp_dir};
 use fmi2_host::library::LoadMode;
 use fmi2_host::sim::{self, FmuSet, Scenario, SoloRun};
+use fmi2_host::testing::*;
 use fmi2_host::{FMU_IDS, Fmu, Status};
 
 fn steps() -> usize {

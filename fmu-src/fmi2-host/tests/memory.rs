@@ -2,14 +2,12 @@
 //! `build-scripts/valgrind.sh` runs under memcheck (no error, no definitely lost byte).
 //! Natively they are a quick check that nothing grows without bound.
 
-mod common;
-
 use std::ffi::CString;
 use std::ptr;
 
-use common::*;
 use fmi2_host::log::LogSink;
 use fmi2_host::sim::{self, Scenario};
+use fmi2_host::testing::*;
 use fmi2_host::{Instance, Status};
 
 /// 10^4 instantiate/free cycles per FMU (also under valgrind), every 16th through a
@@ -19,7 +17,6 @@ use fmi2_host::{Instance, Status};
 fn ten_thousand_instantiate_free_cycles_per_fmu() {
     let cycles = 10_000;
     for fmu in fmus() {
-        let guid = CString::new(fmu.description.guid.as_str()).unwrap();
         let wrong = CString::new("{wrong}").unwrap();
         for k in 0..cycles {
             let mut i = Instance::expect(fmu, "cycle");
@@ -58,7 +55,6 @@ fn ten_thousand_instantiate_free_cycles_per_fmu() {
             }
             drop(i);
         }
-        let _ = guid;
     }
 }
 
@@ -78,16 +74,21 @@ fn full_simulations() {
     }
 }
 
-/// A planted leak, for `build-scripts/valgrind.sh` to check that memcheck does catch a
-/// definitely lost block in an FMU (an instance that is never freed). Does nothing unless
-/// `FMI2_HOST_PLANT_LEAK=1`.
+/// A planted leak: an instance that is never freed, which memcheck must report as definitely
+/// lost. `build-scripts/valgrind.sh` runs it under memcheck (`--ignored`, with
+/// `FMI2_HOST_PLANT_LEAK=1`) and fails unless memcheck reports the block that
+/// fmi2Instantiate allocated; without the variable it refuses to run.
 #[test]
+#[ignore = "plants a leak for memcheck: build-scripts/valgrind.sh runs it with FMI2_HOST_PLANT_LEAK=1"]
 fn planted_leak_when_asked() {
-    if std::env::var_os("FMI2_HOST_PLANT_LEAK").is_some_and(|v| v == "1") {
-        let i = Instance::expect(&fmus()[0], "leaked");
-        // Never freed: the instance (allocated by the FMU) and its sink are lost.
-        let component = i.raw() as usize;
-        std::mem::forget(i);
-        assert_ne!(component, 0);
-    }
+    assert!(
+        std::env::var_os("FMI2_HOST_PLANT_LEAK").is_some_and(|v| v == "1"),
+        "this test only plants a leak for memcheck to find: run it through build-scripts/valgrind.sh \
+         (FMI2_HOST_PLANT_LEAK=1 under valgrind)"
+    );
+    let i = Instance::expect(&fmus()[0], "leaked");
+    // Never freed: the instance (allocated by the FMU) and its sink are lost.
+    let component = i.raw() as usize;
+    std::mem::forget(i);
+    assert_ne!(component, 0);
 }

@@ -3,12 +3,9 @@
 //! reason was logged (category, `"%s"` format, key phrases of the message), and where it
 //! matters that nothing was changed and the instance is still usable.
 
-mod common;
-
 use std::ffi::{CString, c_int};
 use std::ptr;
 
-use common::*;
 use fmi2_host::calls::call_plausibly;
 use fmi2_host::ffi::*;
 use fmi2_host::fuzz::{Function, Phase, allowed};
@@ -16,6 +13,7 @@ use fmi2_host::library::Functions;
 use fmi2_host::log::LogSink;
 use fmi2_host::model_description::{BaseType, Causality, Initial, Variability};
 use fmi2_host::state_bytes;
+use fmi2_host::testing::*;
 use fmi2_host::{Instance, Status};
 
 fn status(raw: RawStatus) -> Status {

@@ -1,13 +1,11 @@
 //! Regression tests for what the fuzzer found.
 
-mod common;
-
 use std::ptr;
 
-use common::*;
 use fmi2_host::fuzz::Phase;
 use fmi2_host::model_description::BaseType;
 use fmi2_host::state_bytes;
+use fmi2_host::testing::*;
 use fmi2_host::{Instance, Status};
 
 /// Fuzzer, seed 1, call #734165 of QuadrotorTool: a serialized state with a valid checksum

@@ -3,13 +3,11 @@
 //! escape (fmi2Discard); continuing from a restored state is bit-identical to a fresh run
 //! driven to that time the same way.
 
-mod common;
-
 use std::ptr;
 
-use common::*;
 use fmi2_host::ffi::{FMI2_LAST_SUCCESSFUL_TIME, FMI2_TERMINATED, FMI2_TRUE, FmuState};
 use fmi2_host::sim::{self, Scenario, SeededInputs, Trajectory, outputs, record};
+use fmi2_host::testing::*;
 use fmi2_host::{Instance, Status};
 
 /// The plant's inputs of the test: thrust and body torque.

@@ -1,13 +1,11 @@
 //! Many instances on many threads: 64 instances of the five FMUs spread over 8 threads give
 //! results bit-identical to running them one after another.
 
-mod common;
-
 use std::sync::{Arc, Barrier};
 use std::time::Instant;
 
-use common::*;
 use fmi2_host::sim::{SoloRun, Trajectory};
+use fmi2_host::testing::*;
 use fmi2_host::{FMU_IDS, Fmu, Instance, Status};
 
 const INSTANCES: usize = 64;

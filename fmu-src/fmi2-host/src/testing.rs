@@ -1,16 +1,18 @@
-//! Shared by the integration tests: the five built FMUs, instances brought into each FMI
-//! state, and assertions on statuses and log lines.
-#![allow(dead_code)]
+//! Support for the integration tests (`tests/*.rs`) and for other crates' tests over the
+//! built FMUs: the five FMUs loaded once, instances brought into each FMI state, and
+//! assertions on statuses and log lines.
 
 use std::ffi::c_int;
 use std::ptr;
 use std::sync::{Arc, OnceLock};
 
-use fmi2_host::ffi::*;
-use fmi2_host::fuzz::Phase;
-use fmi2_host::state_bytes;
-use fmi2_host::{FMU_IDS, Fmu, Instance, LogLine, Status};
+use crate::ffi::*;
+use crate::fuzz::Phase;
+use crate::model_description::ScalarVariable;
+use crate::state_bytes;
+use crate::{FMU_IDS, Fmu, Instance, LogLine, Status};
 
+/// The communication step of the tests.
 pub const H: f64 = 1e-3;
 
 /// The five FMUs, loaded once per test binary (they fail with the build hint if missing).
@@ -58,15 +60,6 @@ pub fn assert_refused(what: &str, status: Status, lines: &[LogLine], fragments: 
         has_error(lines, fragments),
         "{what}: no error line with {fragments:?}; log {lines:#?}"
     );
-}
-
-/// The first error line, for messages in test output.
-pub fn first_error(lines: &[LogLine]) -> String {
-    lines
-        .iter()
-        .find(|l| l.status == Status::Error as c_int)
-        .map(|l| l.text().to_owned())
-        .unwrap_or_default()
 }
 
 /// A new instance set up at t = 0 and initialized with its defaults (StepComplete).
@@ -136,8 +129,8 @@ pub fn fake_component(block: &mut [u64; 32]) -> Component {
 /// Every FMU's first variable of a kind, by predicate.
 pub fn first_var(
     fmu: &Fmu,
-    predicate: impl Fn(&fmi2_host::model_description::ScalarVariable) -> bool,
-) -> Option<&fmi2_host::model_description::ScalarVariable> {
+    predicate: impl Fn(&ScalarVariable) -> bool,
+) -> Option<&ScalarVariable> {
     fmu.description.variables.iter().find(|v| predicate(v))
 }
 
