@@ -74,27 +74,20 @@ fn fuzz_one(id: &str) {
     println!("{id}: every (function, state) pair called at least {least} times");
 }
 
-#[test]
-fn fuzz_quadrotor_tool() {
-    fuzz_one(FMU_IDS[0]);
+/// One test per FMU, so that they run in parallel and fail apart.
+macro_rules! fuzz_tests {
+    ($($name:ident: $k:literal),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            fuzz_one(FMU_IDS[$k]);
+        }
+    )*};
 }
 
-#[test]
-fn fuzz_tool_tip_tracker() {
-    fuzz_one(FMU_IDS[1]);
-}
-
-#[test]
-fn fuzz_tool_rotator() {
-    fuzz_one(FMU_IDS[2]);
-}
-
-#[test]
-fn fuzz_tool_tip_trajectory() {
-    fuzz_one(FMU_IDS[3]);
-}
-
-#[test]
-fn fuzz_worksite() {
-    fuzz_one(FMU_IDS[4]);
-}
+fuzz_tests!(
+    fuzz_quadrotor_tool: 0,
+    fuzz_tool_tip_tracker: 1,
+    fuzz_tool_rotator: 2,
+    fuzz_tool_tip_trajectory: 3,
+    fuzz_worksite: 4,
+);

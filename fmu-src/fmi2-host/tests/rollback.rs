@@ -138,33 +138,24 @@ fn rollback_after_an_escape_is_bit_identical_to_a_fresh_run() {
         Status::Discard
     );
     i.log();
-    let (s, handle) = i.deserialize(&bytes, ptr::null_mut());
-    assert_eq!(s, Status::Ok, "{:?}", i.log());
-    assert_eq!(i.set_state(handle), Status::Ok);
-    assert!(
-        continue_gently(&mut i, t_save).bit_identical(&want),
-        "after deserialize"
-    );
+    // Deserialized and restored, `instance` continues as the fresh run.
+    let restores_the_fresh_run = |instance: &mut Instance, what: &str| {
+        let (s, handle) = instance.deserialize(&bytes, ptr::null_mut());
+        assert_eq!(s, Status::Ok, "{what}: {:?}", instance.log());
+        assert_eq!(instance.set_state(handle), Status::Ok, "{what}");
+        assert!(
+            continue_gently(instance, t_save).bit_identical(&want),
+            "{what}"
+        );
+    };
+    restores_the_fresh_run(&mut i, "after deserialize");
 
     // Deserialized into a new instance, straight after fmi2Instantiate.
-    let mut new = Instance::expect(&plant(), "new");
-    let (s, handle) = new.deserialize(&bytes, ptr::null_mut());
-    assert_eq!(s, Status::Ok, "{:?}", new.log());
-    assert_eq!(new.set_state(handle), Status::Ok);
-    assert!(
-        continue_gently(&mut new, t_save).bit_identical(&want),
-        "in a new instance"
-    );
+    restores_the_fresh_run(&mut Instance::expect(&plant(), "new"), "in a new instance");
     // And in a new instance of a plant set up differently (its own state is overwritten).
     let mut other = ready(&plant(), "other");
     assert_eq!(other.do_step(0.0, 0.5), Status::Ok);
-    let (s, handle) = other.deserialize(&bytes, ptr::null_mut());
-    assert_eq!(s, Status::Ok);
-    assert_eq!(other.set_state(handle), Status::Ok);
-    assert!(
-        continue_gently(&mut other, t_save).bit_identical(&want),
-        "over another run"
-    );
+    restores_the_fresh_run(&mut other, "over another run");
 }
 
 /// The saved state overwritten in place (fmi2GetFMUstate into an existing handle) rolls
