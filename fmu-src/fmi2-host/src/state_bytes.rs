@@ -14,17 +14,10 @@
 
 pub const MAGIC: &[u8; 8] = b"QTFMUST\0";
 
-/// CRC-32/ISO-HDLC, as the export layer computes it.
+/// CRC-32/ISO-HDLC, as the export layer computes it (here from `crc32fast`: a checker with
+/// its own implementation).
 pub fn crc32(bytes: &[u8]) -> u32 {
-    let mut crc = 0xFFFF_FFFFu32;
-    for &byte in bytes {
-        crc ^= u32::from(byte);
-        for _ in 0..8 {
-            let mask = (crc & 1).wrapping_neg();
-            crc = (crc >> 1) ^ (0xEDB8_8320 & mask);
-        }
-    }
-    !crc
+    crc32fast::hash(bytes)
 }
 
 /// Where the parts of a serialized state are.
