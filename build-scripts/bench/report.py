@@ -196,9 +196,10 @@ METHOD = """
   the median of repeated runs; the spread is the range of the runs (criterion: its 95 % interval
   of the median). Ratios are ratios of medians measured in the same run, their spread from the
   extremes.
-- Native figures: `fmu-src/benches/src/bin/quadtool-bench.rs` loads the built `.so` files with
-  `dlopen` through `fmu-src/fmi2-host` and calls the raw C function pointers with preallocated
-  arrays. A run is a batch of calls of about 20 ms; 15 runs per figure.
+- Native figures: `fmu-src/benches/src/bin/quadtool-bench/` (one module per section) loads the
+  built `.so` files with `dlopen` through `fmu-src/fmi2-host` and calls the raw C function
+  pointers with preallocated arrays; the tracking scenario runs on the host's closed-loop master
+  (`fmi2_host::sim::Loop`, which allocates nothing per step). A run is a batch of calls of about 20 ms; 15 runs per figure.
 - No-work fixtures (`fmu-src/bench-fixtures`): each FMU's own variable table (same value
   references, names, attributes and accessor functions) exported by the same layer under the
   model identifier `NoWork<Id>`, with `exit_initialization_mode`, `calculate_values` and

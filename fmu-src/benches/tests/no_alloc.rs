@@ -228,6 +228,18 @@ const PLANT_OUT: [&str; 18] = [
     "R[2,1]", "R[2,2]", "R[2,3]", "R[3,1]", "R[3,2]", "R[3,3]", "w[1]", "w[2]", "w[3]",
 ];
 
+const TRAJECTORY_OUT: [&str; 9] = [
+    "y_d[1]",
+    "y_d[2]",
+    "y_d[3]",
+    "y_d_dot[1]",
+    "y_d_dot[2]",
+    "y_d_dot[3]",
+    "y_d_ddot[1]",
+    "y_d_ddot[2]",
+    "y_d_ddot[3]",
+];
+
 #[test]
 fn stepping_getting_and_setting_reals_does_not_allocate() {
     let steps = 1000;
@@ -256,17 +268,7 @@ fn stepping_getting_and_setting_reals_does_not_allocate() {
     }
     let mut tracker = Driven::new(&TRACKER, &[]);
     let mut tracker_inputs: Vec<&str> = PLANT_OUT.to_vec();
-    tracker_inputs.extend([
-        "y_d[1]",
-        "y_d[2]",
-        "y_d[3]",
-        "y_d_dot[1]",
-        "y_d_dot[2]",
-        "y_d_dot[3]",
-        "y_d_ddot[1]",
-        "y_d_ddot[2]",
-        "y_d_ddot[3]",
-    ]);
+    tracker_inputs.extend(TRAJECTORY_OUT);
     let mut values = vec![0.0; tracker_inputs.len()];
     for (i, v) in values.iter_mut().enumerate() {
         *v = 0.01 * i as f64;
@@ -293,22 +295,7 @@ fn stepping_getting_and_setting_reals_does_not_allocate() {
     );
     report.push(("ToolRotator".to_owned(), n));
     let mut trajectory = Driven::new(&TRAJECTORY, &[]);
-    let n = trajectory.allocations_per_steps(
-        &[],
-        &[],
-        &[
-            "y_d[1]",
-            "y_d[2]",
-            "y_d[3]",
-            "y_d_dot[1]",
-            "y_d_dot[2]",
-            "y_d_dot[3]",
-            "y_d_ddot[1]",
-            "y_d_ddot[2]",
-            "y_d_ddot[3]",
-        ],
-        steps,
-    );
+    let n = trajectory.allocations_per_steps(&[], &[], &TRAJECTORY_OUT, steps);
     report.push(("ToolTipTrajectory".to_owned(), n));
     let mut worksite = Driven::new(&WORKSITE, &[]);
     let n = worksite.allocations_per_steps(

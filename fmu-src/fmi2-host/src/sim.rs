@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use fnv::FnvHasher;
 
-use crate::ffi::Status;
+use crate::ffi::{FMI2_TRUE, RawStatus, Status};
 use crate::fmu::Fmu;
 use crate::instance::Instance;
 use crate::model_description::{BaseType, Causality};
@@ -435,7 +435,8 @@ impl Loop {
         }
     }
 
-    /// Passes every link's values at the current time; allocates nothing.
+    /// Passes every link's values at the current time; allocates nothing. The hot path of
+    /// the benchmark: raw calls, statuses compared with fmi2OK, messages only on failure.
     pub fn exchange(&mut self) {
         let Loop {
             instances, links, ..
@@ -443,13 +444,36 @@ impl Loop {
         for link in links {
             let mut at = 0;
             for (from, vrs) in &link.from {
+                let source = &instances[*from];
                 let values = &mut link.values[at..at + vrs.len()];
-                let s = instances[*from].get_real_into(vrs, values);
-                assert_eq!(s, Status::Ok, "fmi2GetReal {:?}", instances[*from].log());
+                // SAFETY: a live instance of its library; `vrs.len()` entries behind both
+                // arrays.
+                let s = unsafe {
+                    (source.fmu().library.f.get_real)(
+                        source.raw(),
+                        vrs.as_ptr(),
+                        vrs.len(),
+                        values.as_mut_ptr(),
+                    )
+                };
+                if s != Status::Ok as RawStatus {
+                    refused("fmi2GetReal", s, source);
+                }
                 at += vrs.len();
             }
-            let s = instances[link.to].set_real(&link.to_vrs, &link.values);
-            assert_eq!(s, Status::Ok, "fmi2SetReal {:?}", instances[link.to].log());
+            let to = &instances[link.to];
+            // SAFETY: as above.
+            let s = unsafe {
+                (to.fmu().library.f.set_real)(
+                    to.raw(),
+                    link.to_vrs.as_ptr(),
+                    link.to_vrs.len(),
+                    link.values.as_ptr(),
+                )
+            };
+            if s != Status::Ok as RawStatus {
+                refused("fmi2SetReal", s, to);
+            }
         }
     }
 
@@ -471,14 +495,16 @@ impl Loop {
     pub fn advance(&mut self, steps: usize) {
         for _ in 0..steps {
             self.exchange();
-            let s = self.step_instances(|_| {});
-            if s != Status::Ok {
-                let logs: Vec<_> = self.instances.iter().map(Instance::log).collect();
-                panic!(
-                    "{:?}: fmi2DoStep at t = {} returned {s:?}; logs {logs:?}",
-                    self.scenario, self.t
-                );
+            for instance in &self.instances {
+                // SAFETY: a live instance of its library; plain values.
+                let s = unsafe {
+                    (instance.fmu().library.f.do_step)(instance.raw(), self.t, self.h, FMI2_TRUE)
+                };
+                if s != Status::Ok as RawStatus {
+                    refused("fmi2DoStep", s, instance);
+                }
             }
+            self.t += self.h;
         }
     }
 
@@ -504,6 +530,18 @@ impl Loop {
             .unwrap_or_else(|| panic!("no {id} in the loop"));
         &mut self.instances[k]
     }
+}
+
+/// The panic of the loop's hot path, out of its way.
+#[cold]
+#[inline(never)]
+fn refused(call: &str, raw: RawStatus, instance: &Instance) -> ! {
+    panic!(
+        "{}: {call} returned {raw} ({:?}) at the loop's step; log {:?}",
+        instance.name(),
+        Status::from_raw(raw),
+        instance.log()
+    )
 }
 
 /// Runs `scenario` for up to `steps` steps of 1 ms (an escape ends it early).
