@@ -2,7 +2,7 @@
 //!
 //! Each instance gets its own [`LogSink`] and passes its address as the
 //! `componentEnvironment`. The C logger (`src/logger.c`) formats the FMU's printf-style
-//! message and calls the sink's first field, [`sink`], with the finished text.
+//! message and calls the sink's first field, `sink`, with the finished text.
 
 use std::ffi::{CStr, c_char, c_int, c_void};
 use std::sync::Mutex;

@@ -9,7 +9,7 @@
 //! | guid length u16 | guid | payload length u32 | payload (postcard) | CRC-32 of all before
 //! ```
 //! The payload starts with the export layer's `Snapshot` header: phase (a one-byte enum
-//! index), time f64, start time f64, stop time Option<f64>, terminated bool,
+//! index), time f64, start time f64, stop time `Option<f64>`, terminated bool,
 //! values_dirty bool, then the model.
 
 pub const MAGIC: &[u8; 8] = b"QTFMUST\0";

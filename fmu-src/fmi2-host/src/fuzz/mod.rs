@@ -20,6 +20,11 @@
 //! * values read with fmi2OK are finite (Booleans 0 or 1), parameters and inputs read back as
 //!   last set (or restored, or reset), serialized bytes carry the FMU's identity and the
 //!   saved state's header, and `fmi2LastSuccessfulTime`/`fmi2Terminated` agree with the model.
+//!
+//! The parts: `model` (the state machine and the predictions), `oracle` (the checks after
+//! each call), `arguments` (choosing them), the calls by concern (`life_cycle`, `values`,
+//! `fmu_state`, `statuses`), `report` (settings, statistics, failures); this module runs the
+//! loop and dispatches each call.
 
 mod arguments;
 mod fmu_state;
