@@ -437,15 +437,17 @@ impl Loop {
 
     /// Passes every link's values at the current time; allocates nothing. The hot path of
     /// the benchmark: raw calls, statuses compared with fmi2OK, messages only on failure.
+    #[inline(always)]
     pub fn exchange(&mut self) {
         let Loop {
             instances, links, ..
         } = self;
         for link in links {
-            let mut at = 0;
+            let mut rest = &mut link.values[..];
             for (from, vrs) in &link.from {
                 let source = &instances[*from];
-                let values = &mut link.values[at..at + vrs.len()];
+                let (values, tail) = rest.split_at_mut(vrs.len());
+                rest = tail;
                 // SAFETY: a live instance of its library; `vrs.len()` entries behind both
                 // arrays.
                 let s = unsafe {
@@ -459,7 +461,6 @@ impl Loop {
                 if s != Status::Ok as RawStatus {
                     refused("fmi2GetReal", s, source);
                 }
-                at += vrs.len();
             }
             let to = &instances[link.to];
             // SAFETY: as above.
