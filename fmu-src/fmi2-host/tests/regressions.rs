@@ -1,13 +1,11 @@
 //! Regression tests for what the fuzzer found.
 
-mod common;
-
 use std::ptr;
 
-use common::*;
 use fmi2_host::fuzz::Phase;
 use fmi2_host::model_description::BaseType;
 use fmi2_host::state_bytes;
+use fmi2_host::testing::*;
 use fmi2_host::{Instance, Status};
 
 /// Overwrites the one occurrence of `old`'s little-endian bytes in a serialized state with
