@@ -3,8 +3,9 @@
 swing-damped law stay bounded over a grid of position gains k and tool offsets d3.
 
 Each point is one co-simulation of the tracking scenario (Fig. 5: the saddle, the paper's 3 % / 5 %
-estimate errors, start at rest) through the FMUs in an existing engine (libcosim by default, or
-FMPy's simulate_ssp), 60 s long; b = 2 sqrt(m k). The sweep runs on Dask: a LocalCluster on this
+estimate errors, start at rest) through the FMUs in a co-simulation engine (by default ssp-master, the project's Rust master
+over the fmi crate with libcosim's coupling semantics, ~2 us per step; or libcosim, or FMPy's
+simulate_ssp, with --engine), 60 s long; b = 2 sqrt(m k). The sweep runs on Dask: a LocalCluster on this
 machine by default, or the cluster whose scheduler you give with --scheduler tcp://host:8786.
 
   .venv/bin/python build-scripts/stability_map.py            # full map (528 runs)
@@ -43,7 +44,8 @@ def parse(argv=None) -> argparse.Namespace:
     p.add_argument("--cs", type=numbers, help="swing dampings c > 0 of the damped law, 1/s (the paper's c = 0 is always run)")
     p.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:8786); default: a LocalCluster")
     p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
-    p.add_argument("--engine", choices=("libcosim", "fmpy"), default="libcosim")
+    p.add_argument("--engine", choices=("ssp-master", "libcosim", "fmpy"), default="ssp-master",
+                   help="co-simulation engine (ssp-master: the fast one, libcosim's results bit for bit)")
     p.add_argument("--stop-time", type=float, default=60.0, help="length of each co-simulation, s (60)")
     p.add_argument("--late-window", type=float, default=20.0, help="window at the end for error and swing, s (20)")
     p.add_argument("--fmu-dir", type=Path, default=ROOT / "dist", help="where the built FMUs are (dist/)")

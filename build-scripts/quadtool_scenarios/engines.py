@@ -1,4 +1,5 @@
-"""Runs an `.ssp` unchanged in an existing co-simulation engine: FMPy, libcosim or Ecos.
+"""Runs an `.ssp` unchanged in a co-simulation engine: FMPy, libcosim, Ecos, or the project's
+fast master `ssp-master` (fmu-src/ssp-master: libcosim's semantics, the fmi crate's importer).
 
 The runners read only the SSP file (plus the stop time) and return a `Run`: the recorded
 outputs (every output connector the SSD declares, named `<component>.<variable>`) at the
@@ -54,6 +55,16 @@ Ecos (ecospy 0.7.2), `EcosSimulation(ssp_path=...)`, `init(parameter_set=NAME)`
     process, like libcosim's) stops after initialization when the log holds an fmi2Error of
     fmi2ExitInitializationMode ("refused"), and stops stepping when the plant's `diverged`
     output turns true ("escape", at the last good point).
+
+ssp-master (fmu-src/ssp-master, the Python module `ssp_master`), the sweeps' default
+  - a Jacobi master in Rust over the rust-fmi project's `fmi` crate (the importer), reading
+    the SSP itself (SSD, SSVs, FMUs from the zip) with libcosim's semantics as the tests pin
+    them: every bound value (parameters and initial outputs) set before
+    fmi2SetupExperiment, initial outputs propagated (N rounds, exit, read), integer
+    nanosecond clock; the same samples as libcosim, Booleans included (as 0/1);
+  - in-process: a run is one call, about 2 us per communication step of the tracking system
+    against libcosim's 35-95 us; fmi2Discard ends it as "escape" at the last good point, an
+    error in initialization as "refused" (no abort: the FMU's message is returned).
 """
 
 from __future__ import annotations
@@ -78,7 +89,7 @@ from lxml import etree
 
 from .ssp import NS
 
-ENGINES = ("libcosim", "fmpy", "ecos")
+ENGINES = ("ssp-master", "libcosim", "fmpy", "ecos")
 
 
 @dataclass
@@ -534,7 +545,35 @@ def run_ecos(ssp: Path, stop_time: float | None = None, progress=None, chunk: in
                float(steps[-1] * info.step_size), log, clock.perf_counter() - started)
 
 
+# -- ssp-master ---------------------------------------------------------------------------
+
+def run_ssp_master(ssp: Path, stop_time: float | None = None, progress=None) -> Run:
+    """Runs `ssp` in the project's Rust master (the `ssp_master` module, built by
+    ./build-scripts/python-env.sh) in this process."""
+    try:
+        import ssp_master
+    except ImportError as e:
+        raise RuntimeError("the ssp_master module is not installed in this Python: run "
+                           "./build-scripts/python-env.sh (it builds fmu-src/ssp-master with maturin)") from e
+    info = read_system(ssp)
+    stop_time = info.stop_time if stop_time is None else stop_time
+    started = clock.perf_counter()
+    out = ssp_master.run(str(ssp), float(stop_time))
+    rows, names = out["rows"], out["names"]
+    values = np.frombuffer(out["values"], dtype="<f8").reshape(rows, len(names))
+    data = {name: values[:, i].copy() for i, name in enumerate(names)}
+    steps = np.arange(rows, dtype=np.int64)
+    if progress is not None:
+        progress(out["last_time_ns"] * 1e-9, stop_time)
+    # libcosim's time axis: the integer nanoseconds of each point, times 1e-9.
+    return Run(info.name, "ssp-master", out["status"], out["message"], steps,
+               (steps * out["step_size_ns"]) * 1e-9, data, info.step_size, out["last_time_ns"] * 1e-9,
+               list(out["log"]), clock.perf_counter() - started)
+
+
 def run(engine: str, ssp: Path, stop_time: float | None = None, progress=None) -> Run:
+    if engine == "ssp-master":
+        return run_ssp_master(Path(ssp), stop_time, progress)
     if engine == "libcosim":
         return run_libcosim(Path(ssp), stop_time, progress)
     if engine == "fmpy":

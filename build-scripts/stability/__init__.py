@@ -5,7 +5,7 @@
   residual swing over the late window), the same definitions as the Rust model core's
   `quadtool_analysis::run_tracking`;
 - `task`: one self-contained task: one co-simulation of the tracking scenario through the FMUs
-  in an existing engine (libcosim or FMPy), on whatever Dask worker runs it;
+  in a co-simulation engine (ssp-master, libcosim or FMPy), on whatever Dask worker runs it;
 - `sweep`: the sweep on Dask (a LocalCluster, or a user's scheduler), the CSV;
 - `plot`: out/stability_map.png.
 

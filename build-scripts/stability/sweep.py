@@ -3,7 +3,9 @@
 Every point is one `task.run_point` future; the FMU bytes are scattered once to every worker.
 With a user's scheduler the Python code of the sweep (this package and `quadtool_scenarios`) is
 shipped to the workers with `Client.upload_file`; the workers need the project's Python
-requirements (requirements.txt: FMPy, libcosimpy, numpy, lxml, dask[distributed]) installed.
+requirements (requirements.txt: FMPy, libcosimpy, numpy, lxml, dask[distributed]) installed, and
+for the default engine the `ssp_master` module (the wheel build-scripts/python-env.sh builds
+into target/wheels/: `pip install` it on each worker).
 """
 
 from __future__ import annotations
@@ -57,7 +59,7 @@ def dask_client(scheduler: str | None = None, workers: int | None = None):
         yield client
 
 
-def run_sweep(client, points: list[Point], fmu_dir: Path, engine: str = "libcosim",
+def run_sweep(client, points: list[Point], fmu_dir: Path, engine: str = "ssp-master",
               stop_time: float = 60.0, late_window: float = 20.0, progress: bool = True) -> list[dict]:
     """Runs every point on the client's cluster; returns the results in the order of `points`."""
     from distributed import as_completed

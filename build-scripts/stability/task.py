@@ -64,7 +64,7 @@ def scenario_for(point: Point, stop_time: float):
     return dataclasses.replace(base, id="stability", components=tuple(components), stop_time=stop_time)
 
 
-def run_point(point: Point, fmus: dict[str, bytes], engine: str = "libcosim", stop_time: float = 60.0,
+def run_point(point: Point, fmus: dict[str, bytes], engine: str = "ssp-master", stop_time: float = 60.0,
               late_window: float = 20.0) -> dict:
     """Runs one point; returns the point, how the run ended and its figures of merit."""
     from quadtool_scenarios import engines, ssp
