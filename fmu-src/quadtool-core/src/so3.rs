@@ -24,12 +24,23 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
 /// ZYX Euler angles `(roll, pitch, yaw)` with `rotation = Rz(yaw) Ry(pitch) Rx(roll)`;
 /// pitch in [-π/2, π/2], roll and yaw in (-π, π].
 pub fn euler_zyx(rotation: &Matrix3<f64>) -> (f64, f64, f64) {
-    let r = rotation;
-    let roll = r[(2, 1)].atan2(r[(2, 2)]);
+    (roll_zyx(rotation), pitch_zyx(rotation), yaw_zyx(rotation))
+}
+
+/// The roll angle of [`euler_zyx`] alone.
+pub fn roll_zyx(r: &Matrix3<f64>) -> f64 {
+    r[(2, 1)].atan2(r[(2, 2)])
+}
+
+/// The pitch angle of [`euler_zyx`] alone.
+pub fn pitch_zyx(r: &Matrix3<f64>) -> f64 {
     // atan2 rather than asin(-R31): accurate near ±π/2 too.
-    let pitch = (-r[(2, 0)]).atan2(r[(0, 0)].hypot(r[(1, 0)]));
-    let yaw = r[(1, 0)].atan2(r[(0, 0)]);
-    (roll, pitch, yaw)
+    (-r[(2, 0)]).atan2(r[(0, 0)].hypot(r[(1, 0)]))
+}
+
+/// The yaw angle of [`euler_zyx`] alone.
+pub fn yaw_zyx(r: &Matrix3<f64>) -> f64 {
+    r[(1, 0)].atan2(r[(0, 0)])
 }
 
 /// The attitude `Rz(yaw) Ry(pitch) Rx(roll)`.

@@ -14,15 +14,14 @@ use crate::common::{
 /// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
 const MAX_SUB_STEPS: u64 = 10_000_000;
 
-/// What the plant reports besides its state, recomputed when the state changes.
+/// What the plant reports besides its state, recomputed when the state changes. The Euler
+/// angles are not among them: each is computed from `rotation` when it is read (an atan2 each,
+/// most of what a step's read cost when they were computed on every read of any output).
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 struct Outputs {
     rotation: Matrix3<f64>,
     tool_tip_position: Vector3<f64>,
     tool_tip_velocity: Vector3<f64>,
-    roll: f64,
-    pitch: f64,
-    yaw: f64,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -149,19 +148,19 @@ impl Model for QuadrotorTool {
                     .output(Dependencies::None),
             )
             .add(
-                Declaration::real("roll", Shape::Scalar, "Roll angle (ZYX Euler) of R", |s: &Self, _| s.outputs.roll)
+                Declaration::real("roll", Shape::Scalar, "Roll angle (ZYX Euler) of R", |s: &Self, _| so3::roll_zyx(&s.outputs.rotation))
                     .output(Dependencies::None)
                     .unit("rad")
                     .display_unit(DEGREES),
             )
             .add(
-                Declaration::real("pitch", Shape::Scalar, "Pitch angle (ZYX Euler) of R", |s: &Self, _| s.outputs.pitch)
+                Declaration::real("pitch", Shape::Scalar, "Pitch angle (ZYX Euler) of R", |s: &Self, _| so3::pitch_zyx(&s.outputs.rotation))
                     .output(Dependencies::None)
                     .unit("rad")
                     .display_unit(DEGREES),
             )
             .add(
-                Declaration::real("yaw", Shape::Scalar, "Yaw angle (ZYX Euler) of R", |s: &Self, _| s.outputs.yaw)
+                Declaration::real("yaw", Shape::Scalar, "Yaw angle (ZYX Euler) of R", |s: &Self, _| so3::yaw_zyx(&s.outputs.rotation))
                     .output(Dependencies::None)
                     .unit("rad")
                     .display_unit(DEGREES),
@@ -183,15 +182,10 @@ impl Model for QuadrotorTool {
 
     fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
         let d = &self.parameters.tool_offset;
-        let rotation = self.state.rotation();
-        let (roll, pitch, yaw) = so3::euler_zyx(&rotation);
         self.outputs = Outputs {
-            rotation,
+            rotation: self.state.rotation(),
             tool_tip_position: self.state.tool_tip_position(d),
             tool_tip_velocity: self.state.tool_tip_velocity(d),
-            roll,
-            pitch,
-            yaw,
         };
         Ok(())
     }
