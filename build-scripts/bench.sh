@@ -43,6 +43,15 @@ fi
 rm -rf "$target/criterion"
 cargo bench --locked -p quadtool-bench --bench model_core -- "${criterion_args[@]}" >&2
 
+step "the tracking scenario's SSP for the sweep engine's figure ($out/ssp/)"
+.venv/bin/python - "$out/ssp" <<'PY'
+import sys
+from pathlib import Path
+sys.path.insert(0, "build-scripts")
+from quadtool_scenarios import definition, ssp
+ssp.write_ssp(definition.scenario("tracking"), Path("dist"), Path(sys.argv[1]))
+PY
+
 step "native driver (C ABI)"
 "$target/release/quadtool-bench" native "$out/native.json" $quick
 
@@ -52,6 +61,9 @@ if [ -n "$quick" ]; then
 else
   .venv/bin/python build-scripts/bench/fmpy_bench.py --fixtures "$out/fmus" --out "$out/fmpy.json"
 fi
+
+step "the candidates for the sweeps' engine"
+.venv/bin/python build-scripts/bench/sweep_candidates.py --out "$out/candidates.json" --runs "$([ -n "$quick" ] && echo 1 || echo 3)"
 
 step "profile of the tracking scenario (perf)"
 .venv/bin/python build-scripts/bench/profile.py --driver "$target/release/quadtool-bench" --out "$out/profile.json"

@@ -25,6 +25,8 @@ SECTIONS = [
     ("cycle", "Native C ABI: one communication step (fmi2SetReal inputs + fmi2DoStep + fmi2GetReal outputs)"),
     ("overhead", "Export layer's own overhead (no-work fixtures)"),
     ("scenario", "Tracking scenario (plant + tracker + trajectory, 1 ms) from a native Rust loop over the C ABI"),
+    ("sweep", "The sweeps' engine (ssp-master: the fmi crate under a Rust master, libcosim's semantics) against the compute floor (one run)"),
+    ("candidates", "Candidates for the sweeps' engine: tracking, 20 s, called from Python as the sweep calls it"),
     ("fmpy", "Tracking scenario in FMPy, 20 s = 20,000 steps, against the no-work fixtures (FMPy's floor)"),
     ("threads", "Scaling with threads: N tracking scenarios on N threads (2 cores)"),
     ("horizon", "Scaling with simulated time (tracking, swing damping on past 20 s)"),
@@ -221,6 +223,28 @@ METHOD = """
   (8 B, 16 B granularity) included. It runs in a child process with glibc's tcache off
   (`GLIBC_TUNABLES=glibc.malloc.tcache_count=0`), because `mallinfo2` counts chunks parked in
   the tcache as in use. The boxed instance's `size_of` is shown beside it.
+- The sweeps' engine (section "sweep", `quadtool-bench`'s `sweep_engine.rs`): `ssp-master`
+  (fmu-src/ssp-master) runs the tracking scenario's SSP file (written by bench.sh with the
+  scenario runner) for 20 s, the whole run timed (import of the three FMUs by the `fmi` crate,
+  instantiation, initialization, 20,000 steps, every output recorded), each repetition back to
+  back with 20,000 steps of the compute floor. Section "candidates"
+  (`build-scripts/bench/sweep_candidates.py`): the same run through each candidate as the
+  sweep calls it from Python.
+- Why `ssp-master` is the sweeps' engine (issue 13): it is the only candidate that is fast
+  and exact. Its results are libcosim's bit for bit (`tests/test_fast_engine.py`: every
+  sample of tracking with c = 0 and c = 4, the escape, screwdriver_w1, and the stability
+  map's figures), because it reproduces libcosim's coupling (`tests/test_engines.py` pins it:
+  propagated initial outputs, Jacobi exchange, integer-nanosecond clock) over an importer we
+  did not write (the rust-fmi project's `fmi` crate), and it runs in process (no child
+  process, no thread pool). libcosim itself costs 35-95 us per step on an idle machine. Ecos
+  (~11 us per step in process, issue 13) couples as libcosim does but on an accumulated clock
+  (round-off differences, not equality), ignores every FMI status and logs to stdout, so each
+  run needs a child process (section "candidates": the runner's cost with it). fmucontainer's
+  container FMU in FMPy is near-native with a large outer step, but then FMPy samples only at
+  the outer points (the metrics need every 1 ms sample of e, v, y_dot and lambda), its clock
+  agrees with libcosim's only to round-off (~1e-12 m, docs/importers.md), it cannot pack the
+  rotation systems (component named like its FMU), and an escape shows only as `diverged`;
+  with a 1 ms outer step it is FMPy's per-call cost again.
 - Profile: `perf record -e cpu-clock` (a software clock; this VM has no hardware counters) of
   the native tracking loop and of the FMPy ctypes loop, samples grouped by where they fall.
 """
@@ -235,7 +259,7 @@ def main(argv=None) -> int:
     parser.add_argument("--quick", action="store_true")
     args = parser.parse_args(argv)
     rows = criterion_rows(args.criterion)
-    for name in ("native.json", "fmpy.json", "profile.json"):
+    for name in ("native.json", "candidates.json", "fmpy.json", "profile.json"):
         path = args.dir / name
         if path.exists():
             rows += json.loads(path.read_text())

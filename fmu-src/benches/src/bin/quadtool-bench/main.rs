@@ -5,6 +5,7 @@
 //! ```text
 //! quadtool-bench pack <shared-object-dir> <out-dir>   package the fixture FMUs (bench-only dir)
 //! quadtool-bench native <out.json> [--quick]          every native figure
+//! quadtool-bench fast-path <out.json> [--quick]       sections "floor" and "sweep" only (no fixtures)
 //! quadtool-bench alloc-check <steps>                  the tracking scenario, untimed (for valgrind)
 //! quadtool-bench profile <loop> <seconds>             a loop to profile (perf record)
 //! ```
@@ -12,7 +13,8 @@
 //! Every figure is the median of repeated runs with their range. Hot loops call the raw C
 //! function pointers with preallocated arrays: nothing is allocated or searched on the
 //! driver's side. One module per section of the table: [`memory`], [`dostep`], [`values`]
-//! (with "cycle" and "overhead"), [`compute_floor`], [`scenario`], [`threads`], [`horizon`];
+//! (with "cycle" and "overhead"), [`compute_floor`], [`scenario`], [`threads`], [`horizon`],
+//! [`sweep_engine`];
 //! "sizes" is here.
 
 mod compute_floor;
@@ -22,6 +24,7 @@ mod horizon;
 mod measure;
 mod memory;
 mod scenario;
+mod sweep_engine;
 mod threads;
 mod values;
 
@@ -74,7 +77,7 @@ fn native(out: &Path, effort: Effort) -> Result<(), String> {
     eprintln!("fmi2DoStep: done");
     values::section(&fmus, effort, &mut rows);
     eprintln!("values: done");
-    compute_floor::section(effort, plant_step, &mut rows);
+    compute_floor::section(&fmus.plant.real, effort, plant_step, &mut rows);
     eprintln!("floor: done");
     scenario::section(&fmus, effort, &mut rows);
     eprintln!("scenario: done");
@@ -82,6 +85,8 @@ fn native(out: &Path, effort: Effort) -> Result<(), String> {
     eprintln!("threads: done");
     horizon::section(&fmus, effort, &mut rows);
     eprintln!("horizon: done");
+    sweep_engine::section(&tracking_ssp(out), effort, &mut rows)?;
+    eprintln!("sweep: done");
     // .so sizes (the .fmu sizes are measured by bench.sh's report).
     for pair in fmus.pairs() {
         for fmu in [&pair.real, &pair.fixture] {
@@ -91,6 +96,36 @@ fn native(out: &Path, effort: Effort) -> Result<(), String> {
             rows.value("sizes", &format!("{}.so", fmu.id), "B", size as f64);
         }
     }
+    rows.write(out)
+}
+
+/// The tracking SSP that build-scripts/bench.sh writes beside the output.
+fn tracking_ssp(out: &Path) -> PathBuf {
+    out.with_file_name("ssp").join("tracking.ssp")
+}
+
+/// The sections of the fast path only (issue 13), which need no fixture: the plant's
+/// `fmi2DoStep` and `fmi2DoStep` + `fmi2GetReal` against the compute floor, and the sweeps'
+/// engine against it.
+fn fast_path(out: &Path, effort: Effort) -> Result<(), String> {
+    let plant = fmi2_host::Fmu::load("QuadrotorTool")?;
+    let mut rows = Rows(Vec::new());
+    let hovering = fmus::instantiate(
+        &plant,
+        "plant",
+        &[("max_internal_step", 1e-3), ("lambda", 9.81)],
+    );
+    let raw = Raw::of(&hovering);
+    let mut t_probe = 0.0;
+    let iterations = measure::calibrate(effort.batch_seconds, || {
+        std::hint::black_box(raw.step(t_probe, H));
+        t_probe += H;
+    });
+    let plant_step = measure::time_steps_from(raw, effort, iterations, t_probe, "QuadrotorTool");
+    compute_floor::section(&plant, effort, plant_step, &mut rows);
+    eprintln!("floor: done");
+    sweep_engine::section(&tracking_ssp(out), effort, &mut rows)?;
+    eprintln!("sweep: done");
     rows.write(out)
 }
 
@@ -174,6 +209,8 @@ fn main() -> ExitCode {
         ["native", out] => native(&PathBuf::from(out), FULL),
         ["memory", out] => memory::memory(Path::new(out)),
         ["native", out, "--quick"] => native(&PathBuf::from(out), QUICK),
+        ["fast-path", out] => fast_path(Path::new(out), FULL),
+        ["fast-path", out, "--quick"] => fast_path(Path::new(out), QUICK),
         ["profile", kind, seconds] => seconds
             .parse()
             .map_err(|e| format!("seconds: {e}"))
@@ -182,7 +219,7 @@ fn main() -> ExitCode {
             .parse()
             .map_err(|e| format!("steps: {e}"))
             .and_then(alloc_check),
-        _ => Err("usage: quadtool-bench pack <so-dir> <out-dir> | native <out.json> [--quick] | alloc-check <steps> | profile <loop> <seconds>".to_owned()),
+        _ => Err("usage: quadtool-bench pack <so-dir> <out-dir> | native <out.json> [--quick] | fast-path <out.json> [--quick] | alloc-check <steps> | profile <loop> <seconds>".to_owned()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
