@@ -16,6 +16,7 @@ use serde::Serialize;
 
 pub mod closed_loop;
 pub mod plant;
+pub mod plant_ode;
 pub mod rotator;
 pub mod so3;
 pub mod tracker;

@@ -268,6 +268,21 @@ impl From<&PlantState> for Point {
 }
 
 impl Point {
+    /// A point with any attitude quaternion (an ODE solver's, not normalised).
+    pub fn new(
+        position: Vector3<f64>,
+        velocity: Vector3<f64>,
+        attitude: Quaternion<f64>,
+        angular_velocity: Vector3<f64>,
+    ) -> Self {
+        Self {
+            position,
+            velocity,
+            attitude,
+            angular_velocity,
+        }
+    }
+
     /// `self + h · rate`.
     pub fn moved(&self, rate: &Rate, h: f64) -> Self {
         Self {
