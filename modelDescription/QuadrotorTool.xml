@@ -2,12 +2,20 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorTool"
-  guid="{c43ba0c8-d4ab-d0eb-8b10-baf2ef51a4e2}"
+  guid="{dc24582f-4394-daea-1922-c56d224dc24f}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured"
-  numberOfEventIndicators="0">
+  numberOfEventIndicators="1">
+  <ModelExchange
+    modelIdentifier="QuadrotorTool"
+    completedIntegratorStepNotNeeded="true"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="true"/>
   <CoSimulation
     modelIdentifier="QuadrotorTool"
     canHandleVariableCommunicationStepSize="true"
@@ -18,8 +26,11 @@
     canNotUseMemoryManagementFunctions="true"
     canGetAndSetFMUstate="true"
     canSerializeFMUstate="true"
-    providesDirectionalDerivative="false"/>
+    providesDirectionalDerivative="true"/>
   <UnitDefinitions>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
@@ -47,6 +58,9 @@
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -290,38 +304,121 @@
     <ScalarVariable name="diverged" valueReference="56" description="True once the motion escaped (non-finite state or |w| &gt; max_angular_rate); the state is the last good one" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
+    <!-- 58 -->
+    <ScalarVariable name="q[1]" valueReference="57" description="Attitude quaternion (scalar first) as integrated; R is the rotation of q/|q|" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- 59 -->
+    <ScalarVariable name="q[2]" valueReference="58" description="Attitude quaternion (scalar first) as integrated; R is the rotation of q/|q|" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- 60 -->
+    <ScalarVariable name="q[3]" valueReference="59" description="Attitude quaternion (scalar first) as integrated; R is the rotation of q/|q|" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- 61 -->
+    <ScalarVariable name="q[4]" valueReference="60" description="Attitude quaternion (scalar first) as integrated; R is the rotation of q/|q|" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="der(x[1])" valueReference="61" description="Time derivative of x" causality="local" variability="continuous">
+      <Real derivative="30" unit="m/s"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="der(x[2])" valueReference="62" description="Time derivative of x" causality="local" variability="continuous">
+      <Real derivative="31" unit="m/s"/>
+    </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="der(x[3])" valueReference="63" description="Time derivative of x" causality="local" variability="continuous">
+      <Real derivative="32" unit="m/s"/>
+    </ScalarVariable>
+    <!-- 65 -->
+    <ScalarVariable name="der(v[1])" valueReference="64" description="Time derivative of v, (1)" causality="local" variability="continuous">
+      <Real derivative="33" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 66 -->
+    <ScalarVariable name="der(v[2])" valueReference="65" description="Time derivative of v, (1)" causality="local" variability="continuous">
+      <Real derivative="34" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 67 -->
+    <ScalarVariable name="der(v[3])" valueReference="66" description="Time derivative of v, (1)" causality="local" variability="continuous">
+      <Real derivative="35" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- 68 -->
+    <ScalarVariable name="der(q[1])" valueReference="67" description="Time derivative of q: ½ q ⊗ (0, w)" causality="local" variability="continuous">
+      <Real derivative="58" unit="1/s"/>
+    </ScalarVariable>
+    <!-- 69 -->
+    <ScalarVariable name="der(q[2])" valueReference="68" description="Time derivative of q: ½ q ⊗ (0, w)" causality="local" variability="continuous">
+      <Real derivative="59" unit="1/s"/>
+    </ScalarVariable>
+    <!-- 70 -->
+    <ScalarVariable name="der(q[3])" valueReference="69" description="Time derivative of q: ½ q ⊗ (0, w)" causality="local" variability="continuous">
+      <Real derivative="60" unit="1/s"/>
+    </ScalarVariable>
+    <!-- 71 -->
+    <ScalarVariable name="der(q[4])" valueReference="70" description="Time derivative of q: ½ q ⊗ (0, w)" causality="local" variability="continuous">
+      <Real derivative="61" unit="1/s"/>
+    </ScalarVariable>
+    <!-- 72 -->
+    <ScalarVariable name="der(w[1])" valueReference="71" description="Time derivative of w, (2) with (4)" causality="local" variability="continuous">
+      <Real derivative="36" unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- 73 -->
+    <ScalarVariable name="der(w[2])" valueReference="72" description="Time derivative of w, (2) with (4)" causality="local" variability="continuous">
+      <Real derivative="37" unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- 74 -->
+    <ScalarVariable name="der(w[3])" valueReference="73" description="Time derivative of w, (2) with (4)" causality="local" variability="continuous">
+      <Real derivative="38" unit="rad/s2"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="30" dependencies=""/>
-      <Unknown index="31" dependencies=""/>
-      <Unknown index="32" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies=""/>
-      <Unknown index="36" dependencies=""/>
-      <Unknown index="37" dependencies=""/>
-      <Unknown index="38" dependencies=""/>
-      <Unknown index="39" dependencies=""/>
-      <Unknown index="40" dependencies=""/>
-      <Unknown index="41" dependencies=""/>
-      <Unknown index="42" dependencies=""/>
-      <Unknown index="43" dependencies=""/>
-      <Unknown index="44" dependencies=""/>
-      <Unknown index="45" dependencies=""/>
-      <Unknown index="46" dependencies=""/>
-      <Unknown index="47" dependencies=""/>
-      <Unknown index="48" dependencies=""/>
-      <Unknown index="49" dependencies=""/>
-      <Unknown index="50" dependencies=""/>
-      <Unknown index="51" dependencies=""/>
-      <Unknown index="52" dependencies=""/>
-      <Unknown index="53" dependencies=""/>
-      <Unknown index="54" dependencies=""/>
-      <Unknown index="55" dependencies=""/>
-      <Unknown index="56" dependencies=""/>
+      <Unknown index="30" dependencies="30" dependenciesKind="dependent"/>
+      <Unknown index="31" dependencies="31" dependenciesKind="dependent"/>
+      <Unknown index="32" dependencies="32" dependenciesKind="dependent"/>
+      <Unknown index="33" dependencies="33" dependenciesKind="dependent"/>
+      <Unknown index="34" dependencies="34" dependenciesKind="dependent"/>
+      <Unknown index="35" dependencies="35" dependenciesKind="dependent"/>
+      <Unknown index="36" dependencies="36" dependenciesKind="dependent"/>
+      <Unknown index="37" dependencies="37" dependenciesKind="dependent"/>
+      <Unknown index="38" dependencies="38" dependenciesKind="dependent"/>
+      <Unknown index="39" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="40" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="41" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="42" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="43" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="44" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="45" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="46" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="47" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="48" dependencies="30 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="49" dependencies="31 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="50" dependencies="32 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="51" dependencies="33 36 37 38 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="52" dependencies="34 36 37 38 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="53" dependencies="35 36 37 38 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="54" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="55" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="56" dependencies="58 59 60 61" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="57" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="62" dependencies="33" dependenciesKind="dependent"/>
+      <Unknown index="63" dependencies="34" dependenciesKind="dependent"/>
+      <Unknown index="64" dependencies="35" dependenciesKind="dependent"/>
+      <Unknown index="65" dependencies="20 24 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="66" dependencies="20 25 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="67" dependencies="20 26 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="68" dependencies="36 37 38 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="69" dependencies="36 37 38 58 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="70" dependencies="36 37 38 58 59 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="71" dependencies="36 37 38 58 59 60" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="72" dependencies="21 22 23 24 25 26 27 28 29 36 37 38 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="73" dependencies="21 22 23 24 25 26 27 28 29 36 37 38 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="74" dependencies="21 22 23 24 25 26 27 28 29 36 37 38 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="39"/>
       <Unknown index="40"/>
@@ -342,6 +439,23 @@
       <Unknown index="55"/>
       <Unknown index="56"/>
       <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -67,6 +67,17 @@ FMI2_CS_FUNCTIONS = frozenset(
     """.split()
 )
 assert len(FMI2_CS_FUNCTIONS) == 34
+# The 10 Model Exchange functions (fmi2Functions.h, ME part): one C API per binary, so every
+# FMU exports them; only a model that declares <ModelExchange> accepts their calls.
+FMI2_ME_FUNCTIONS = frozenset(
+    """
+    fmi2EnterEventMode fmi2NewDiscreteStates fmi2EnterContinuousTimeMode
+    fmi2CompletedIntegratorStep fmi2SetTime fmi2SetContinuousStates fmi2GetEventIndicators
+    fmi2GetContinuousStates fmi2GetDerivatives fmi2GetNominalsOfContinuousStates
+    """.split()
+)
+assert len(FMI2_ME_FUNCTIONS) == 10
+FMI2_FUNCTIONS = FMI2_CS_FUNCTIONS | FMI2_ME_FUNCTIONS
 
 # The log categories the export layer declares (logging.rs).
 LOG_CATEGORIES = (

@@ -251,8 +251,13 @@ def _instantiate(fmu, name=b"inst", fmu_type=CO_SIMULATION, guid=None, callbacks
     return component, log
 
 
-def test_instantiate_as_model_exchange_is_refused(fmu):
+def test_instantiate_as_model_exchange_only_where_declared(fmu):
     component, log = _instantiate(fmu, fmu_type=MODEL_EXCHANGE)
+    if fmu.md.modelExchange is not None:
+        # The plant declares <ModelExchange>: an instance, and nothing logged as an error.
+        assert component is not None, log.dump()
+        assert not log.matching("logStatusError"), log.dump()
+        return
     assert component is None
     record = log.expect("logStatusError", "fmi2Instantiate", "Co-Simulation", "Model Exchange")
     assert record.status == ERROR and record.instance_name == "inst"

@@ -50,8 +50,11 @@ def operating_point(inputs: list[str]) -> dict[str, float]:
 
 
 def declared(fmu) -> set[tuple[str, str]]:
+    # The input dependencies: those this check perturbs. Under Model Exchange the plant's
+    # outputs also list continuous states, checked by tests/test_model_exchange.py.
     return {(unknown.variable.name, dependency.name)
-            for unknown in fmu.md.outputs for dependency in (unknown.dependencies or [])}
+            for unknown in fmu.md.outputs for dependency in (unknown.dependencies or [])
+            if dependency.causality == "input"}
 
 
 def measured(fmu, new_instance, parameters: dict) -> set[tuple[str, str]]:

@@ -19,7 +19,7 @@ from fmpy.validation import validate_fmu
 from fmi2_harness import (
     DISCARD,
     ERROR,
-    FMI2_CS_FUNCTIONS,
+    FMI2_FUNCTIONS,
     LAST_SUCCESSFUL_TIME,
     OK,
     REPO,
@@ -97,7 +97,7 @@ def test_archive_holds_model_description_binary_and_documentation(plant):
     assert "<html" in page.lower() and "QuadrotorTool" in page
 
 
-def test_shared_object_exports_exactly_the_34_fmi2_cs_functions(plant):
+def test_shared_object_exports_exactly_the_44_fmi2_functions(plant):
     nm = shutil.which("nm")
     assert nm, "nm (binutils) is needed to list the exported symbols"
     listing = subprocess.run(
@@ -108,8 +108,8 @@ def test_shared_object_exports_exactly_the_34_fmi2_cs_functions(plant):
         parts = line.split()
         if len(parts) >= 2:
             symbols[parts[-1]] = parts[-2]
-    assert set(symbols) == FMI2_CS_FUNCTIONS, (
-        f"extra: {sorted(set(symbols) - FMI2_CS_FUNCTIONS)}, missing: {sorted(FMI2_CS_FUNCTIONS - set(symbols))}"
+    assert set(symbols) == FMI2_FUNCTIONS, (
+        f"extra: {sorted(set(symbols) - FMI2_FUNCTIONS)}, missing: {sorted(FMI2_FUNCTIONS - set(symbols))}"
     )
     assert set(symbols.values()) == {"T"}, f"every export must be a function (T): {symbols}"
 
@@ -153,14 +153,29 @@ def test_outputs_are_in_model_structure_without_direct_feedthrough(plant):
     outputs = {i + 1 for i, sv in enumerate(variables) if sv.get("causality") == "output"}
     listed = root.find("ModelStructure").find("Outputs").findall("Unknown")
     assert {int(u.get("index")) for u in listed} == outputs
+    derivatives = root.find("ModelStructure").find("Derivatives").findall("Unknown")
+    states = {int(variables[int(u.get("index")) - 1].find("Real").get("derivative")) for u in derivatives}
+    inputs = {i + 1 for i, sv in enumerate(variables) if sv.get("causality") == "input"}
     for unknown in listed:
         name = variables[int(unknown.get("index")) - 1].get("name")
-        # dependencies="" (present and empty) means "depends on no input": the plant's
-        # outputs are functions of its state only. An absent attribute would mean "all".
-        assert unknown.get("dependencies") == "", f"{name}: dependencies={unknown.get('dependencies')!r}"
-    # InitialUnknowns are exactly the outputs that the FMU calculates.
+        # dependencies present (absent would mean "all knowns"), and only continuous states
+        # (Model Exchange's knowns), never an input: the plant's outputs are functions of its
+        # state only.
+        assert unknown.get("dependencies") is not None, f"{name}: no dependencies attribute"
+        listed_dependencies = {int(d) for d in unknown.get("dependencies").split()}
+        assert listed_dependencies <= states and not listed_dependencies & inputs, (
+            f"{name}: dependencies={unknown.get('dependencies')!r}"
+        )
+        if name == "diverged":
+            assert listed_dependencies == set()
+        else:
+            assert listed_dependencies, f"{name} depends on some state"
+    # InitialUnknowns are exactly the outputs that the FMU calculates, the state derivatives
+    # and the states without an exact start (q, from the *_start angles).
     calculated = {i + 1 for i, sv in enumerate(variables)
                   if sv.get("causality") == "output" and sv.get("initial") == "calculated"}
+    calculated |= {int(u.get("index")) for u in derivatives}
+    calculated |= {s for s in states if variables[s - 1].get("initial") != "exact"}
     initial = root.find("ModelStructure").find("InitialUnknowns").findall("Unknown")
     assert {int(u.get("index")) for u in initial} == calculated
 

@@ -1,7 +1,7 @@
 //! The export layer's C ABI proven against the official FMI 2.0 headers, as `fmi-sys`'s
 //! bindgen translates them (`fmi2Functions.h`, `fmi2FunctionTypes.h`, `fmi2TypesPlatform.h`).
 //!
-//! The proof is the compilation of this file: `export_fmu!` instantiates the 34 functions
+//! The proof is the compilation of this file: `export_fmu!` instantiates the 44 functions
 //! here for the plant, exactly as in the shipped `QuadrotorTool` cdylib, and each one must
 //! coerce to the header's `fmi2…TYPE`; every typedef of `fmi2_export::ffi` must be the
 //! header's type; the callback struct must have the header's fields, size, alignment and
@@ -138,7 +138,41 @@ exports_match_header! {
     fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE(_, _, _);
     fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE(_, _, _);
     fmi2GetStringStatus: fmi2GetStringStatusTYPE(_, _, _);
+    fmi2EnterEventMode: fmi2EnterEventModeTYPE(_);
+    fmi2NewDiscreteStates: fmi2NewDiscreteStatesTYPE(_, _);
+    fmi2EnterContinuousTimeMode: fmi2EnterContinuousTimeModeTYPE(_);
+    fmi2CompletedIntegratorStep: fmi2CompletedIntegratorStepTYPE(_, _, _, _);
+    fmi2SetTime: fmi2SetTimeTYPE(_, _);
+    fmi2SetContinuousStates: fmi2SetContinuousStatesTYPE(_, _, _);
+    fmi2GetEventIndicators: fmi2GetEventIndicatorsTYPE(_, _, _);
+    fmi2GetContinuousStates: fmi2GetContinuousStatesTYPE(_, _, _);
+    fmi2GetDerivatives: fmi2GetDerivativesTYPE(_, _, _);
+    fmi2GetNominalsOfContinuousStates: fmi2GetNominalsOfContinuousStatesTYPE(_, _, _);
 }
+
+/// `fmi2NewDiscreteStates` fills an `fmi2EventInfo`: the header's fields, offsets and size.
+impl SameAbi<header::fmi2EventInfo> for ffi::EventInfo {}
+
+const _: () = {
+    type Ours = ffi::EventInfo;
+    type Theirs = header::fmi2EventInfo;
+    assert!(size_of::<Ours>() == size_of::<Theirs>());
+    assert!(align_of::<Ours>() == align_of::<Theirs>());
+    assert!(
+        offset_of!(Ours, new_discrete_states_needed) == offset_of!(Theirs, newDiscreteStatesNeeded)
+    );
+    assert!(offset_of!(Ours, terminate_simulation) == offset_of!(Theirs, terminateSimulation));
+    assert!(
+        offset_of!(Ours, nominals_of_continuous_states_changed)
+            == offset_of!(Theirs, nominalsOfContinuousStatesChanged)
+    );
+    assert!(
+        offset_of!(Ours, values_of_continuous_states_changed)
+            == offset_of!(Theirs, valuesOfContinuousStatesChanged)
+    );
+    assert!(offset_of!(Ours, next_event_time_defined) == offset_of!(Theirs, nextEventTimeDefined));
+    assert!(offset_of!(Ours, next_event_time) == offset_of!(Theirs, nextEventTime));
+};
 
 /// `fmi2Instantiate` takes a pointer to the callback struct, proven field by field below.
 impl SameAbi<header::fmi2CallbackFunctions> for ffi::CallbackFunctions {}
@@ -215,9 +249,13 @@ const _: () = {
 };
 
 #[test]
-fn the_proven_exports_are_the_34_cs_functions_the_fmus_ship() {
+fn the_proven_exports_are_the_44_fmi2_functions_the_fmus_ship() {
     // The nm test of tests/fmi_import.rs checks each dist/*.fmu against the same list.
-    assert_eq!(PROVEN_EXPORTS, fmi2_host::library::FUNCTION_NAMES);
+    let expected: Vec<&str> = fmi2_host::library::FUNCTION_NAMES
+        .into_iter()
+        .chain(fmi2_host::library::MODEL_EXCHANGE_FUNCTION_NAMES)
+        .collect();
+    assert_eq!(PROVEN_EXPORTS, expected);
 }
 
 #[test]

@@ -11,7 +11,7 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::{Fmi2Error, Fmi2Res};
 use fmi::traits::{FmiImport, FmiStatus};
 use fmi2_host::fmu::{BUILD_HINT, FMU_IDS, workspace_root};
-use fmi2_host::library::FUNCTION_NAMES;
+use fmi2_host::library::{FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES};
 
 const PLANT: &str = "QuadrotorTool";
 const TRACKER: &str = "ToolTipTracker";
@@ -622,7 +622,7 @@ fn the_tracker_refuses_d3_zero_then_accepts_a_fixed_d3() {
 }
 
 #[test]
-fn every_shipped_binary_exports_the_34_functions_and_nothing_of_fmi_sys() {
+fn every_shipped_binary_exports_the_44_fmi2_functions_and_nothing_of_fmi_sys() {
     for id in FMU_IDS {
         let fmu = import(id);
         let library = fmu
@@ -650,7 +650,10 @@ fn every_shipped_binary_exports_the_34_functions_and_nothing_of_fmi_sys() {
             })
             .collect();
         let names: Vec<&str> = symbols.keys().map(String::as_str).collect();
-        let mut expected = FUNCTION_NAMES.to_vec();
+        let mut expected: Vec<&str> = FUNCTION_NAMES
+            .into_iter()
+            .chain(MODEL_EXCHANGE_FUNCTION_NAMES)
+            .collect();
         expected.sort_unstable();
         assert_eq!(
             names, expected,

@@ -21,11 +21,17 @@ use crate::model_description::{ModelDescription, check_table, model_description}
 use crate::variables::VariableTable;
 
 mod fmu_state;
+mod model_exchange;
 mod status;
 
 pub use fmu_state::{
     deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
     serialized_fmu_state_size, set_fmu_state,
+};
+pub use model_exchange::{
+    completed_integrator_step, enter_continuous_time_mode, enter_event_mode, get_continuous_states,
+    get_derivatives, get_directional_derivative, get_event_indicators,
+    get_nominals_of_continuous_states, new_discrete_states, set_continuous_states, set_time,
 };
 pub use status::{
     Unsupported, get_boolean_status, get_integer_status, get_real_status, get_status,
@@ -315,7 +321,8 @@ pub unsafe fn instantiate<M: Model>(
                 "instanceName must be a non-empty UTF-8 string".to_owned(),
             );
         };
-        if fmu_type != FMI2_CO_SIMULATION {
+        let model_exchange = fmu_type == FMI2_MODEL_EXCHANGE && M::MODEL_EXCHANGE.is_some();
+        if fmu_type != FMI2_CO_SIMULATION && !model_exchange {
             let asked = if fmu_type == FMI2_MODEL_EXCHANGE {
                 "Model Exchange (fmi2ModelExchange)".to_owned()
             } else {
@@ -343,9 +350,15 @@ pub unsafe fn instantiate<M: Model>(
                 );
             }
         }
-        let instance = Box::new(Instance::new(&fmu.table, expected, logger_named(name)));
-        instance
-            .trace(|| format!("fmi2Instantiate(instanceName={name:?}, loggingOn={logging_on})"));
+        let mut instance = Box::new(Instance::new(&fmu.table, expected, logger_named(name)));
+        if model_exchange {
+            instance.set_model_exchange();
+        }
+        instance.trace(|| {
+            format!(
+                "fmi2Instantiate(instanceName={name:?}, fmuType={fmu_type}, loggingOn={logging_on})"
+            )
+        });
         crate::unload::instance_created();
         Box::into_raw(instance) as Component
     });

@@ -15,9 +15,11 @@ use crate::variables::VariableTable;
 
 mod fmu_state;
 pub mod masks;
+mod model_exchange;
 mod values;
 
 pub use masks::Mask;
+pub use model_exchange::{DiscreteStates, IntegratorStep, OdeVector, state_count};
 
 /// Marks memory as an instance of this export layer (ASCII "QTFMU-I2").
 pub const INSTANCE_MAGIC: u64 = 0x5154_464D_552D_4932;
@@ -48,6 +50,8 @@ pub struct Instance<M: Model> {
     values_dirty: bool,
     model: M,
     saved_states: Vec<Box<Snapshot<M>>>,
+    /// Instantiated as `fmi2ModelExchange` (else Co-Simulation).
+    model_exchange: bool,
 }
 
 /// A hash of the GUID (64-bit FNV-1a), stored in the header.
@@ -89,6 +93,7 @@ impl<M: Model> Instance<M> {
             values_dirty: true,
             model: M::new(),
             saved_states: Vec::new(),
+            model_exchange: false,
         }
     }
 
@@ -258,7 +263,11 @@ impl<M: Model> Instance<M> {
                 format!("{message}. The instance stays in InitializationMode: change the parameter and call fmi2ExitInitializationMode again, or fmi2Reset")
             })?;
             s.values_dirty = true;
-            s.phase = Phase::StepComplete;
+            s.phase = if s.model_exchange {
+                Phase::EventMode
+            } else {
+                Phase::StepComplete
+            };
             for warning in &warnings {
                 s.log(Status::Warning, Category::StatusWarning, &format!("fmi2ExitInitializationMode: {warning}"));
             }

@@ -1,8 +1,9 @@
-//! A generic FMI 2.0 Co-Simulation export layer.
+//! A generic FMI 2.0 export layer: Co-Simulation, and Model Exchange for the models that
+//! offer it.
 //!
 //! A model implements [`Model`] (its variable table and equations, no C in sight) and one
-//! line, `fmi2_export::export_fmu!(MyModel);`, in a `cdylib` crate exports the 34 FMI 2.0 CS
-//! functions for it. This crate holds all of the FMI glue: the state machine, argument
+//! line, `fmi2_export::export_fmu!(MyModel);`, in a `cdylib` crate exports the 44 FMI 2.0
+//! functions (the 34 of CS and the 10 ME-only ones) for it. This crate holds all of the FMI glue: the state machine, argument
 //! checks, logging, saved and serialized states, panic containment and the
 //! modelDescription.xml writer. It is the only place in the project with `unsafe` code.
 
@@ -17,10 +18,13 @@ pub mod unload;
 pub mod variables;
 
 pub use exports::Fmu;
-pub use model::{DefaultExperiment, Model, ModelInfo, StepOutcome};
+pub use model::{
+    ContinuousState, DefaultExperiment, DirectionalDerivative, Model, ModelExchange, ModelInfo,
+    StepOutcome,
+};
 pub use variables::{Declaration, Dependencies, Shape, VariableTable};
 
-/// Exports the FMI 2.0 Co-Simulation functions for a [`Model`], under their C names.
+/// Exports the FMI 2.0 functions for a [`Model`], under their C names.
 ///
 /// Use it once, in the `cdylib` crate whose library name is the model identifier.
 #[macro_export]
@@ -133,15 +137,40 @@ macro_rules! export_fmu {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: Component,
-                _unknowns: *const ValueReference,
-                _n_unknowns: usize,
-                _knowns: *const ValueReference,
-                _n_knowns: usize,
-                _known_seed: *const Real,
-                _unknown_sensitivity: *mut Real,
+                unknowns: *const ValueReference,
+                n_unknowns: usize,
+                knowns: *const ValueReference,
+                n_knowns: usize,
+                known_seed: *const Real,
+                unknown_sensitivity: *mut Real,
             ) -> Status {
-                // SAFETY: the importer's component, checked inside; the rest is not read.
-                unsafe { x::unsupported::<M>(&FMU, c, &x::Unsupported::DIRECTIONAL_DERIVATIVE) }
+                // SAFETY: the importer's arguments, checked inside.
+                unsafe {
+                    x::get_directional_derivative::<M>(
+                        &FMU,
+                        c,
+                        unknowns,
+                        n_unknowns,
+                        knowns,
+                        n_knowns,
+                        known_seed,
+                        unknown_sensitivity,
+                    )
+                }
+            }
+
+            // Model Exchange (FMI 2.0, 3.2): refused unless the model offers it.
+            $crate::forward_fmi2_functions! {
+                fmi2EnterEventMode => enter_event_mode();
+                fmi2NewDiscreteStates => new_discrete_states(event_info: *mut EventInfo);
+                fmi2EnterContinuousTimeMode => enter_continuous_time_mode();
+                fmi2CompletedIntegratorStep => completed_integrator_step(no_set_fmu_state_prior_to_current_point: Boolean, enter_event_mode: *mut Boolean, terminate_simulation: *mut Boolean);
+                fmi2SetTime => set_time(time: Real);
+                fmi2SetContinuousStates => set_continuous_states(x: *const Real, nx: usize);
+                fmi2GetDerivatives => get_derivatives(derivatives: *mut Real, nx: usize);
+                fmi2GetEventIndicators => get_event_indicators(event_indicators: *mut Real, ni: usize);
+                fmi2GetContinuousStates => get_continuous_states(x: *mut Real, nx: usize);
+                fmi2GetNominalsOfContinuousStates => get_nominals_of_continuous_states(x_nominal: *mut Real, nx: usize);
             }
 
             #[unsafe(no_mangle)]

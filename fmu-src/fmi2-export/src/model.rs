@@ -61,4 +61,48 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
 
     /// Advances the model from `time` over `h > 0` with the inputs held.
     fn do_step(&mut self, time: f64, h: f64) -> StepOutcome;
+
+    /// Model Exchange, for the models that offer it (`<ModelExchange>` in the XML,
+    /// `fmi2ModelExchange` accepted by `fmi2Instantiate`); Co-Simulation only by default.
+    const MODEL_EXCHANGE: Option<ModelExchange<Self>> = None;
+
+    /// Exact directional derivatives (`providesDirectionalDerivative`); none by default.
+    const DIRECTIONAL_DERIVATIVE: Option<DirectionalDerivative<Self>> = None;
 }
+
+/// One continuous state of a Model Exchange model: the declared names of the state
+/// variable and of its derivative (element `i` of one is the derivative of element `i` of
+/// the other).
+#[derive(Clone, Copy, Debug)]
+pub struct ContinuousState {
+    pub state: &'static str,
+    pub derivative: &'static str,
+}
+
+/// How a model that offers Model Exchange exposes its ODE: the FMI 2.0 ME functions of the
+/// export layer call these. The state vector is the declared states' elements in the order
+/// of `states`.
+pub struct ModelExchange<M> {
+    pub states: &'static [ContinuousState],
+    pub event_indicator_count: usize,
+    pub get_states: fn(&M, &mut [f64]),
+    pub set_states: fn(&mut M, &[f64]),
+    pub derivatives: fn(&M, &mut [f64]),
+    pub nominals: fn(&M, &mut [f64]),
+    pub event_indicators: fn(&M, &mut [f64]),
+    /// At `fmi2NewDiscreteStates`: `Some(reason)` ends the simulation
+    /// (`terminateSimulation`), the model keeping its state.
+    pub event_update: fn(&mut M) -> Option<String>,
+}
+
+/// `fmi2GetDirectionalDerivative` of a model that provides it: the sensitivities of the
+/// `unknowns` (derivatives and outputs) along the `seed` of the `knowns` (states and
+/// inputs), by value reference. `Err` refuses the call with the reason.
+pub type DirectionalDerivative<M> = fn(
+    &M,
+    &VariableTable<M>,
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+    sensitivity: &mut [f64],
+) -> Result<(), String>;

@@ -97,7 +97,59 @@ pub struct ModelDescription {
 /// The generating tool, as written into the XML.
 pub const GENERATION_TOOL: &str = concat!("quadtool-fmu fmi2-export ", env!("CARGO_PKG_VERSION"));
 
-fn write_variable<M>(xml: &mut String, vr: usize, variable: &Variable<M>, defaults: &M) {
+/// The continuous states of `M` and their derivatives, as value-reference indices:
+/// `(state, derivative)` pairs, element by element, in state-vector order.
+pub fn state_derivative_pairs<M: Model>(table: &VariableTable<M>) -> Vec<(usize, usize)> {
+    let variables = table.variables();
+    let index = |declared: &str, element: usize| {
+        variables
+            .iter()
+            .position(|v| v.declared_name == declared && v.element == element)
+    };
+    let mut pairs = Vec::new();
+    for state in M::MODEL_EXCHANGE.iter().flat_map(|me| me.states) {
+        for (i, v) in variables.iter().enumerate() {
+            if v.declared_name == state.state {
+                let derivative = index(state.derivative, v.element).unwrap_or_else(|| {
+                    panic!(
+                        "{}: no derivative {} element {}",
+                        v.name, state.derivative, v.element
+                    )
+                });
+                pairs.push((i, derivative));
+            }
+        }
+    }
+    pairs
+}
+
+/// A known of `<ModelStructure>`: an input, or a continuous state of a Model Exchange model.
+fn is_known<M: Model>(variable: &Variable<M>) -> bool {
+    variable.causality == Causality::Input
+        || M::MODEL_EXCHANGE
+            .iter()
+            .flat_map(|me| me.states)
+            .any(|s| s.state == variable.declared_name)
+}
+
+fn is_state_derivative<M: Model>(variable: &Variable<M>) -> bool {
+    M::MODEL_EXCHANGE
+        .iter()
+        .flat_map(|me| me.states)
+        .any(|s| s.derivative == variable.declared_name)
+}
+
+fn is_state<M: Model>(variable: &Variable<M>) -> bool {
+    variable.causality != Causality::Input && is_known::<M>(variable)
+}
+
+fn write_variable<M>(
+    xml: &mut String,
+    vr: usize,
+    variable: &Variable<M>,
+    defaults: &M,
+    derivative_of: Option<usize>,
+) {
     let _ = write!(
         xml,
         "    <ScalarVariable name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
@@ -111,6 +163,9 @@ fn write_variable<M>(xml: &mut String, vr: usize, variable: &Variable<M>, defaul
     }
     xml.push_str(">\n      <");
     xml.push_str(variable.base_type().name());
+    if let Some(state) = derivative_of {
+        let _ = write!(xml, " derivative=\"{}\"", state + 1);
+    }
     if let Some(unit) = variable.unit {
         let _ = write!(xml, " unit=\"{}\"", escape(unit));
     }
@@ -129,7 +184,7 @@ fn write_variable<M>(xml: &mut String, vr: usize, variable: &Variable<M>, defaul
     xml.push_str("/>\n    </ScalarVariable>\n");
 }
 
-fn write_unknown<M>(
+fn write_unknown<M: Model>(
     xml: &mut String,
     table: &VariableTable<M>,
     index: usize,
@@ -142,7 +197,7 @@ fn write_unknown<M>(
             .variables()
             .iter()
             .enumerate()
-            .filter(|(_, input)| table.depends_on(output, input))
+            .filter(|(_, known)| is_known::<M>(known) && table.names(output, known))
             .map(|(i, _)| (i + 1).to_string())
             .collect();
         let _ = write!(xml, " dependencies=\"{}\"", dependencies.join(" "));
@@ -163,17 +218,28 @@ pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription
         xml,
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
 <fmiModelDescription\n  fmiVersion=\"2.0\"\n  modelName=\"{id}\"\n  guid=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
-generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"0\">\n",
+generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"{}\">\n",
         escape(info.description),
         env!("CARGO_PKG_VERSION"),
+        M::MODEL_EXCHANGE.map_or(0, |me| me.event_indicator_count),
         id = info.model_identifier,
     );
+    let provides_directional_derivative = M::DIRECTIONAL_DERIVATIVE.is_some();
+    if M::MODEL_EXCHANGE.is_some() {
+        let _ = write!(
+            xml,
+            "  <ModelExchange\n    modelIdentifier=\"{}\"\n    completedIntegratorStepNotNeeded=\"true\"\n    \
+canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
+canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"{provides_directional_derivative}\"/>\n",
+            info.model_identifier
+        );
+    }
     let _ = write!(
         xml,
         "  <CoSimulation\n    modelIdentifier=\"{}\"\n    canHandleVariableCommunicationStepSize=\"true\"\n    \
 canInterpolateInputs=\"false\"\n    maxOutputDerivativeOrder=\"0\"\n    canRunAsynchronuously=\"false\"\n    \
 canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
-canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"false\"/>\n",
+canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"{provides_directional_derivative}\"/>\n",
         info.model_identifier
     );
 
@@ -236,10 +302,12 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
         format_real(experiment.step_size)
     );
 
+    let pairs = state_derivative_pairs(table);
     xml.push_str("  <ModelVariables>\n");
     for (vr, variable) in table.variables().iter().enumerate() {
         let _ = writeln!(xml, "    <!-- {} -->", vr + 1);
-        write_variable(&mut xml, vr, variable, &defaults);
+        let derivative_of = pairs.iter().find(|(_, d)| *d == vr).map(|(s, _)| *s);
+        write_variable(&mut xml, vr, variable, &defaults, derivative_of);
     }
     xml.push_str("  </ModelVariables>\n");
 
@@ -254,14 +322,24 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
         }
         xml.push_str("    </Outputs>\n");
     }
-    // FMI 2.0, 2.2.8: outputs with initial calculated (approx is never declared) and
-    // calculated parameters.
+    if !pairs.is_empty() {
+        xml.push_str("    <Derivatives>\n");
+        for &(_, derivative) in &pairs {
+            write_unknown(&mut xml, table, derivative, true);
+        }
+        xml.push_str("    </Derivatives>\n");
+    }
+    // FMI 2.0, 2.2.8: outputs with initial calculated (approx is never declared),
+    // calculated parameters, and under Model Exchange the state derivatives and the states
+    // with initial calculated.
     // Their dependencies are left out, meaning "may depend on every known".
     let initial_unknowns: Vec<usize> = (0..table.len())
         .filter(|&i| {
             let v = &table.variables()[i];
             (v.causality == Causality::Output && v.initial == Some(Initial::Calculated))
                 || v.causality == Causality::CalculatedParameter
+                || is_state_derivative::<M>(v)
+                || (is_state::<M>(v) && v.initial != Some(Initial::Exact))
         })
         .collect();
     if !initial_unknowns.is_empty() {
@@ -349,8 +427,11 @@ fn check_range<M>(variable: &Variable<M>, defaults: &M) -> Result<(), String> {
 
 /// Every input an output's dependencies name is an input of the table, and a per-element
 /// list has one entry per element.
-fn check_dependencies<M>(table: &VariableTable<M>, output: &Variable<M>) -> Result<(), String> {
-    fn named_inputs<M>(
+fn check_dependencies<M: Model>(
+    table: &VariableTable<M>,
+    output: &Variable<M>,
+) -> Result<(), String> {
+    fn named_inputs<M: Model>(
         table: &VariableTable<M>,
         output: &Variable<M>,
         dependencies: Dependencies,
@@ -373,7 +454,7 @@ fn check_dependencies<M>(table: &VariableTable<M>, output: &Variable<M>) -> Resu
             Dependencies::Inputs(inputs) => inputs.iter().try_for_each(|input| {
                 let name = input.declared_name();
                 let found = table.variables().iter().any(|v| {
-                    v.causality == Causality::Input
+                    is_known::<M>(v)
                         && match input {
                             Input::Element(_) => v.name == name,
                             _ => v.declared_name == name,
@@ -383,16 +464,19 @@ fn check_dependencies<M>(table: &VariableTable<M>, output: &Variable<M>) -> Resu
                     Ok(())
                 } else {
                     Err(format!(
-                        "{}: depends on {name}, which is not an input",
+                        "{}: depends on {name}, which is neither an input nor a continuous state",
                         output.name
                     ))
                 }
             }),
         }
     }
-    if output.causality != Causality::Output && output.dependencies != Dependencies::AllInputs {
+    if output.causality != Causality::Output
+        && !is_state_derivative::<M>(output)
+        && output.dependencies != Dependencies::AllInputs
+    {
         return Err(format!(
-            "{}: only outputs declare dependencies",
+            "{}: only outputs and state derivatives declare dependencies",
             output.name
         ));
     }

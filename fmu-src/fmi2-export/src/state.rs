@@ -24,16 +24,21 @@ pub enum Phase {
     StepFailed,
     Terminated,
     Error,
+    /// Model Exchange only, as the two below.
+    EventMode,
+    ContinuousTimeMode,
 }
 
 impl Phase {
-    pub const ALL: [Phase; 6] = [
+    pub const ALL: [Phase; 8] = [
         Phase::Instantiated,
         Phase::InitializationMode,
         Phase::StepComplete,
         Phase::StepFailed,
         Phase::Terminated,
         Phase::Error,
+        Phase::EventMode,
+        Phase::ContinuousTimeMode,
     ];
 
     pub fn name(self) -> &'static str {
@@ -44,6 +49,8 @@ impl Phase {
             Phase::StepFailed => "StepFailed",
             Phase::Terminated => "Terminated",
             Phase::Error => "Error",
+            Phase::EventMode => "EventMode",
+            Phase::ContinuousTimeMode => "ContinuousTimeMode",
         }
     }
 }

@@ -370,6 +370,13 @@ impl<M> Declaration<M> {
         self
     }
 
+    /// The knowns (inputs, and continuous states under Model Exchange) it depends on:
+    /// for a state output or a state derivative.
+    pub fn dependencies(mut self, dependencies: Dependencies) -> Self {
+        self.dependencies = dependencies;
+        self
+    }
+
     /// The unit importers show the value in; it must be a display unit of `unit` in the
     /// export layer's unit table (`deg` of `rad`).
     pub fn display_unit(mut self, display_unit: &'static str) -> Self {
@@ -451,7 +458,15 @@ impl<M> VariableTable<M> {
             declaration.name
         );
         for (suffix, element) in declaration.shape.elements() {
-            let name = format!("{}{}", declaration.name, suffix);
+            // A derivative `der(x)` names its elements `der(x[1])` (FMI 2.0, 2.2.9).
+            let name = match declaration
+                .name
+                .strip_prefix("der(")
+                .and_then(|n| n.strip_suffix(')'))
+            {
+                Some(state) => format!("der({state}{suffix})"),
+                None => format!("{}{}", declaration.name, suffix),
+            };
             assert!(
                 self.variables.iter().all(|v| v.name != name),
                 "variable {name} declared twice"
@@ -503,6 +518,12 @@ impl<M> VariableTable<M> {
 
     /// Whether `output` directly depends on `input`.
     pub fn depends_on(&self, output: &Variable<M>, input: &Variable<M>) -> bool {
-        input.causality == Causality::Input && output.dependencies.cover(output.element, input)
+        input.causality == Causality::Input && self.names(output, input)
+    }
+
+    /// Whether the dependencies of `unknown` name `known` (an input, or a continuous state
+    /// of a Model Exchange model).
+    pub fn names(&self, unknown: &Variable<M>, known: &Variable<M>) -> bool {
+        unknown.dependencies.cover(unknown.element, known)
     }
 }

@@ -200,7 +200,7 @@ fn check_table_refuses_what_fmi_or_the_layer_cannot_declare() {
                         .output(Dependencies::Inputs(&[Input::All("w")])),
                 );
             },
-            "x: depends on w, which is not an input",
+            "x: depends on w, which is neither an input nor a continuous state",
         ),
         (
             |t| {

@@ -95,6 +95,22 @@ pub const FUNCTION_NAMES: [&str; 34] = [
     "fmi2GetStringStatus",
 ];
 
+/// The 10 functions of the FMI 2.0 Model Exchange part of the API (fmi2Functions.h), which
+/// every binary of the export layer exports too (one C API per binary); only a model that
+/// declares `<ModelExchange>` accepts them.
+pub const MODEL_EXCHANGE_FUNCTION_NAMES: [&str; 10] = [
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetNominalsOfContinuousStates",
+];
+
 /// A loaded FMU binary.
 pub struct Library {
     pub path: PathBuf,

@@ -77,6 +77,8 @@ pub struct ModelDescription {
     pub guid: String,
     pub default_step_size: Option<f64>,
     pub variables: Vec<ScalarVariable>,
+    /// Whether it declares `<ModelExchange>` besides `<CoSimulation>`.
+    pub model_exchange: bool,
 }
 
 fn attribute<'a>(node: roxmltree::Node<'a, '_>, name: &str) -> Result<&'a str, String> {
@@ -176,6 +178,7 @@ impl ModelDescription {
             guid: attribute(root, "guid")?.to_owned(),
             default_step_size,
             variables,
+            model_exchange: root.children().any(|n| n.has_tag_name("ModelExchange")),
         })
     }
 

@@ -519,6 +519,21 @@ fn instantiate_refuses_bad_arguments_with_a_reason() {
             ),
         ];
         for (n, t, g, phrases) in cases {
+            if t == FMI2_MODEL_EXCHANGE && fmu.description.model_exchange {
+                // Accepted by the FMUs that declare <ModelExchange> (the plant).
+                let sink = LogSink::new();
+                let callbacks = sink.callbacks(false);
+                let c = instantiate_raw(fmu, n, t, g, Some(&callbacks));
+                assert!(
+                    !c.is_null(),
+                    "{}: fmi2ModelExchange refused: {:?}",
+                    fmu.id,
+                    sink.take()
+                );
+                // SAFETY: the live instance just made.
+                unsafe { (fmu.library.f.free_instance)(c) };
+                continue;
+            }
             let sink = LogSink::new();
             let callbacks = sink.callbacks(false);
             let c = instantiate_raw(fmu, n, t, g, Some(&callbacks));

@@ -7,6 +7,7 @@
 mod common;
 
 pub mod plant;
+mod plant_exchange;
 pub mod rotator;
 pub mod tracker;
 pub mod trajectory;

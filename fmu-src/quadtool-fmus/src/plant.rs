@@ -1,8 +1,13 @@
 //! `QuadrotorTool`: the plant, a rigid body on SE(3) carrying the tool, (1), (2), (4).
 
-use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, StepOutcome, VariableTable};
-use nalgebra::{Matrix3, Vector3};
+use fmi2_export::{
+    Declaration, Dependencies, DirectionalDerivative, Model, ModelExchange, ModelInfo, Shape,
+    StepOutcome, VariableTable,
+    variables::Input::{All, SameElement},
+};
+use nalgebra::{Matrix3, Quaternion, Vector3};
 use quadtool_core::plant::{self, PlantInputs, PlantParameters, PlantState};
+use quadtool_core::plant_ode::{self, OdeState};
 use quadtool_core::so3;
 use serde::{Deserialize, Serialize};
 
@@ -27,12 +32,15 @@ struct Outputs {
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct QuadrotorTool {
-    parameters: PlantParameters,
+    pub(crate) parameters: PlantParameters,
     /// ZYX Euler angles of the initial attitude; they set `state.attitude` when written.
     attitude_start: [f64; 3],
-    state: PlantState,
-    inputs: PlantInputs,
-    diverged: bool,
+    pub(crate) state: PlantState,
+    /// The attitude quaternion `q` of Model Exchange as the importer's solver left it (any
+    /// norm); `state.attitude` is its normalised value.
+    attitude_coordinates: Quaternion<f64>,
+    pub(crate) inputs: PlantInputs,
+    pub(crate) diverged: bool,
     outputs: Outputs,
 }
 
@@ -41,6 +49,21 @@ impl QuadrotorTool {
         self.attitude_start[axis] = angle;
         let [roll, pitch, yaw] = self.attitude_start;
         self.state.attitude = so3::attitude_from_euler_zyx(roll, pitch, yaw);
+        self.attitude_coordinates = self.state.attitude.into_inner();
+    }
+
+    /// The continuous states of Model Exchange.
+    pub(crate) fn ode_state(&self) -> OdeState {
+        plant_ode::to_vector(&self.state, &self.attitude_coordinates)
+    }
+
+    pub(crate) fn set_ode_state(&mut self, x: &OdeState) {
+        (self.state, self.attitude_coordinates) = plant_ode::from_vector(x);
+    }
+
+    /// Their time derivatives.
+    pub(crate) fn derivatives(&self) -> OdeState {
+        plant_ode::derivatives(&self.parameters, &self.inputs, &self.ode_state())
     }
 }
 
@@ -55,6 +78,7 @@ impl Model for QuadrotorTool {
             parameters: PlantParameters::default(),
             attitude_start: [0.0; 3],
             state: PlantState::default(),
+            attitude_coordinates: Quaternion::identity(),
             inputs: PlantInputs::default(),
             diverged: false,
             outputs: Outputs::default(),
@@ -62,6 +86,8 @@ impl Model for QuadrotorTool {
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
+        // No output depends on an input; under Model Exchange they depend on the states.
+        const ON_ATTITUDE: Dependencies = Dependencies::Inputs(&[All("q")]);
         declare_vehicle!(table, QuadrotorTool, parameters, PLANT_VEHICLE);
         // The Euler angles of the initial attitude: each write sets state.attitude.
         macro_rules! attitude_start {
@@ -118,12 +144,14 @@ impl Model for QuadrotorTool {
             .add(
                 Declaration::real("x", VECTOR, "Centre-of-mass position, in {O} (NED)", |s: &Self, i| s.state.position[i])
                     .state_output()
+                    .dependencies(Dependencies::Inputs(&[SameElement("x")]))
                     .unit("m")
                     .set_real(|s, i, v| s.state.position[i] = v),
             )
             .add(
                 Declaration::real("v", VECTOR, "Centre-of-mass velocity, in {O}", |s: &Self, i| s.state.velocity[i])
                     .state_output()
+                    .dependencies(Dependencies::Inputs(&[SameElement("v")]))
                     .unit("m/s")
                     .set_real(|s, i, v| s.state.velocity[i] = v),
             )
@@ -131,38 +159,39 @@ impl Model for QuadrotorTool {
                 ANGULAR_VELOCITY
                     .declaration(|s: &Self, i| s.state.angular_velocity[i])
                     .state_output()
+                    .dependencies(Dependencies::Inputs(&[SameElement("w")]))
                     .set_real(|s, i, v| s.state.angular_velocity[i] = v),
             )
             .add(
                 ROTATION
                     .declaration(|s: &Self, i| s.outputs.rotation.at(i))
-                    .output(Dependencies::None),
+                    .output(ON_ATTITUDE),
             )
             .add(
                 TOOL_TIP_POSITION
                     .declaration(|s: &Self, i| s.outputs.tool_tip_position[i])
-                    .output(Dependencies::None),
+                    .output(Dependencies::Inputs(&[SameElement("x"), All("q")])),
             )
             .add(
                 TOOL_TIP_VELOCITY
                     .declaration(|s: &Self, i| s.outputs.tool_tip_velocity[i])
-                    .output(Dependencies::None),
+                    .output(Dependencies::Inputs(&[SameElement("v"), All("q"), All("w")])),
             )
             .add(
                 Declaration::real("roll", Shape::Scalar, "Roll angle (ZYX Euler) of R", |s: &Self, _| s.outputs.roll)
-                    .output(Dependencies::None)
+                    .output(ON_ATTITUDE)
                     .unit("rad")
                     .display_unit(DEGREES),
             )
             .add(
                 Declaration::real("pitch", Shape::Scalar, "Pitch angle (ZYX Euler) of R", |s: &Self, _| s.outputs.pitch)
-                    .output(Dependencies::None)
+                    .output(ON_ATTITUDE)
                     .unit("rad")
                     .display_unit(DEGREES),
             )
             .add(
                 Declaration::real("yaw", Shape::Scalar, "Yaw angle (ZYX Euler) of R", |s: &Self, _| s.outputs.yaw)
-                    .output(Dependencies::None)
+                    .output(ON_ATTITUDE)
                     .unit("rad")
                     .display_unit(DEGREES),
             )
@@ -174,7 +203,12 @@ impl Model for QuadrotorTool {
                 )
                 .output(Dependencies::None),
             );
+        crate::plant_exchange::declare_ode_variables(table);
     }
+
+    const MODEL_EXCHANGE: Option<ModelExchange<Self>> = Some(crate::plant_exchange::MODEL_EXCHANGE);
+    const DIRECTIONAL_DERIVATIVE: Option<DirectionalDerivative<Self>> =
+        Some(crate::plant_exchange::directional_derivative);
 
     fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
         self.parameters.validate().map_err(refusal)?;
@@ -210,6 +244,7 @@ impl Model for QuadrotorTool {
         }
         let advance = plant::advance(&self.parameters, &self.state, &self.inputs, h);
         self.state = advance.state;
+        self.attitude_coordinates = self.state.attitude.into_inner();
         match advance.escape {
             None => StepOutcome::Complete,
             Some(escape) => {

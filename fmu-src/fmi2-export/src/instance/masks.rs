@@ -1,5 +1,7 @@
-//! The states in which each FMI 2.0 CS function may be called (FMI 2.0, 4.2.4), following
-//! the Reference FMUs; `Error` is the state after a caught panic.
+//! The states in which each FMI 2.0 function may be called (FMI 2.0, 3.2.3 for Model
+//! Exchange, 4.2.4 for Co-Simulation), following the Reference FMUs; `Error` is the state
+//! after a caught panic. A Co-Simulation instance never enters `EventMode` or
+//! `ContinuousTimeMode`, a Model Exchange instance never `StepComplete` or `StepFailed`.
 
 use crate::state::Phase;
 
@@ -37,7 +39,8 @@ impl Mask {
 }
 
 use Phase::{
-    Error as ErrorPhase, InitializationMode, Instantiated, StepComplete, StepFailed, Terminated,
+    ContinuousTimeMode, Error as ErrorPhase, EventMode, InitializationMode, Instantiated,
+    StepComplete, StepFailed, Terminated,
 };
 
 pub const SET_DEBUG_LOGGING: Mask = Mask::of(&[
@@ -47,12 +50,14 @@ pub const SET_DEBUG_LOGGING: Mask = Mask::of(&[
     StepFailed,
     Terminated,
     ErrorPhase,
+    EventMode,
+    ContinuousTimeMode,
 ]);
 pub const FREE_INSTANCE: Mask = SET_DEBUG_LOGGING;
 pub const SETUP_EXPERIMENT: Mask = Mask::of(&[Instantiated]);
 pub const ENTER_INITIALIZATION_MODE: Mask = Mask::of(&[Instantiated]);
 pub const EXIT_INITIALIZATION_MODE: Mask = Mask::of(&[InitializationMode]);
-pub const TERMINATE: Mask = Mask::of(&[StepComplete, StepFailed]);
+pub const TERMINATE: Mask = Mask::of(&[StepComplete, StepFailed, EventMode, ContinuousTimeMode]);
 pub const RESET: Mask = FREE_INSTANCE;
 pub const GET_VALUES: Mask = Mask::of(&[
     InitializationMode,
@@ -60,8 +65,16 @@ pub const GET_VALUES: Mask = Mask::of(&[
     StepFailed,
     Terminated,
     ErrorPhase,
+    EventMode,
+    ContinuousTimeMode,
 ]);
-pub const SET_VALUES: Mask = Mask::of(&[Instantiated, InitializationMode, StepComplete]);
+pub const SET_VALUES: Mask = Mask::of(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    EventMode,
+    ContinuousTimeMode,
+]);
 pub const FMU_STATE: Mask = FREE_INSTANCE;
 pub const DIRECTIONAL_DERIVATIVE: Mask = GET_VALUES;
 pub const SET_INPUT_DERIVATIVES: Mask = Mask::of(&[Instantiated, InitializationMode, StepComplete]);
@@ -70,3 +83,27 @@ pub const GET_OUTPUT_DERIVATIVES: Mask =
 pub const DO_STEP: Mask = Mask::of(&[StepComplete]);
 pub const CANCEL_STEP: Mask = Mask::of(&[]);
 pub const GET_STATUS: Mask = Mask::of(&[StepComplete, StepFailed, Terminated]);
+
+// Model Exchange (FMI 2.0, 3.2.3).
+pub const ENTER_EVENT_MODE: Mask = Mask::of(&[EventMode, ContinuousTimeMode]);
+pub const NEW_DISCRETE_STATES: Mask = Mask::of(&[EventMode]);
+pub const ENTER_CONTINUOUS_TIME_MODE: Mask = Mask::of(&[EventMode]);
+pub const COMPLETED_INTEGRATOR_STEP: Mask = Mask::of(&[ContinuousTimeMode]);
+pub const SET_TIME: Mask = Mask::of(&[EventMode, ContinuousTimeMode]);
+pub const SET_CONTINUOUS_STATES: Mask = Mask::of(&[ContinuousTimeMode]);
+pub const GET_DERIVATIVES: Mask = Mask::of(&[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    ErrorPhase,
+]);
+pub const GET_EVENT_INDICATORS: Mask = GET_DERIVATIVES;
+pub const GET_CONTINUOUS_STATES: Mask = GET_DERIVATIVES;
+pub const GET_NOMINALS: Mask = Mask::of(&[
+    Instantiated,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    ErrorPhase,
+]);

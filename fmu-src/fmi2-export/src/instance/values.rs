@@ -62,7 +62,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Brings the computed variables up to date; `Err` carries the model's reason.
-    fn update_values(&mut self) -> Result<(), String> {
+    pub(super) fn update_values(&mut self) -> Result<(), String> {
         if self.values_dirty {
             let time = self.time;
             self.model.calculate_values(time)?;
