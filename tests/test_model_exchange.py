@@ -313,3 +313,116 @@ def test_model_exchange_calls_are_refused_where_the_state_machine_forbids_them(m
     get_derivatives.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_double), ctypes.c_size_t]
     assert get_derivatives(cs.component, out, nx) != OK
     assert cs.log.matching("logStatusError", "fmi2GetDerivatives", "fmi2CoSimulation")
+
+
+# -- the closed loop with the ME plant ----------------------------------------------------
+
+CLOSED_LOOP_HORIZON = 2.0  # s; the tracking scenario's 20 s take minutes through ctypes
+
+
+class _HeldInputs:
+    """FMPy's solver re-applies its input object on every right-hand side; the master sets
+    the plant's inputs itself, held between communication points."""
+
+    def apply(self, *args, **kwargs):
+        pass
+
+
+def _closed_loop(plant_interface: str, stop_time: float, tmp_path) -> tuple[np.ndarray, np.ndarray]:
+    """The tracking scenario in a scripted Jacobi master with 1 ms communication steps: the
+    trajectory and tracker as CS, the plant as CS (RK4, 0.1 ms) or as ME integrated by
+    FMPy's CVode between the communication points. Returns (time, y)."""
+    import sys
+    import zipfile
+
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    from fmpy.sundials import CVodeSolver
+    from lxml import etree
+
+    from fmi2_harness import DIST, REPO
+
+    sys.path.insert(0, str(REPO / "build-scripts"))
+    from quadtool_scenarios import definition, engines, ssp
+
+    path = ssp.write_ssp(definition.scenario("tracking"), DIST, tmp_path)
+    info = engines.read_system(path)
+    h = info.step_size
+    with zipfile.ZipFile(path) as z:
+        root = etree.fromstring(z.read("SystemStructure.ssd"))
+    sources = {c.get("name"): c.get("source").removeprefix("resources/")
+               for c in root.iterfind("ssd:System/ssd:Elements/ssd:Component", ssp.NS)}
+    connections = [(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+                   for c in root.iterfind("ssd:System/ssd:Connections/ssd:Connection", ssp.NS)]
+    units, made = {}, []
+    for name in info.components:
+        fmu = str(DIST / sources[name])
+        md = read_model_description(fmu)
+        model_exchange = name == "plant" and plant_interface == "ModelExchange"
+        kind = FMU2Model if model_exchange else FMU2Slave
+        unit = kind(guid=md.guid, unzipDirectory=extract(fmu),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        unit.instantiate()
+        made.append(unit)
+        units[name] = (unit, {v.name: v for v in md.modelVariables})
+    try:
+        def vr(name, variable):
+            return units[name][1][variable].valueReference
+
+        for name, (unit, variables) in units.items():
+            unit.setupExperiment(startTime=0.0)
+            for variable, type_, value in info.bindings[name]:
+                if type_ == "Integer":
+                    unit.setInteger([vr(name, variable)], [int(value)])
+                else:
+                    unit.setReal([vr(name, variable)], [float(value)])
+            if name == "plant":
+                unit.setReal([vr(name, "max_internal_step")], [1e-4])
+            unit.enterInitializationMode()
+            unit.exitInitializationMode()
+        plant = units["plant"][0]
+        solver = None
+        if plant_interface == "ModelExchange":
+            assert not plant.newDiscreteStates()[1]
+            plant.enterContinuousTimeMode()
+            solver = CVodeSolver(nx=13, nz=1, get_x=plant.getContinuousStates, set_x=plant.setContinuousStates,
+                                 get_dx=plant.getDerivatives, get_z=plant.getEventIndicators,
+                                 get_nominals=plant.getNominalsOfContinuousStates, set_time=plant.setTime,
+                                 input=_HeldInputs(), startTime=0.0, maxStep=h,
+                                 relativeTolerance=TOLERANCE)
+        y_vrs = [vr("plant", n) for n in Y]
+        steps = int(round(stop_time / h))
+        times, ys = [], []
+        for k in range(steps):
+            t = k * h
+            values = {(c[2], c[3]): units[c[0]][0].getReal([vr(c[0], c[1])])[0] for c in connections}
+            for (name, variable), value in values.items():
+                units[name][0].setReal([vr(name, variable)], [value])
+            times.append(t)
+            ys.append(plant.getReal(y_vrs))
+            for name, (unit, _) in units.items():
+                if name == "plant" and solver is not None:
+                    solver.reset(t)  # the inputs jumped: restart the multistep method
+                    state_event, _, reached = solver.step(t, t + h)
+                    assert not state_event and reached == pytest.approx(t + h, abs=1e-12)
+                    plant.setTime(t + h)
+                else:
+                    unit.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        return np.array(times), np.array(ys)
+    finally:
+        del solver
+        for unit in made:
+            unit.terminate()
+            unit.freeInstance()
+
+
+def test_the_tracking_loop_with_the_me_plant_matches_the_cs_loop(plant, tmp_path):
+    t_cs, y_cs = _closed_loop("CoSimulation", CLOSED_LOOP_HORIZON, tmp_path / "cs")
+    t_me, y_me = _closed_loop("ModelExchange", CLOSED_LOOP_HORIZON, tmp_path / "me")
+    assert np.array_equal(t_cs, t_me)
+    error = float(np.max(np.linalg.norm(y_me - y_cs, axis=1)))
+    travel = float(np.max(np.linalg.norm(y_cs - y_cs[0], axis=1)))
+    print(f"tracking loop over {CLOSED_LOOP_HORIZON} s, 1 ms steps: ME plant (CVode) vs CS plant "
+          f"(RK4 0.1 ms): max |y_me - y_cs| = {error:.2e} m (the tool tip moves {travel:.2f} m)")
+    assert travel > 0.01, "the loop must actually move the tool tip"
+    assert error <= 1e-6
