@@ -846,9 +846,19 @@ def test_unsupported_capabilities_are_refused(fmu, new_instance, function):
         "fmi2GetRealOutputDerivatives": (fmu.md.coSimulation.maxOutputDerivativeOrder or 0) > 0,
         "fmi2GetDirectionalDerivative": fmu.md.coSimulation.providesDirectionalDerivative,
     }[function]
-    assert not capability, f"{fmu.name} declares the capability behind {function}"
     instance = new_instance(fmu)
     bring_to(instance, "StepComplete")
+    if capability:
+        # Only the plant's directional derivatives (tests/test_model_exchange.py checks their
+        # values): a parameter is no known of them, and is refused with the reason.
+        assert function == "fmi2GetDirectionalDerivative" and fmu.name == "QuadrotorTool"
+        assert instance.call(function, *_args(instance, function)) == ERROR
+        instance.log.expect("logStatusError", function, "the knowns are the continuous states")
+        unknown, known = instance.vr_array(["y[1]"]), instance.vr_array(["x[1]"])
+        sensitivity = (c_double * 1)()
+        assert instance.call(function, unknown, 1, known, 1, (c_double * 1)(1.0), sensitivity) == OK
+        assert sensitivity[0] == 1.0  # y = x + R d
+        return
     assert instance.call(function, *_args(instance, function)) == ERROR
     instance.log.expect("logStatusError", function, "not supported")
 

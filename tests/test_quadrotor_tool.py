@@ -91,7 +91,9 @@ def test_archive_holds_model_description_binary_and_documentation(plant):
     for required in ("modelDescription.xml", "binaries/linux64/QuadrotorTool.so", "documentation/index.html"):
         assert required in names, f"{required} missing from {plant.path}: {names}"
     assert plant.md.coSimulation.modelIdentifier == "QuadrotorTool"
-    assert plant.md.modelExchange is None, "the plant is a Co-Simulation FMU only"
+    # Both interfaces from one binary (issue #11): the same modelIdentifier.
+    assert plant.md.modelExchange is not None, "the plant offers Model Exchange too"
+    assert plant.md.modelExchange.modelIdentifier == "QuadrotorTool"
     with zipfile.ZipFile(plant.path) as archive:
         page = archive.read("documentation/index.html").decode("utf-8")
     assert "<html" in page.lower() and "QuadrotorTool" in page
