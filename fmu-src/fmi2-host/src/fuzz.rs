@@ -1294,10 +1294,18 @@ impl<'a> Fuzzer<'a> {
             .as_ref()
             .is_some_and(|n| !n.is_empty() && std::str::from_utf8(n).is_ok());
         let name_c = name.map(|n| CString::new(n).expect("no NUL"));
+        // The fuzzer models Co-Simulation instances: fmi2ModelExchange (0) is a wrong
+        // fmuType only for an FMU without <ModelExchange> (the ME state machine is checked by
+        // tests/misuse_matrix.rs and tests/test_model_exchange.py).
+        let wrong_types: &[c_int] = if self.target.description.model_exchange {
+            &[2, -1, i32::MIN]
+        } else {
+            &[0, 2, -1, i32::MIN]
+        };
         let fmu_type = if !self.odd(0.1) {
             FMI2_CO_SIMULATION
         } else {
-            *self.rng.pick(&[0, 2, -1, i32::MIN])
+            *self.rng.pick(wrong_types)
         };
         let wrong_guid = {
             let mut g = self.guid.as_bytes().to_vec();
@@ -2471,8 +2479,22 @@ impl<'a> Fuzzer<'a> {
         let (vrs, _) = self.vrs(BaseType::Real);
         let n = vrs.len();
         self.describe(format!("{}({target:?}, vr={vrs:?})", function.name()));
+        let description = &self.target.description;
         let p = if let Some(p) = self.by_state(function, target) {
             p
+        } else if function == Function::GetDirectionalDerivative
+            && description.provides_directional_derivative
+        {
+            // The same list is both knowns and unknowns: only continuous states are both.
+            if vrs.iter().all(|vr| description.states.contains(vr)) {
+                ok()
+            } else {
+                error_any(
+                    ["is unknown", "the knowns are", "the unknowns are"]
+                        .map(String::from)
+                        .to_vec(),
+                )
+            }
         } else {
             error("not supported")
         };

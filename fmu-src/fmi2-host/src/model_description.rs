@@ -79,6 +79,10 @@ pub struct ModelDescription {
     pub variables: Vec<ScalarVariable>,
     /// Whether it declares `<ModelExchange>` besides `<CoSimulation>`.
     pub model_exchange: bool,
+    /// `providesDirectionalDerivative` of `<CoSimulation>`.
+    pub provides_directional_derivative: bool,
+    /// The value references of the continuous states (the `derivative` attributes' targets).
+    pub states: Vec<u32>,
 }
 
 fn attribute<'a>(node: roxmltree::Node<'a, '_>, name: &str) -> Result<&'a str, String> {
@@ -106,6 +110,7 @@ impl ModelDescription {
             .and_then(|n| n.attribute("stepSize"))
             .and_then(|s| s.parse().ok());
         let mut variables = Vec::new();
+        let mut derivative_of: Vec<usize> = Vec::new();
         let model_variables = root
             .children()
             .find(|n| n.has_tag_name("ModelVariables"))
@@ -160,6 +165,13 @@ impl ModelDescription {
                 _ => None,
             });
             let number = |a: &str| type_node.attribute(a).and_then(|s| s.parse().ok());
+            if let Some(index) = type_node.attribute("derivative") {
+                derivative_of.push(
+                    index
+                        .parse()
+                        .map_err(|e| format!("{name}: derivative: {e}"))?,
+                );
+            }
             variables.push(ScalarVariable {
                 name,
                 value_reference,
@@ -177,8 +189,20 @@ impl ModelDescription {
             model_identifier: attribute(co_simulation, "modelIdentifier")?.to_owned(),
             guid: attribute(root, "guid")?.to_owned(),
             default_step_size,
-            variables,
             model_exchange: root.children().any(|n| n.has_tag_name("ModelExchange")),
+            provides_directional_derivative: co_simulation
+                .attribute("providesDirectionalDerivative")
+                == Some("true"),
+            states: derivative_of
+                .iter()
+                .map(|&index| {
+                    variables
+                        .get(index.wrapping_sub(1))
+                        .map(|v: &ScalarVariable| v.value_reference)
+                        .ok_or_else(|| format!("derivative=\"{index}\" names no ScalarVariable"))
+                })
+                .collect::<Result<_, _>>()?,
+            variables,
         })
     }
 

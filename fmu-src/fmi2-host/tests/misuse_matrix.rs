@@ -1120,6 +1120,19 @@ fn unsupported_functions_are_refused() {
         ] {
             // SAFETY: a live instance.
             let s = status(unsafe { call_plausibly(fmu, function, i.raw(), H) }.unwrap());
+            if function == Function::GetDirectionalDerivative
+                && fmu.description.provides_directional_derivative
+            {
+                // The plant provides them (values checked in tests/test_model_exchange.py):
+                // the plausible call's known, a parameter, is refused with the reason.
+                assert_refused(
+                    function.name(),
+                    s,
+                    &i.log(),
+                    &["the knowns are the continuous states"],
+                );
+                continue;
+            }
             assert_refused(
                 function.name(),
                 s,
