@@ -426,3 +426,19 @@ def test_the_tracking_loop_with_the_me_plant_matches_the_cs_loop(plant, tmp_path
           f"(RK4 0.1 ms): max |y_me - y_cs| = {error:.2e} m (the tool tip moves {travel:.2f} m)")
     assert travel > 0.01, "the loop must actually move the tool tip"
     assert error <= 1e-6
+
+
+def test_a_saved_me_state_restores_and_fits_no_co_simulation_instance(plant, me_instance, new_instance):
+    instance = me_instance(DRIVEN)
+    x = instance.vector("getContinuousStates")
+    saved = instance.model.getFMUstate()
+    data = instance.model.serializeFMUstate(saved)
+    instance.set_states(x * 1.01)
+    instance.model.setFMUstate(saved)
+    assert np.array_equal(instance.vector("getContinuousStates"), x)
+    instance.model.freeFMUstate(saved)
+    cs = new_instance(plant, "cs")
+    cs.initialize()
+    status, _ = cs.deserialize(bytes(data))
+    assert status != OK
+    cs.log.expect("logStatusError", "fmi2DeSerializeFMUstate", "ContinuousTimeMode", "other interface")

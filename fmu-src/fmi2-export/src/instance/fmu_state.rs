@@ -143,7 +143,21 @@ impl<M: Model> Instance<M> {
             // The checksum catches accidents, not edits: a state past initialization must hold
             // parameters that initialization accepts (a forged max_internal_step of 1e-109 made
             // the next fmi2DoStep run forever; found by fmi2-host's fuzzer).
-            if matches!(snapshot.phase, Phase::StepComplete | Phase::StepFailed | Phase::Terminated) {
+            // A state of a Model Exchange instance fits only another one, and the same for
+            // Co-Simulation: each has phases the other never enters.
+            let model_exchange_phase =
+                matches!(snapshot.phase, Phase::EventMode | Phase::ContinuousTimeMode);
+            let co_simulation_phase = matches!(snapshot.phase, Phase::StepComplete | Phase::StepFailed);
+            if (model_exchange_phase && !s.model_exchange) || (co_simulation_phase && s.model_exchange) {
+                return Err(format!(
+                    "the serialized state is in {}, a state of the other interface than this instance's ({})",
+                    snapshot.phase.name(),
+                    if s.model_exchange { "Model Exchange" } else { "Co-Simulation" }
+                ));
+            }
+            if model_exchange_phase
+                || matches!(snapshot.phase, Phase::StepComplete | Phase::StepFailed | Phase::Terminated)
+            {
                 snapshot.model.clone().exit_initialization_mode(snapshot.start_time).map_err(|message| {
                     format!("the serialized state is past initialization, but its parameters are refused: {message}")
                 })?;
