@@ -251,8 +251,13 @@ def _instantiate(fmu, name=b"inst", fmu_type=CO_SIMULATION, guid=None, callbacks
     return component, log
 
 
-def test_instantiate_as_model_exchange_is_refused(fmu):
+def test_instantiate_as_model_exchange_only_where_declared(fmu):
     component, log = _instantiate(fmu, fmu_type=MODEL_EXCHANGE)
+    if fmu.md.modelExchange is not None:
+        # The plant declares <ModelExchange>: an instance, and nothing logged as an error.
+        assert component is not None, log.dump()
+        assert not log.matching("logStatusError"), log.dump()
+        return
     assert component is None
     record = log.expect("logStatusError", "fmi2Instantiate", "Co-Simulation", "Model Exchange")
     assert record.status == ERROR and record.instance_name == "inst"
@@ -841,9 +846,19 @@ def test_unsupported_capabilities_are_refused(fmu, new_instance, function):
         "fmi2GetRealOutputDerivatives": (fmu.md.coSimulation.maxOutputDerivativeOrder or 0) > 0,
         "fmi2GetDirectionalDerivative": fmu.md.coSimulation.providesDirectionalDerivative,
     }[function]
-    assert not capability, f"{fmu.name} declares the capability behind {function}"
     instance = new_instance(fmu)
     bring_to(instance, "StepComplete")
+    if capability:
+        # Only the plant's directional derivatives (tests/test_model_exchange.py checks their
+        # values): a parameter is no known of them, and is refused with the reason.
+        assert function == "fmi2GetDirectionalDerivative" and fmu.name == "QuadrotorTool"
+        assert instance.call(function, *_args(instance, function)) == ERROR
+        instance.log.expect("logStatusError", function, "the knowns are the continuous states")
+        unknown, known = instance.vr_array(["y[1]"]), instance.vr_array(["x[1]"])
+        sensitivity = (c_double * 1)()
+        assert instance.call(function, unknown, 1, known, 1, (c_double * 1)(1.0), sensitivity) == OK
+        assert sensitivity[0] == 1.0  # y = x + R d
+        return
     assert instance.call(function, *_args(instance, function)) == ERROR
     instance.log.expect("logStatusError", function, "not supported")
 

@@ -124,10 +124,18 @@ impl Fuzzer<'_> {
             .as_ref()
             .is_some_and(|n| !n.is_empty() && std::str::from_utf8(n).is_ok());
         let name_c = name.map(|n| CString::new(n).expect("no NUL"));
+        // The fuzzer models Co-Simulation instances: fmi2ModelExchange (0) is a wrong
+        // fmuType only for an FMU without <ModelExchange> (the ME state machine is checked by
+        // tests/misuse_matrix and tests/test_model_exchange.py).
+        let wrong_types: &[c_int] = if self.target.description.model_exchange {
+            &[2, -1, i32::MIN]
+        } else {
+            &[0, 2, -1, i32::MIN]
+        };
         let fmu_type = if !self.odd(0.1) {
             FMI2_CO_SIMULATION
         } else {
-            *self.rng.pick(&[0, 2, -1, i32::MIN])
+            *self.rng.pick(wrong_types)
         };
         let wrong_guid = {
             let mut g = self.guid.as_bytes().to_vec();

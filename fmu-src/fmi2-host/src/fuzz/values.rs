@@ -301,8 +301,22 @@ impl Fuzzer<'_> {
         let (vrs, _) = self.vrs(BaseType::Real);
         let n = vrs.len();
         self.describe(format!("{}({target:?}, vr={vrs:?})", function.name()));
+        let description = &self.target.description;
         let p = if let Some(p) = self.by_state(function, target) {
             p
+        } else if function == Function::GetDirectionalDerivative
+            && description.provides_directional_derivative
+        {
+            // The same list is both knowns and unknowns: only continuous states are both.
+            if vrs.iter().all(|vr| description.states.contains(vr)) {
+                ok()
+            } else {
+                error_any(
+                    ["is unknown", "the knowns are", "the unknowns are"]
+                        .map(String::from)
+                        .to_vec(),
+                )
+            }
         } else {
             error("not supported")
         };

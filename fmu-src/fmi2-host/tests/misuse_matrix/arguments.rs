@@ -242,6 +242,21 @@ fn instantiate_refuses_bad_arguments_with_a_reason() {
             ),
         ];
         for (n, t, g, phrases) in cases {
+            if t == FMI2_MODEL_EXCHANGE && fmu.description.model_exchange {
+                // Accepted by the FMUs that declare <ModelExchange> (the plant).
+                let sink = LogSink::new();
+                let callbacks = sink.callbacks(false);
+                let c = instantiate_raw(fmu, n, t, g, Some(&callbacks));
+                assert!(
+                    !c.is_null(),
+                    "{}: fmi2ModelExchange refused: {:?}",
+                    fmu.id,
+                    sink.take()
+                );
+                // SAFETY: the live instance just made.
+                unsafe { (fmu.library.f.free_instance)(c) };
+                continue;
+            }
             let sink = LogSink::new();
             let callbacks = sink.callbacks(false);
             let c = instantiate_raw(fmu, n, t, g, Some(&callbacks));
@@ -350,6 +365,19 @@ fn unsupported_functions_are_refused() {
         ] {
             // SAFETY: a live instance.
             let s = status(unsafe { call_plausibly(fmu, function, i.raw(), H) }.unwrap());
+            if function == Function::GetDirectionalDerivative
+                && fmu.description.provides_directional_derivative
+            {
+                // The plant provides them (values checked in tests/test_model_exchange.py):
+                // the plausible call's known, a parameter, is refused with the reason.
+                assert_refused(
+                    function.name(),
+                    s,
+                    &i.log(),
+                    &["the knowns are the continuous states"],
+                );
+                continue;
+            }
             assert_refused(
                 function.name(),
                 s,
