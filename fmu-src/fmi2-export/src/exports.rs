@@ -27,6 +27,10 @@ pub use fmu_state::{
     deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
     serialized_fmu_state_size, set_fmu_state,
 };
+pub(crate) use fmu_state::{
+    deserialize_fmu_state_of, free_fmu_state_of, get_fmu_state_of, serialize_fmu_state_of,
+    serialized_fmu_state_size_of, set_fmu_state_of,
+};
 pub use status::{
     Unsupported, get_boolean_status, get_integer_status, get_real_status, get_status,
     get_string_status, unsupported,
@@ -40,6 +44,8 @@ pub struct Fmu<M: Model> {
     /// `guid_hash` of the GUID, which every call compares with the instance header's:
     /// computed once here, not on every call.
     pub guid_hash: u64,
+    /// The FMI 3.0 front end's view of the same table.
+    pub fmi3: crate::fmi3::Interface,
 }
 
 impl<M: Model> Fmu<M> {
@@ -54,10 +60,12 @@ impl<M: Model> Fmu<M> {
         }
         let description = model_description::<M>(&table);
         let guid_hash = guid_hash(&description.guid);
+        let fmi3 = crate::fmi3::Interface::new(&table);
         Fmu {
             table,
             description,
             guid_hash,
+            fmi3,
         }
     }
 }
@@ -83,7 +91,7 @@ thread_local! {
 /// Chains a panic hook in front of the host's: panics inside this binary's FMI calls are
 /// recorded for the logger; all others go to the previous hook. The hook lives in this
 /// binary's own std; `unload::release` frees it when the binary is unloaded.
-fn install_panic_hook() {
+pub(crate) fn install_panic_hook() {
     static INSTALL: Once = Once::new();
     INSTALL.call_once(|| {
         let previous = panic::take_hook();
@@ -118,7 +126,7 @@ fn payload_text(payload: &(dyn Any + Send)) -> String {
 }
 
 /// Runs `body`, turning a panic into `Err(message)`.
-fn catch_panic<T>(body: impl FnOnce() -> T) -> Result<T, String> {
+pub(crate) fn catch_panic<T>(body: impl FnOnce() -> T) -> Result<T, String> {
     let outer = INSIDE_FMI_CALL.with(|flag| flag.replace(true));
     let result = panic::catch_unwind(AssertUnwindSafe(body));
     INSIDE_FMI_CALL.with(|flag| flag.set(outer));
@@ -133,13 +141,32 @@ fn catch_panic<T>(body: impl FnOnce() -> T) -> Result<T, String> {
     })
 }
 
+/// The front end an instance was made by: its header carries that front end's GUID hash,
+/// so an FMI 2.0 instance passed to an FMI 3.0 function (or the reverse) is refused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrontEnd {
+    Fmi2,
+    Fmi3,
+}
+
+impl<M: Model> Fmu<M> {
+    /// The hash an instance of `front_end` carries, and the identity it is told on a mismatch.
+    fn identity(&self, front_end: FrontEnd) -> (u64, &str) {
+        match front_end {
+            FrontEnd::Fmi2 => (self.guid_hash, self.description.guid.as_str()),
+            FrontEnd::Fmi3 => (self.fmi3.token_hash, self.fmi3.token.as_str()),
+        }
+    }
+}
+
 /// The instance behind `c`, or `None` (logged where a logger is reachable).
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by an `fmi2Instantiate` of an FMU built with this
-/// layer that has not been freed.
+/// `c` must be NULL or a pointer returned by an `fmi2Instantiate` (or
+/// `fmi3InstantiateCoSimulation`) of an FMU built with this layer that has not been freed.
 unsafe fn instance<'a, M: Model>(
     fmu: &Fmu<M>,
+    front_end: FrontEnd,
     c: Component,
     function: &str,
 ) -> Option<&'a mut Instance<M>> {
@@ -152,15 +179,15 @@ unsafe fn instance<'a, M: Model>(
     if header.magic != INSTANCE_MAGIC {
         return None;
     }
-    if header.guid_hash != fmu.guid_hash {
+    let (expected_hash, identity) = fmu.identity(front_end);
+    if header.guid_hash != expected_hash {
         header.logger.log(
             Status::Error,
             Category::StatusError,
             &format!(
-                "{function}: this component was instantiated from another FMU, not from {} (GUID {}); \
+                "{function}: this component was instantiated from another FMU or another FMI version, not from {} (GUID {identity}); \
                  pass each FMU its own instances",
                 M::INFO.model_identifier,
-                fmu.description.guid
             ),
         );
         return None;
@@ -169,7 +196,7 @@ unsafe fn instance<'a, M: Model>(
     Some(unsafe { &mut *(c as *mut Instance<M>) })
 }
 
-/// Runs an FMI function body on the instance behind `c`, catching panics.
+/// Runs an FMI 2.0 function body on the instance behind `c`, catching panics.
 ///
 /// # Safety
 /// As for [`instance`].
@@ -179,8 +206,23 @@ unsafe fn with_instance<M: Model>(
     function: &'static str,
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe { with_instance_of(fmu, FrontEnd::Fmi2, c, function, body) }
+}
+
+/// Runs a function body of `front_end` on the instance behind `c`, catching panics.
+///
+/// # Safety
+/// As for [`instance`].
+pub(crate) unsafe fn with_instance_of<M: Model>(
+    fmu: &StaticFmu<M>,
+    front_end: FrontEnd,
+    c: Component,
+    function: &'static str,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> Status {
     // SAFETY: forwarded contract of `instance`.
-    let Some(instance) = (unsafe { instance(fmu, c, function) }) else {
+    let Some(instance) = (unsafe { instance(fmu, front_end, c, function) }) else {
         return Status::Error;
     };
     let pointer: *mut Instance<M> = instance;
@@ -199,7 +241,7 @@ unsafe fn with_instance<M: Model>(
 ///
 /// # Safety
 /// A non-NULL `pointer` must point to `length` initialized values.
-unsafe fn slice<'a, T>(pointer: *const T, length: usize) -> Result<&'a [T], ()> {
+pub(crate) unsafe fn slice<'a, T>(pointer: *const T, length: usize) -> Result<&'a [T], ()> {
     if length == 0 {
         Ok(&[])
     } else if pointer.is_null() {
@@ -212,7 +254,7 @@ unsafe fn slice<'a, T>(pointer: *const T, length: usize) -> Result<&'a [T], ()> 
 
 /// # Safety
 /// A non-NULL `pointer` must point to `length` writable values.
-unsafe fn slice_mut<'a, T>(pointer: *mut T, length: usize) -> Result<&'a mut [T], ()> {
+pub(crate) unsafe fn slice_mut<'a, T>(pointer: *mut T, length: usize) -> Result<&'a mut [T], ()> {
     if length == 0 {
         Ok(&mut [])
     } else if pointer.is_null() {
@@ -225,7 +267,7 @@ unsafe fn slice_mut<'a, T>(pointer: *mut T, length: usize) -> Result<&'a mut [T]
 
 /// # Safety
 /// A non-NULL `text` must be a NUL-terminated string.
-unsafe fn string<'a>(text: FmiString) -> Option<&'a str> {
+pub(crate) unsafe fn string<'a>(text: FmiString) -> Option<&'a str> {
     if text.is_null() {
         return None;
     }
@@ -234,7 +276,7 @@ unsafe fn string<'a>(text: FmiString) -> Option<&'a str> {
 }
 
 /// The status of a call that hands back a result, after `write` stored it.
-fn answered<T>(result: Result<T, Status>, write: impl FnOnce(T)) -> Status {
+pub(crate) fn answered<T>(result: Result<T, Status>, write: impl FnOnce(T)) -> Status {
     match result {
         Ok(value) => {
             write(value);
@@ -245,12 +287,12 @@ fn answered<T>(result: Result<T, Status>, write: impl FnOnce(T)) -> Status {
 }
 
 /// Logs why `function` refuses its arguments; returns fmi2Error.
-fn refuse(instance: &Instance<impl Model>, function: &str, message: &str) -> Status {
+pub(crate) fn refuse(instance: &Instance<impl Model>, function: &str, message: &str) -> Status {
     instance.log_error(function, message);
     Status::Error
 }
 
-fn null_argument(
+pub(crate) fn null_argument(
     instance: &Instance<impl Model>,
     function: &str,
     argument: &str,
@@ -356,7 +398,18 @@ pub unsafe fn instantiate<M: Model>(
 /// `c` as for `instance`; it must not be used afterwards.
 pub unsafe fn free_instance<M: Model>(fmu: &StaticFmu<M>, c: Component) {
     // SAFETY: forwarded contract.
-    let Some(instance) = (unsafe { instance(fmu, c, "fmi2FreeInstance") }) else {
+    unsafe { free_instance_of(fmu, FrontEnd::Fmi2, c) }
+}
+
+/// # Safety
+/// As for [`free_instance`].
+pub(crate) unsafe fn free_instance_of<M: Model>(
+    fmu: &StaticFmu<M>,
+    front_end: FrontEnd,
+    c: Component,
+) {
+    // SAFETY: forwarded contract.
+    let Some(instance) = (unsafe { instance(fmu, front_end, c, "fmi2FreeInstance") }) else {
         return;
     };
     let pointer: *mut Instance<M> = instance;
@@ -414,8 +467,22 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const FmiString,
 ) -> Status {
     // SAFETY: forwarded contract.
+    unsafe { set_debug_logging_of(fmu, FrontEnd::Fmi2, c, logging_on, count, categories) }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub(crate) unsafe fn set_debug_logging_of<M: Model>(
+    fmu: &StaticFmu<M>,
+    front_end: FrontEnd,
+    c: Component,
+    logging_on: Boolean,
+    count: usize,
+    categories: *const FmiString,
+) -> Status {
+    // SAFETY: forwarded contract.
     unsafe {
-        with_instance(fmu, c, "fmi2SetDebugLogging", |instance| {
+        with_instance_of(fmu, front_end, c, "fmi2SetDebugLogging", |instance| {
             let Ok(pointers) = slice(categories, count) else {
                 return null_argument(instance, "fmi2SetDebugLogging", "categories", count);
             };

@@ -8,6 +8,7 @@
 
 pub mod exports;
 pub mod ffi;
+pub mod fmi3;
 pub mod instance;
 pub mod logging;
 pub mod model;

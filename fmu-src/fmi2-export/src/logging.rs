@@ -2,7 +2,10 @@
 
 use std::ffi::CString;
 
+use std::borrow::Cow;
+
 use crate::ffi::{CallbackLogger, ComponentEnvironment, Status};
+use crate::fmi3;
 
 /// The log categories declared in `<LogCategories>`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -56,11 +59,21 @@ impl Category {
     }
 }
 
+/// The importer's logging callback, of the FMI version it instantiated through.
+#[derive(Clone, Copy)]
+pub enum Callback {
+    /// `fmi2CallbackLogger`: printf-style and variadic.
+    Fmi2(CallbackLogger),
+    /// `fmi3LogMessageCallback`: the message as it is. The instance's log lines name FMI 2.0
+    /// functions and states; they are put into FMI 3.0's words on the way out.
+    Fmi3(fmi3::ffi::LogMessageCallback),
+}
+
 /// The importer's logger and which categories it asked for. `repr(C)` because it is part of
 /// the instance header that every FMU of this layer reads the same way.
 #[repr(C)]
 pub struct Logger {
-    callback: CallbackLogger,
+    callback: Callback,
     environment: ComponentEnvironment,
     instance_name: CString,
     enabled: [bool; 6],
@@ -71,6 +84,21 @@ impl Logger {
     /// explain a non-OK status (warnings, discards, errors).
     pub fn new(
         callback: CallbackLogger,
+        environment: ComponentEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        Self::with_callback(
+            Callback::Fmi2(callback),
+            environment,
+            instance_name,
+            logging_on,
+        )
+    }
+
+    /// [`Logger::new`] for any FMI version's callback.
+    pub fn with_callback(
+        callback: Callback,
         environment: ComponentEnvironment,
         instance_name: CString,
         logging_on: bool,
@@ -112,12 +140,30 @@ impl Logger {
         if !self.is_enabled(category) {
             return;
         }
-        let Some(callback) = self.callback else {
-            return;
+        let message = match self.callback {
+            Callback::Fmi2(_) => Cow::Borrowed(message),
+            Callback::Fmi3(_) => fmi3::vocabulary::translate(message),
         };
         // Interior NULs would cut the message short; show them instead.
         let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
         let category = CString::new(category.name()).unwrap_or_default();
+        let callback = match self.callback {
+            Callback::Fmi2(Some(callback)) => callback,
+            Callback::Fmi3(Some(callback)) => {
+                // SAFETY: `callback` is the importer's non-NULL fmi3LogMessageCallback; the
+                // strings are live and NUL-terminated for the whole call.
+                unsafe {
+                    callback(
+                        self.environment,
+                        status as std::ffi::c_int,
+                        category.as_ptr(),
+                        message.as_ptr(),
+                    );
+                }
+                return;
+            }
+            Callback::Fmi2(None) | Callback::Fmi3(None) => return,
+        };
         // SAFETY: `callback` is the importer's non-NULL logger, checked at instantiation; every
         // pointer passed is a live NUL-terminated string owned here for the whole call, and the
         // format "%s" consumes exactly the one string argument given after it.

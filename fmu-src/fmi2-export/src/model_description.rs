@@ -154,29 +154,10 @@ fn write_unknown<M>(
     xml.push_str("/>\n");
 }
 
-/// Writes the modelDescription of `M` from its variable table.
-pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription {
-    let info = M::INFO;
-    let defaults = M::new();
-    let mut xml = String::with_capacity(64 * 1024);
-    let _ = write!(
-        xml,
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-<fmiModelDescription\n  fmiVersion=\"2.0\"\n  modelName=\"{id}\"\n  guid=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
-generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"0\">\n",
-        escape(info.description),
-        env!("CARGO_PKG_VERSION"),
-        id = info.model_identifier,
-    );
-    let _ = write!(
-        xml,
-        "  <CoSimulation\n    modelIdentifier=\"{}\"\n    canHandleVariableCommunicationStepSize=\"true\"\n    \
-canInterpolateInputs=\"false\"\n    maxOutputDerivativeOrder=\"0\"\n    canRunAsynchronuously=\"false\"\n    \
-canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
-canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"false\"/>\n",
-        info.model_identifier
-    );
-
+/// `<UnitDefinitions>` of every unit the table uses, with their display units (the same in
+/// FMI 2.0 and 3.0).
+pub(crate) fn unit_definitions<M>(table: &VariableTable<M>) -> String {
+    let mut xml = String::new();
     let mut units: Vec<&str> = table.variables().iter().filter_map(|v| v.unit).collect();
     units.sort_unstable();
     units.dedup();
@@ -215,6 +196,33 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
         xml.push_str("    </Unit>\n");
     }
     xml.push_str("  </UnitDefinitions>\n");
+    xml
+}
+
+/// Writes the modelDescription of `M` from its variable table.
+pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription {
+    let info = M::INFO;
+    let defaults = M::new();
+    let mut xml = String::with_capacity(64 * 1024);
+    let _ = write!(
+        xml,
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+<fmiModelDescription\n  fmiVersion=\"2.0\"\n  modelName=\"{id}\"\n  guid=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
+generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"0\">\n",
+        escape(info.description),
+        env!("CARGO_PKG_VERSION"),
+        id = info.model_identifier,
+    );
+    let _ = write!(
+        xml,
+        "  <CoSimulation\n    modelIdentifier=\"{}\"\n    canHandleVariableCommunicationStepSize=\"true\"\n    \
+canInterpolateInputs=\"false\"\n    maxOutputDerivativeOrder=\"0\"\n    canRunAsynchronuously=\"false\"\n    \
+canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
+canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"false\"/>\n",
+        info.model_identifier
+    );
+
+    xml.push_str(&unit_definitions(table));
 
     xml.push_str("  <LogCategories>\n");
     for category in Category::ALL {

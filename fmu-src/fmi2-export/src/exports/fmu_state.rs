@@ -2,7 +2,9 @@
 
 use std::ffi::c_char;
 
-use super::{StaticFmu, answered, null_argument, refuse, slice, slice_mut, with_instance};
+use super::{
+    FrontEnd, StaticFmu, answered, null_argument, refuse, slice, slice_mut, with_instance_of,
+};
 use crate::ffi::{Component, FmuStateHandle, Status};
 use crate::model::Model;
 use crate::state::Snapshot;
@@ -15,8 +17,20 @@ pub unsafe fn get_fmu_state<M: Model>(
     state: *mut FmuStateHandle,
 ) -> Status {
     // SAFETY: forwarded contract.
+    unsafe { get_fmu_state_of(fmu, FrontEnd::Fmi2, c, state) }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub(crate) unsafe fn get_fmu_state_of<M: Model>(
+    fmu: &StaticFmu<M>,
+    front_end: FrontEnd,
+    c: Component,
+    state: *mut FmuStateHandle,
+) -> Status {
+    // SAFETY: forwarded contract.
     unsafe {
-        with_instance(fmu, c, "fmi2GetFMUstate", |instance| {
+        with_instance_of(fmu, front_end, c, "fmi2GetFMUstate", |instance| {
             if state.is_null() {
                 let message =
                     "FMUstate is NULL; pass a pointer to an fmi2FMUstate (NULL for a new one)";
@@ -37,9 +51,21 @@ pub unsafe fn set_fmu_state<M: Model>(
     c: Component,
     state: FmuStateHandle,
 ) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe { set_fmu_state_of(fmu, FrontEnd::Fmi2, c, state) }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub(crate) unsafe fn set_fmu_state_of<M: Model>(
+    fmu: &StaticFmu<M>,
+    front_end: FrontEnd,
+    c: Component,
+    state: FmuStateHandle,
+) -> Status {
     // SAFETY: forwarded contract; the handle is only compared, never dereferenced.
     unsafe {
-        with_instance(fmu, c, "fmi2SetFMUstate", |instance| {
+        with_instance_of(fmu, front_end, c, "fmi2SetFMUstate", |instance| {
             instance.set_fmu_state(state as *const Snapshot<M>)
         })
     }
@@ -53,8 +79,20 @@ pub unsafe fn free_fmu_state<M: Model>(
     state: *mut FmuStateHandle,
 ) -> Status {
     // SAFETY: forwarded contract.
+    unsafe { free_fmu_state_of(fmu, FrontEnd::Fmi2, c, state) }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub(crate) unsafe fn free_fmu_state_of<M: Model>(
+    fmu: &StaticFmu<M>,
+    front_end: FrontEnd,
+    c: Component,
+    state: *mut FmuStateHandle,
+) -> Status {
+    // SAFETY: forwarded contract.
     unsafe {
-        with_instance(fmu, c, "fmi2FreeFMUstate", |instance| {
+        with_instance_of(fmu, front_end, c, "fmi2FreeFMUstate", |instance| {
             if state.is_null() {
                 return Status::Ok;
             }
@@ -76,16 +114,35 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     size: *mut usize,
 ) -> Status {
     // SAFETY: forwarded contract.
+    unsafe { serialized_fmu_state_size_of(fmu, FrontEnd::Fmi2, c, state, size) }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub(crate) unsafe fn serialized_fmu_state_size_of<M: Model>(
+    fmu: &StaticFmu<M>,
+    front_end: FrontEnd,
+    c: Component,
+    state: FmuStateHandle,
+    size: *mut usize,
+) -> Status {
+    // SAFETY: forwarded contract.
     unsafe {
-        with_instance(fmu, c, "fmi2SerializedFMUstateSize", |instance| {
-            if size.is_null() {
-                return refuse(instance, "fmi2SerializedFMUstateSize", "size is NULL");
-            }
-            answered(
-                instance.serialized_fmu_state_size(state as *const Snapshot<M>),
-                |n| *size = n,
-            )
-        })
+        with_instance_of(
+            fmu,
+            front_end,
+            c,
+            "fmi2SerializedFMUstateSize",
+            |instance| {
+                if size.is_null() {
+                    return refuse(instance, "fmi2SerializedFMUstateSize", "size is NULL");
+                }
+                answered(
+                    instance.serialized_fmu_state_size(state as *const Snapshot<M>),
+                    |n| *size = n,
+                )
+            },
+        )
     }
 }
 
@@ -99,8 +156,22 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> Status {
     // SAFETY: forwarded contract.
+    unsafe { serialize_fmu_state_of(fmu, FrontEnd::Fmi2, c, state, bytes, size) }
+}
+
+/// # Safety
+/// Arguments as an importer passes them: `size` writable bytes behind `bytes`.
+pub(crate) unsafe fn serialize_fmu_state_of<M: Model>(
+    fmu: &StaticFmu<M>,
+    front_end: FrontEnd,
+    c: Component,
+    state: FmuStateHandle,
+    bytes: *mut c_char,
+    size: usize,
+) -> Status {
+    // SAFETY: forwarded contract.
     unsafe {
-        with_instance(fmu, c, "fmi2SerializeFMUstate", |instance| {
+        with_instance_of(fmu, front_end, c, "fmi2SerializeFMUstate", |instance| {
             let Ok(buffer) = slice_mut(bytes.cast::<u8>(), size) else {
                 return null_argument(instance, "fmi2SerializeFMUstate", "serializedState", size);
             };
@@ -122,8 +193,22 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     state: *mut FmuStateHandle,
 ) -> Status {
     // SAFETY: forwarded contract.
+    unsafe { deserialize_fmu_state_of(fmu, FrontEnd::Fmi2, c, bytes, size, state) }
+}
+
+/// # Safety
+/// Arguments as an importer passes them: `size` readable bytes behind `bytes`.
+pub(crate) unsafe fn deserialize_fmu_state_of<M: Model>(
+    fmu: &StaticFmu<M>,
+    front_end: FrontEnd,
+    c: Component,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut FmuStateHandle,
+) -> Status {
+    // SAFETY: forwarded contract.
     unsafe {
-        with_instance(fmu, c, "fmi2DeSerializeFMUstate", |instance| {
+        with_instance_of(fmu, front_end, c, "fmi2DeSerializeFMUstate", |instance| {
             let Ok(bytes) = slice(bytes.cast::<u8>(), size) else {
                 return null_argument(instance, "fmi2DeSerializeFMUstate", "serializedState", size);
             };

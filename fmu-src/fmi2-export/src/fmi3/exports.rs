@@ -1,0 +1,693 @@
+//! The C side of the FMI 3.0 front end: every fmi3 function as a generic Rust function over a
+//! [`Model`], instantiated under its C name by [`export_fmi3!`](crate::export_fmi3). Array
+//! value references become the table's scalar entries here (`nValues` checked), and then
+//! the shared instance does the rest, with the same checks as for FMI 2.0.
+
+use std::ffi::{c_char, c_int};
+
+use super::ffi::{
+    Boolean, FMI3_FALSE, FMI3_TRUE, Float64, FmiString, FmuState, Instance as C,
+    InstanceEnvironment, Int32, LogMessageCallback, Status as CStatus, ValueReference,
+};
+use super::{Interface, Resolved};
+use crate::exports::{
+    self as x, FrontEnd, StaticFmu, catch_panic, install_panic_hook, null_argument, refuse, slice,
+    slice_mut, string, with_instance_of,
+};
+use crate::ffi::Status;
+use crate::instance::{Instance, Mask, instance_name, masks};
+use crate::logging::{Callback, Category, Logger};
+use crate::model::Model;
+use crate::state::Phase;
+use crate::variables::BaseType;
+
+fn status(status: Status) -> CStatus {
+    status as CStatus
+}
+
+fn logger(
+    callback: LogMessageCallback,
+    environment: InstanceEnvironment,
+    name: &str,
+    logging_on: bool,
+) -> Logger {
+    Logger::with_callback(
+        Callback::Fmi3(callback),
+        environment,
+        instance_name(name).unwrap_or_default(),
+        logging_on,
+    )
+}
+
+/// # Safety
+/// Runs a function body on the FMI 3.0 instance behind `c`; `c` as an importer passes it.
+unsafe fn with_instance<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    function: &'static str,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe { with_instance_of(fmu, FrontEnd::Fmi3, c, function, body) })
+}
+
+pub fn get_version() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// # Safety
+/// Arguments as `fmi3InstantiateCoSimulation` receives them from an importer.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_co_simulation<M: Model>(
+    fmu: &'static StaticFmu<M>,
+    name: FmiString,
+    token: FmiString,
+    _resource_path: FmiString,
+    _visible: Boolean,
+    logging_on: Boolean,
+    event_mode_used: Boolean,
+    _early_return_allowed: Boolean,
+    _required_intermediate_variables: *const ValueReference,
+    n_required_intermediate_variables: usize,
+    environment: InstanceEnvironment,
+    log_message: LogMessageCallback,
+) -> C {
+    install_panic_hook();
+    // SAFETY: the importer passes NUL-terminated strings or NULL.
+    let (name_text, token_text) = unsafe { (string(name), string(token)) };
+    let logging_on = logging_on != FMI3_FALSE;
+    let outcome = catch_panic(|| {
+        let refuse = |text: &str, message: String| {
+            logger(log_message, environment, text, logging_on).log(
+                Status::Error,
+                Category::StatusError,
+                &format!("fmi3InstantiateCoSimulation: {message}"),
+            );
+            std::ptr::null_mut()
+        };
+        let Some(name) = name_text.filter(|n| instance_name(n).is_some()) else {
+            return refuse(
+                "",
+                "instanceName must be a non-empty UTF-8 string".to_owned(),
+            );
+        };
+        if event_mode_used != FMI3_FALSE {
+            return refuse(
+                name,
+                "eventModeUsed = true, but this FMU has no Event Mode (hasEventMode=\"false\"): instantiate it with eventModeUsed = false".to_owned(),
+            );
+        }
+        if n_required_intermediate_variables != 0 {
+            return refuse(
+                name,
+                format!(
+                    "{n_required_intermediate_variables} requiredIntermediateVariables, but this FMU provides no intermediate updates \
+                     (providesIntermediateUpdate=\"false\"): pass none"
+                ),
+            );
+        }
+        let fmu: &'static crate::exports::Fmu<M> = fmu;
+        let expected = fmu.fmi3.token.as_str();
+        match token_text {
+            Some(given) if given == expected => {}
+            given => {
+                return refuse(
+                    name,
+                    format!(
+                        "instantiationToken {given:?} does not match this binary's {expected:?}: the modelDescription.xml and \
+                         the binary come from different builds, or the token of the FMI 2.0 modelDescription was passed; \
+                         use the .fmu as built"
+                    ),
+                );
+            }
+        }
+        let instance = Box::new(Instance::new(
+            &fmu.table,
+            expected,
+            logger(log_message, environment, name, logging_on),
+        ));
+        instance.trace(|| {
+            format!("fmi3InstantiateCoSimulation(instanceName={name:?}, loggingOn={logging_on})")
+        });
+        crate::unload::instance_created();
+        Box::into_raw(instance) as C
+    });
+    outcome.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi3InstantiateModelExchange` and `fmi3InstantiateScheduledExecution`: refused with a
+/// log line through the importer's callback.
+///
+/// # Safety
+/// `name` NULL or NUL-terminated.
+pub unsafe fn instantiate_other<M: Model>(
+    function: &str,
+    interface: &str,
+    name: FmiString,
+    logging_on: Boolean,
+    environment: InstanceEnvironment,
+    log_message: LogMessageCallback,
+) -> C {
+    // SAFETY: the importer passes a NUL-terminated string or NULL.
+    let name = unsafe { string(name) }.unwrap_or("");
+    let _ = catch_panic(|| {
+        logger(log_message, environment, name, logging_on != FMI3_FALSE).log(
+            Status::Error,
+            Category::StatusError,
+            &format!(
+                "{function}: {} is an FMI 3.0 Co-Simulation FMU only, not {interface}: instantiate it with \
+                 fmi3InstantiateCoSimulation",
+                M::INFO.model_identifier
+            ),
+        );
+    });
+    std::ptr::null_mut()
+}
+
+/// # Safety
+/// `c` as an importer passes it; it must not be used afterwards.
+pub unsafe fn free_instance<M: Model>(fmu: &StaticFmu<M>, c: C) {
+    // SAFETY: forwarded contract.
+    unsafe { x::free_instance_of(fmu, FrontEnd::Fmi3, c) }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn set_debug_logging<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    logging_on: Boolean,
+    n_categories: usize,
+    categories: *const FmiString,
+) -> CStatus {
+    let on = c_int::from(logging_on != FMI3_FALSE);
+    // SAFETY: forwarded contract.
+    status(unsafe { x::set_debug_logging_of(fmu, FrontEnd::Fmi3, c, on, n_categories, categories) })
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn enter_initialization_mode<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    tolerance_defined: Boolean,
+    tolerance: Float64,
+    start_time: Float64,
+    stop_time_defined: Boolean,
+    stop_time: Float64,
+) -> CStatus {
+    let tolerance = (tolerance_defined != FMI3_FALSE).then_some(tolerance);
+    let stop_time = (stop_time_defined != FMI3_FALSE).then_some(stop_time);
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(
+            fmu,
+            c,
+            "fmi3EnterInitializationMode",
+            |instance| match instance.setup_experiment(tolerance, start_time, stop_time) {
+                Status::Ok => instance.enter_initialization_mode(),
+                refused => refused,
+            },
+        )
+    }
+}
+
+macro_rules! simple_calls {
+    ($($name:ident => $c_name:literal, $method:ident;)*) => {$(
+        /// # Safety
+        /// `c` as an importer passes it.
+        pub unsafe fn $name<M: Model>(fmu: &StaticFmu<M>, c: C) -> CStatus {
+            // SAFETY: forwarded contract.
+            unsafe { with_instance(fmu, c, $c_name, |i| i.$method()) }
+        }
+    )*};
+}
+
+simple_calls! {
+    exit_initialization_mode => "fmi3ExitInitializationMode", exit_initialization_mode;
+    terminate => "fmi3Terminate", terminate;
+    reset => "fmi3Reset", reset;
+}
+
+/// A function of a capability this FMU declares it does not have: refused in every state
+/// with a log line naming the declaration.
+///
+/// # Safety
+/// `c` as an importer passes it; no other argument is read.
+pub unsafe fn unsupported<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    function: &'static str,
+    capability: &'static str,
+) -> CStatus {
+    // Every state: an unsupported function is not a state error.
+    const ANY_STATE: Mask = masks::FMU_STATE;
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, function, |instance| {
+            instance.unsupported(function, ANY_STATE, capability)
+        })
+    }
+}
+
+/// The table entries behind FMI 3.0 value references of type `expected`, `None` for `time`.
+/// `Err` when a reference is unknown or of another type, when `time` is written, or when
+/// `n_values` is not the references' total element count.
+fn expand<M: Model>(
+    interface: &Interface,
+    function: &str,
+    value_references: &[ValueReference],
+    expected: BaseType,
+    n_values: usize,
+    writing: bool,
+) -> Result<Vec<Option<u32>>, String> {
+    let mut elements = Vec::with_capacity(n_values);
+    for &vr in value_references {
+        match interface.resolve(vr) {
+            None => {
+                return Err(format!(
+                    "value reference {vr} is unknown: {} has value references 0 to {}",
+                    M::INFO.model_identifier,
+                    interface.arrays.len()
+                ));
+            }
+            Some(Resolved::Time) if expected != BaseType::Real => {
+                return Err(format!(
+                    "value reference {vr} is time, of type Float64: use fmi3GetFloat64"
+                ));
+            }
+            Some(Resolved::Time) if writing => {
+                return Err(format!(
+                    "value reference {vr} is time, the independent variable: it starts at fmi3EnterInitializationMode's \
+                     startTime and advances with fmi3DoStep; {function} cannot set it"
+                ));
+            }
+            Some(Resolved::Time) => elements.push(None),
+            Some(Resolved::Array(array)) if array.base_type != expected => {
+                let actual = super::model_description::type_name(array.base_type);
+                return Err(format!(
+                    "value reference {vr} is {} of type {actual}, not {}: use fmi3Get{actual}/fmi3Set{actual}",
+                    array.name,
+                    super::model_description::type_name(expected)
+                ));
+            }
+            Some(Resolved::Array(array)) => {
+                elements.extend((array.first..array.first + array.count).map(|i| Some(i as u32)))
+            }
+        }
+    }
+    if elements.len() != n_values {
+        return Err(format!(
+            "nValues = {n_values}, but the {} value references name {} values (an array counts all of its elements)",
+            value_references.len(),
+            elements.len()
+        ));
+    }
+    Ok(elements)
+}
+
+/// The state check of a value function, before its arguments are looked at (as in FMI 2.0).
+fn state_allows<M: Model>(instance: &mut Instance<M>, function: &str, mask: Mask) -> Status {
+    instance.call(function, mask, |_| Ok(Status::Ok))
+}
+
+/// Reads values of one type: the shared instance reads the table entries, `time` is added.
+///
+/// # Safety
+/// Arguments as an importer passes them.
+#[allow(clippy::too_many_arguments)]
+unsafe fn get_values<M: Model, T: Copy + Default, U>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    function: &'static str,
+    expected: BaseType,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *mut U,
+    n_values: usize,
+    time: impl Fn(f64) -> U,
+    read: impl Fn(&mut Instance<M>, &[u32], &mut [T]) -> Status,
+    convert: impl Fn(T) -> U,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, function, |instance| {
+            if state_allows(instance, function, masks::GET_VALUES) != Status::Ok {
+                return Status::Error;
+            }
+            let Ok(vr) = slice(vr, nvr) else {
+                return null_argument(instance, function, "valueReferences", nvr);
+            };
+            let Ok(values) = slice_mut(values, n_values) else {
+                return null_argument(instance, function, "values", n_values);
+            };
+            let elements = match expand::<M>(&fmu.fmi3, function, vr, expected, n_values, false) {
+                Ok(elements) => elements,
+                Err(message) => return refuse(instance, function, &message),
+            };
+            let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
+            let mut read_values = vec![T::default(); table_vrs.len()];
+            let result = read(instance, &table_vrs, &mut read_values);
+            if result > Status::Warning {
+                return result;
+            }
+            let mut read_values = read_values.into_iter();
+            for (element, value) in elements.iter().zip(values.iter_mut()) {
+                *value = match element {
+                    None => time(instance.time()),
+                    Some(_) => convert(read_values.next().expect("one value per table entry")),
+                };
+            }
+            result
+        })
+    }
+}
+
+/// Writes values of one type; `check` refuses a C value before anything is written.
+///
+/// # Safety
+/// Arguments as an importer passes them.
+#[allow(clippy::too_many_arguments)]
+unsafe fn set_values<M: Model, T: Copy, U: Copy>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    function: &'static str,
+    expected: BaseType,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *const U,
+    n_values: usize,
+    convert: impl Fn(usize, U) -> Result<T, String>,
+    write: impl Fn(&mut Instance<M>, &[u32], &[T]) -> Status,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, function, |instance| {
+            if state_allows(instance, function, masks::SET_VALUES) != Status::Ok {
+                return Status::Error;
+            }
+            let Ok(vr) = slice(vr, nvr) else {
+                return null_argument(instance, function, "valueReferences", nvr);
+            };
+            let Ok(values) = slice(values, n_values) else {
+                return null_argument(instance, function, "values", n_values);
+            };
+            let elements = match expand::<M>(&fmu.fmi3, function, vr, expected, n_values, true) {
+                Ok(elements) => elements,
+                Err(message) => return refuse(instance, function, &message),
+            };
+            let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
+            let mut converted = Vec::with_capacity(values.len());
+            for (i, &value) in values.iter().enumerate() {
+                match convert(i, value) {
+                    Ok(value) => converted.push(value),
+                    Err(message) => return refuse(instance, function, &message),
+                }
+            }
+            write(instance, &table_vrs, &converted)
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_float64<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *mut Float64,
+    n_values: usize,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_values(
+            fmu,
+            c,
+            "fmi3GetFloat64",
+            BaseType::Real,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |time| time,
+            |i, vr, v| i.get_real(vr, v),
+            |v: f64| v,
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_int32<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *mut Int32,
+    n_values: usize,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_values(
+            fmu,
+            c,
+            "fmi3GetInt32",
+            BaseType::Integer,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |_| unreachable!("time is refused for Int32"),
+            |i, vr, v| i.get_integer(vr, v),
+            |v: i32| v,
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_boolean<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *mut Boolean,
+    n_values: usize,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_values(
+            fmu,
+            c,
+            "fmi3GetBoolean",
+            BaseType::Boolean,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |_| unreachable!("time is refused for Boolean"),
+            |i, vr, v| i.get_boolean(vr, v),
+            |v: crate::ffi::Boolean| {
+                if v == crate::ffi::FMI2_FALSE {
+                    FMI3_FALSE
+                } else {
+                    FMI3_TRUE
+                }
+            },
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn set_float64<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *const Float64,
+    n_values: usize,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        set_values(
+            fmu,
+            c,
+            "fmi3SetFloat64",
+            BaseType::Real,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |_, v: f64| Ok(v),
+            |i, vr, v| i.set_real(vr, v),
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn set_int32<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *const Int32,
+    n_values: usize,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        set_values(
+            fmu,
+            c,
+            "fmi3SetInt32",
+            BaseType::Integer,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |_, v: i32| Ok(v),
+            |i, vr, v| i.set_integer(vr, v),
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn set_boolean<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *const Boolean,
+    n_values: usize,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        set_values(
+            fmu,
+            c,
+            "fmi3SetBoolean",
+            BaseType::Boolean,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |i, v: Boolean| match v {
+                FMI3_TRUE => Ok(crate::ffi::FMI2_TRUE),
+                FMI3_FALSE => Ok(crate::ffi::FMI2_FALSE),
+                other => Err(format!(
+                    "values[{i}] = {other} is neither fmi3True (1) nor fmi3False (0)"
+                )),
+            },
+            |i, vr, v| i.set_boolean(vr, v),
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn do_step<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    communication_point: Float64,
+    step_size: Float64,
+    _no_set_prior: Boolean,
+    event_handling_needed: *mut Boolean,
+    terminate_simulation: *mut Boolean,
+    early_return: *mut Boolean,
+    last_successful_time: *mut Float64,
+) -> CStatus {
+    // SAFETY: forwarded contract: the four outputs, checked for NULL, are writable.
+    unsafe {
+        with_instance(fmu, c, "fmi3DoStep", |instance| {
+            let outputs = [
+                ("eventHandlingNeeded", event_handling_needed.is_null()),
+                ("terminateSimulation", terminate_simulation.is_null()),
+                ("earlyReturn", early_return.is_null()),
+                ("lastSuccessfulTime", last_successful_time.is_null()),
+            ];
+            if let Some((name, _)) = outputs.iter().find(|(_, null)| *null) {
+                return refuse(
+                    instance,
+                    "fmi3DoStep",
+                    &format!("{name} is NULL; pass a pointer the FMU can write to"),
+                );
+            }
+            let result = instance.do_step(communication_point, step_size);
+            *event_handling_needed = FMI3_FALSE;
+            *early_return = FMI3_FALSE;
+            // The escape: fmi3Discard, terminateSimulation = true and the time it happened.
+            *terminate_simulation = if instance.phase() == Phase::StepFailed {
+                FMI3_TRUE
+            } else {
+                FMI3_FALSE
+            };
+            *last_successful_time = instance.time();
+            result
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn get_fmu_state<M: Model>(fmu: &StaticFmu<M>, c: C, state: *mut FmuState) -> CStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe { x::get_fmu_state_of(fmu, FrontEnd::Fmi3, c, state) })
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn set_fmu_state<M: Model>(fmu: &StaticFmu<M>, c: C, state: FmuState) -> CStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe { x::set_fmu_state_of(fmu, FrontEnd::Fmi3, c, state) })
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn free_fmu_state<M: Model>(fmu: &StaticFmu<M>, c: C, state: *mut FmuState) -> CStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe { x::free_fmu_state_of(fmu, FrontEnd::Fmi3, c, state) })
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    state: FmuState,
+    size: *mut usize,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe { x::serialized_fmu_state_size_of(fmu, FrontEnd::Fmi3, c, state, size) })
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    state: FmuState,
+    bytes: *mut u8,
+    size: usize,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe { x::serialize_fmu_state_of(fmu, FrontEnd::Fmi3, c, state, bytes.cast(), size) })
+}
+
+/// # Safety
+/// Arguments as an importer passes them.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    fmu: &StaticFmu<M>,
+    c: C,
+    bytes: *const u8,
+    size: usize,
+    state: *mut FmuState,
+) -> CStatus {
+    // SAFETY: forwarded contract.
+    status(unsafe {
+        x::deserialize_fmu_state_of(fmu, FrontEnd::Fmi3, c, bytes.cast(), size, state)
+    })
+}

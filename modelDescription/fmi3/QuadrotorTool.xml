@@ -1,0 +1,136 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="3.0"
+  modelName="QuadrotorTool"
+  instantiationToken="{21e62e38-dbf7-444d-e572-84ecc98483fc}"
+  description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
+  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  version="0.1.0"
+  variableNamingConvention="structured">
+  <CoSimulation
+    modelIdentifier="QuadrotorTool"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canGetAndSetFMUState="true"
+    canSerializeFMUState="true"
+    providesDirectionalDerivatives="false"
+    providesAdjointDerivatives="false"
+    providesPerElementDependencies="false"
+    canHandleVariableCommunicationStepSize="true"
+    maxOutputDerivativeOrder="0"
+    providesIntermediateUpdate="false"
+    mightReturnEarlyFromDoStep="false"
+    canReturnEarlyAfterIntermediateUpdate="false"
+    hasEventMode="false"
+    providesEvaluateDiscreteStates="false"/>
+  <UnitDefinitions>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, steps that end early, state save and restore"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi3Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi3Error (always logged)"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi3Fatal (always logged)"/>
+    <Category name="logAll" description="Every FMI call with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous"/>
+    <Float64 name="m" valueReference="1" description="Mass of the vehicle with its tool" causality="parameter" variability="fixed" unit="kg" min="0" start="1"/>
+    <Float64 name="J" valueReference="2" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed" unit="kg.m2" start="0.02 0 0 0 0.02 0 0 0 0.04">
+      <Dimension start="3"/>
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="d" valueReference="3" description="Tool-tip offset d from the centre of mass, in {B} (d3 &lt; 0: tool tip above the centre of mass)" causality="parameter" variability="fixed" unit="m" start="0.3 0 -0.2">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="g" valueReference="4" description="Gravitational acceleration, along +D" causality="parameter" variability="fixed" unit="m/s2" min="0" start="9.81"/>
+    <Float64 name="roll_start" valueReference="5" description="Initial roll angle (ZYX Euler)" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
+    <Float64 name="pitch_start" valueReference="6" description="Initial pitch angle (ZYX Euler)" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
+    <Float64 name="yaw_start" valueReference="7" description="Initial yaw angle (ZYX Euler)" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
+    <Float64 name="max_angular_rate" valueReference="8" description="Escape threshold: |w| above it ends the simulation with fmi3Discard and diverged = true" causality="parameter" variability="fixed" unit="rad/s" min="0" start="50"/>
+    <Float64 name="max_internal_step" valueReference="9" description="Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this" causality="parameter" variability="fixed" unit="s" min="1e-7" start="0.001"/>
+    <Float64 name="lambda" valueReference="10" description="Thrust, along -D of {B}" causality="input" variability="continuous" unit="N" start="0"/>
+    <Float64 name="tau" valueReference="11" description="Control torque, in {B}" causality="input" variability="continuous" unit="N.m" start="0 0 0">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="f_e" valueReference="12" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous" unit="N" start="0 0 0">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="tau_e" valueReference="13" description="Worksite torque on the tool, in {O}" causality="input" variability="continuous" unit="N.m" start="0 0 0">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="x" valueReference="14" description="Centre-of-mass position, in {O} (NED)" causality="output" variability="continuous" initial="exact" unit="m" start="0 0 -1">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="v" valueReference="15" description="Centre-of-mass velocity, in {O}" causality="output" variability="continuous" initial="exact" unit="m/s" start="0 0 0">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="w" valueReference="16" description="Angular velocity of {B} relative to {O}, in {B}" causality="output" variability="continuous" initial="exact" unit="rad/s" start="0 0 0">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="R" valueReference="17" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
+      <Dimension start="3"/>
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="y" valueReference="18" description="Tool-tip position y = x + R d, in {O}" causality="output" variability="continuous" initial="calculated" unit="m">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="y_dot" valueReference="19" description="Tool-tip velocity, in {O}" causality="output" variability="continuous" initial="calculated" unit="m/s">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="roll" valueReference="20" description="Roll angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="pitch" valueReference="21" description="Pitch angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="yaw" valueReference="22" description="Yaw angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Boolean name="diverged" valueReference="23" description="True once the motion escaped (non-finite state or |w| &gt; max_angular_rate); the state is the last good one" causality="output" variability="discrete" initial="calculated"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="14" dependencies=""/>
+    <Output valueReference="15" dependencies=""/>
+    <Output valueReference="16" dependencies=""/>
+    <Output valueReference="17" dependencies=""/>
+    <Output valueReference="18" dependencies=""/>
+    <Output valueReference="19" dependencies=""/>
+    <Output valueReference="20" dependencies=""/>
+    <Output valueReference="21" dependencies=""/>
+    <Output valueReference="22" dependencies=""/>
+    <Output valueReference="23" dependencies=""/>
+    <InitialUnknown valueReference="17"/>
+    <InitialUnknown valueReference="18"/>
+    <InitialUnknown valueReference="19"/>
+    <InitialUnknown valueReference="20"/>
+    <InitialUnknown valueReference="21"/>
+    <InitialUnknown valueReference="22"/>
+    <InitialUnknown valueReference="23"/>
+  </ModelStructure>
+</fmiModelDescription>
