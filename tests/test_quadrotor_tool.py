@@ -26,6 +26,7 @@ from fmi2_harness import (
     TERMINATED,
     Instance,
 )
+from fmi3_harness import FMI3_FUNCTIONS
 
 G = 9.81
 MASS = 1.0
@@ -97,7 +98,9 @@ def test_archive_holds_model_description_binary_and_documentation(plant):
     assert "<html" in page.lower() and "QuadrotorTool" in page
 
 
-def test_shared_object_exports_exactly_the_34_fmi2_cs_functions(plant):
+def test_shared_object_exports_exactly_the_fmi2_cs_and_fmi3_functions(plant):
+    # One binary serves dist/QuadrotorTool.fmu (FMI 2.0) and dist/fmi3/QuadrotorTool.fmu:
+    # the 34 fmi2 functions, the 75 fmi3 functions (different names), and nothing else.
     nm = shutil.which("nm")
     assert nm, "nm (binutils) is needed to list the exported symbols"
     listing = subprocess.run(
@@ -108,8 +111,9 @@ def test_shared_object_exports_exactly_the_34_fmi2_cs_functions(plant):
         parts = line.split()
         if len(parts) >= 2:
             symbols[parts[-1]] = parts[-2]
-    assert set(symbols) == FMI2_CS_FUNCTIONS, (
-        f"extra: {sorted(set(symbols) - FMI2_CS_FUNCTIONS)}, missing: {sorted(FMI2_CS_FUNCTIONS - set(symbols))}"
+    expected = FMI2_CS_FUNCTIONS | FMI3_FUNCTIONS
+    assert set(symbols) == expected, (
+        f"extra: {sorted(set(symbols) - expected)}, missing: {sorted(expected - set(symbols))}"
     )
     assert set(symbols.values()) == {"T"}, f"every export must be a function (T): {symbols}"
 
