@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds every FMU of the workspace into dist/<modelIdentifier>.fmu and refreshes
+# Builds every FMU of the workspace into dist/<modelIdentifier>.fmu (FMI 2.0) and
+# dist/fmi3/<modelIdentifier>.fmu (FMI 3.0, the same binary) and refreshes
 # modelDescription/ from the variable tables.
 #
 # The shared objects are linked against the glibc 2.17 symbol floor (manylinux2014: RHEL/

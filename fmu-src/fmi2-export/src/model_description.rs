@@ -199,6 +199,32 @@ pub(crate) fn unit_definitions<M>(table: &VariableTable<M>) -> String {
     xml
 }
 
+/// `<LogCategories>` and `<DefaultExperiment>` (the same elements in FMI 2.0 and 3.0);
+/// `words` puts the categories' descriptions into the version's words.
+pub(crate) fn log_categories_and_experiment<M: Model>(
+    words: impl Fn(&str) -> std::borrow::Cow<'_, str>,
+) -> String {
+    let mut xml = String::from("  <LogCategories>\n");
+    for category in Category::ALL {
+        let _ = writeln!(
+            xml,
+            "    <Category name=\"{}\" description=\"{}\"/>",
+            category.name(),
+            escape(&words(category.description()))
+        );
+    }
+    xml.push_str("  </LogCategories>\n");
+    let experiment = M::INFO.default_experiment;
+    let _ = writeln!(
+        xml,
+        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
+        format_real(experiment.start_time),
+        format_real(experiment.stop_time),
+        format_real(experiment.step_size)
+    );
+    xml
+}
+
 /// Writes the modelDescription of `M` from its variable table.
 pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription {
     let info = M::INFO;
@@ -224,25 +250,7 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
 
     xml.push_str(&unit_definitions(table));
 
-    xml.push_str("  <LogCategories>\n");
-    for category in Category::ALL {
-        let _ = writeln!(
-            xml,
-            "    <Category name=\"{}\" description=\"{}\"/>",
-            category.name(),
-            escape(category.description())
-        );
-    }
-    xml.push_str("  </LogCategories>\n");
-
-    let experiment = info.default_experiment;
-    let _ = writeln!(
-        xml,
-        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
-        format_real(experiment.start_time),
-        format_real(experiment.stop_time),
-        format_real(experiment.step_size)
-    );
+    xml.push_str(&log_categories_and_experiment::<M>(|text| text.into()));
 
     xml.push_str("  <ModelVariables>\n");
     for (vr, variable) in table.variables().iter().enumerate() {

@@ -6,10 +6,10 @@ use std::fmt::Write;
 
 use super::vocabulary::translate;
 use super::{ArrayVariable, Interface, TIME_VALUE_REFERENCE};
-use crate::logging::Category;
 use crate::model::Model;
 use crate::model_description::{
-    GENERATION_TOOL, GUID_PLACEHOLDER, escape, fingerprint, unit_definitions,
+    GENERATION_TOOL, GUID_PLACEHOLDER, escape, fingerprint, log_categories_and_experiment,
+    unit_definitions,
 };
 use crate::variables::{BaseType, Causality, Initial, Shape, VariableTable, format_real};
 
@@ -129,24 +129,7 @@ canReturnEarlyAfterIntermediateUpdate=\"false\"\n    hasEventMode=\"false\"\n   
         info.model_identifier
     );
     xml.push_str(&unit_definitions(table));
-    xml.push_str("  <LogCategories>\n");
-    for category in Category::ALL {
-        let _ = writeln!(
-            xml,
-            "    <Category name=\"{}\" description=\"{}\"/>",
-            category.name(),
-            escape(&translate(category.description()))
-        );
-    }
-    xml.push_str("  </LogCategories>\n");
-    let experiment = info.default_experiment;
-    let _ = writeln!(
-        xml,
-        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
-        format_real(experiment.start_time),
-        format_real(experiment.stop_time),
-        format_real(experiment.step_size)
-    );
+    xml.push_str(&log_categories_and_experiment::<M>(translate));
 
     xml.push_str("  <ModelVariables>\n");
     let _ = writeln!(
