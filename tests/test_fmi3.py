@@ -380,3 +380,36 @@ def test_misuse_is_refused_with_a_log_line(instances, fmus):
     assert wrong.freed and any("instantiationToken" in r.message for r in wrong.records), wrong.dump()
     events = instances(plant3, name="events", event_mode_used=True)
     assert events.freed and any("eventModeUsed" in r.message for r in events.records)
+
+
+# --------------------------------------------------------------------------------------
+# FMPy's own master (simulate_fmu reads FMI 3.0 CS)
+
+
+@pytest.mark.parametrize("name, start_values", [
+    ("QuadrotorTool", {"lambda": 9.0, "tau": [0.001, -0.002, 0.0005], "pitch_start": 0.1}),
+    ("ToolTipTrajectory", {"shape": 3, "duration": 1.5}),
+    ("Worksite", {"y": [0.01, -0.02, 0.03], "w": [0.1, 0.2, 0.3], "B_rot": 0.5}),
+])
+def test_fmpy_simulate_fmu_gives_the_fmi2_results_bit_for_bit(fmus, name, start_values):
+    from fmpy import simulate_fmu
+
+    fmi2, fmi3 = fmus[name]
+    start2 = {}
+    for key, value in start_values.items():
+        if isinstance(value, list):
+            start2.update({f"{key}[{i + 1}]": v for i, v in enumerate(value)})
+        else:
+            start2[key] = value
+    outputs3 = [u.variable.name for u in fmi3.md.outputs]
+    result3 = simulate_fmu(str(fmi3.path), stop_time=2.0, output_interval=1e-3, start_values=start_values,
+                           output=outputs3)
+    outputs2 = [v.name for v in sorted(fmi2.md.modelVariables, key=lambda v: v.valueReference)
+                if base_name(v.name) in outputs3 and v.causality == "output"]
+    result2 = simulate_fmu(str(fmi2.path), stop_time=2.0, output_interval=1e-3, start_values=start2,
+                           output=outputs2)
+    assert len(result2) == len(result3) == 2001
+    for base in outputs3:
+        column3 = np.asarray(result3[base], dtype=np.float64).reshape(len(result3), -1)
+        column2 = np.stack([np.asarray(result2[n], dtype=np.float64) for n in outputs2 if base_name(n) == base], axis=1)
+        assert np.array_equal(column3.view(np.uint64), column2.view(np.uint64)), base
