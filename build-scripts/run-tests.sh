@@ -25,8 +25,9 @@ git diff --exit-code -- modelDescription/ || {
   exit 1
 }
 
-step "glibc 2.17 floor of every binary in dist/"
+step "glibc 2.17 floor of every binary in dist/ and dist/fmi3/"
 ./build-scripts/check-glibc-floor.sh
+./build-scripts/check-glibc-floor.sh dist/fmi3
 
 step "cargo test (the C-ABI tests load the shared objects just built)"
 cargo test --workspace --locked --release
