@@ -7,7 +7,8 @@
 //! header's type; the callback struct must have the header's fields, size, alignment and
 //! offsets; the status and kind enums the header's values. The `const` items fail the build
 //! on any difference. The macro is instantiated in this test binary, never in a shipped
-//! library: `fmi-sys` would add its exported `callback_log` symbol to it.
+//! library: `fmi-sys` would add its exported `callback_log` symbol to it. The second part
+//! does the same for the FMI 3.0 front end (`export_fmi3!`) against `fmi3Functions.h`.
 
 use std::ffi::{CStr, c_char, c_int, c_uint, c_void};
 use std::mem::{align_of, offset_of, size_of};
@@ -234,4 +235,153 @@ fn types_platform_and_version_are_the_header_macros() {
     };
     assert_eq!(ours_platform, platform);
     assert_eq!(ours_version, version);
+}
+
+// ----- FMI 3.0: the same binary's fmi3 functions against fmi-sys's bindgen of fmi3Functions.h
+
+use fmi_sys::fmi3 as header3;
+use fmi2_export::fmi3::ffi as ffi3;
+
+fmi2_export::export_fmi3!(quadtool_fmus::plant::QuadrotorTool);
+
+// fmi3Int8 and fmi3UInt8: one of them is `c_char`, listed above.
+#[cfg(not(any(target_arch = "aarch64", target_arch = "arm")))]
+identical!(u8);
+#[cfg(any(target_arch = "aarch64", target_arch = "arm"))]
+identical!(i8);
+identical!(f32, i16, u16, i64, u64);
+
+/// `fmi3Boolean` and `fmi3Clock` are C `bool`; the layer takes them as a byte (`u8`), the
+/// same size, alignment and register class, so that a byte other than 0 or 1 from an
+/// importer is refused instead of being undefined behaviour in Rust.
+impl SameAbi<bool> for u8 {}
+
+same_abi_functions! {
+    (A1 B1, A2 B2, A3 B3, A4 B4, A5 B5, A6 B6, A7 B7, A8 B8)
+    (A1 B1, A2 B2, A3 B3, A4 B4, A5 B5, A6 B6, A7 B7, A8 B8, A9 B9)
+    (A1 B1, A2 B2, A3 B3, A4 B4, A5 B5, A6 B6, A7 B7, A8 B8, A9 B9, A10 B10)
+    (A1 B1, A2 B2, A3 B3, A4 B4, A5 B5, A6 B6, A7 B7, A8 B8, A9 B9, A10 B10, A11 B11, A12 B12)
+}
+
+const _: () = {
+    same_type::<ffi3::Instance, header3::fmi3Instance>();
+    same_type::<ffi3::InstanceEnvironment, header3::fmi3InstanceEnvironment>();
+    same_type::<ffi3::FmuState, header3::fmi3FMUState>();
+    same_type::<ffi3::ValueReference, header3::fmi3ValueReference>();
+    same_type::<ffi3::Float64, header3::fmi3Float64>();
+    same_type::<ffi3::Int32, header3::fmi3Int32>();
+    same_type::<ffi3::FmiString, header3::fmi3String>();
+    same_type::<ffi3::Byte, header3::fmi3Byte>();
+    same_abi::<ffi3::Boolean, header3::fmi3Boolean>(&0);
+    same_abi::<ffi3::LogMessageCallback, header3::fmi3LogMessageCallback>(&None);
+    same_abi::<ffi3::IntermediateUpdateCallback, header3::fmi3IntermediateUpdateCallback>(&None);
+    same_abi::<ffi3::ClockUpdateCallback, header3::fmi3ClockUpdateCallback>(&None);
+    same_abi::<ffi3::PreemptionCallback, header3::fmi3LockPreemptionCallback>(&None);
+    same_abi::<ffi3::PreemptionCallback, header3::fmi3UnlockPreemptionCallback>(&None);
+    assert!(size_of::<header3::fmi3Status>() == size_of::<ffi3::Status>());
+    assert!(header3::fmi3Status_fmi3OK as ffi3::Status == 0);
+    assert!(
+        header3::fmi3Status_fmi3Discard as ffi3::Status == ffi::Status::Discard as ffi3::Status
+    );
+    assert!(header3::fmi3Status_fmi3Error as ffi3::Status == ffi::Status::Error as ffi3::Status);
+};
+
+/// Proves each listed fmi3 export against its header type and lists the names proven.
+macro_rules! fmi3_exports_match_header {
+    ($($function:ident: $header_type:ident($($argument:tt),*);)*) => {
+        $(
+            const _: () = same_abi::<_, header3::$header_type>(&Some(
+                fmi3_functions::$function as unsafe extern "C" fn($($argument),*) -> _,
+            ));
+        )*
+        /// The fmi3 exports whose signatures are proven above, in the header's order.
+        const PROVEN_FMI3_EXPORTS: &[&str] = &[$(stringify!($function)),*];
+    };
+}
+
+fmi3_exports_match_header! {
+    fmi3GetVersion: fmi3GetVersionTYPE();
+    fmi3SetDebugLogging: fmi3SetDebugLoggingTYPE(_, _, _, _);
+    fmi3InstantiateModelExchange: fmi3InstantiateModelExchangeTYPE(_, _, _, _, _, _, _);
+    fmi3InstantiateCoSimulation: fmi3InstantiateCoSimulationTYPE(_, _, _, _, _, _, _, _, _, _, _, _);
+    fmi3InstantiateScheduledExecution: fmi3InstantiateScheduledExecutionTYPE(_, _, _, _, _, _, _, _, _, _);
+    fmi3FreeInstance: fmi3FreeInstanceTYPE(_);
+    fmi3EnterInitializationMode: fmi3EnterInitializationModeTYPE(_, _, _, _, _, _);
+    fmi3ExitInitializationMode: fmi3ExitInitializationModeTYPE(_);
+    fmi3EnterEventMode: fmi3EnterEventModeTYPE(_);
+    fmi3Terminate: fmi3TerminateTYPE(_);
+    fmi3Reset: fmi3ResetTYPE(_);
+    fmi3GetFloat32: fmi3GetFloat32TYPE(_, _, _, _, _);
+    fmi3GetFloat64: fmi3GetFloat64TYPE(_, _, _, _, _);
+    fmi3GetInt8: fmi3GetInt8TYPE(_, _, _, _, _);
+    fmi3GetUInt8: fmi3GetUInt8TYPE(_, _, _, _, _);
+    fmi3GetInt16: fmi3GetInt16TYPE(_, _, _, _, _);
+    fmi3GetUInt16: fmi3GetUInt16TYPE(_, _, _, _, _);
+    fmi3GetInt32: fmi3GetInt32TYPE(_, _, _, _, _);
+    fmi3GetUInt32: fmi3GetUInt32TYPE(_, _, _, _, _);
+    fmi3GetInt64: fmi3GetInt64TYPE(_, _, _, _, _);
+    fmi3GetUInt64: fmi3GetUInt64TYPE(_, _, _, _, _);
+    fmi3GetBoolean: fmi3GetBooleanTYPE(_, _, _, _, _);
+    fmi3GetString: fmi3GetStringTYPE(_, _, _, _, _);
+    fmi3GetBinary: fmi3GetBinaryTYPE(_, _, _, _, _, _);
+    fmi3GetClock: fmi3GetClockTYPE(_, _, _, _);
+    fmi3SetFloat32: fmi3SetFloat32TYPE(_, _, _, _, _);
+    fmi3SetFloat64: fmi3SetFloat64TYPE(_, _, _, _, _);
+    fmi3SetInt8: fmi3SetInt8TYPE(_, _, _, _, _);
+    fmi3SetUInt8: fmi3SetUInt8TYPE(_, _, _, _, _);
+    fmi3SetInt16: fmi3SetInt16TYPE(_, _, _, _, _);
+    fmi3SetUInt16: fmi3SetUInt16TYPE(_, _, _, _, _);
+    fmi3SetInt32: fmi3SetInt32TYPE(_, _, _, _, _);
+    fmi3SetUInt32: fmi3SetUInt32TYPE(_, _, _, _, _);
+    fmi3SetInt64: fmi3SetInt64TYPE(_, _, _, _, _);
+    fmi3SetUInt64: fmi3SetUInt64TYPE(_, _, _, _, _);
+    fmi3SetBoolean: fmi3SetBooleanTYPE(_, _, _, _, _);
+    fmi3SetString: fmi3SetStringTYPE(_, _, _, _, _);
+    fmi3SetBinary: fmi3SetBinaryTYPE(_, _, _, _, _, _);
+    fmi3SetClock: fmi3SetClockTYPE(_, _, _, _);
+    fmi3GetNumberOfVariableDependencies: fmi3GetNumberOfVariableDependenciesTYPE(_, _, _);
+    fmi3GetVariableDependencies: fmi3GetVariableDependenciesTYPE(_, _, _, _, _, _, _);
+    fmi3GetFMUState: fmi3GetFMUStateTYPE(_, _);
+    fmi3SetFMUState: fmi3SetFMUStateTYPE(_, _);
+    fmi3FreeFMUState: fmi3FreeFMUStateTYPE(_, _);
+    fmi3SerializedFMUStateSize: fmi3SerializedFMUStateSizeTYPE(_, _, _);
+    fmi3SerializeFMUState: fmi3SerializeFMUStateTYPE(_, _, _, _);
+    fmi3DeserializeFMUState: fmi3DeserializeFMUStateTYPE(_, _, _, _);
+    fmi3GetDirectionalDerivative: fmi3GetDirectionalDerivativeTYPE(_, _, _, _, _, _, _, _, _);
+    fmi3GetAdjointDerivative: fmi3GetAdjointDerivativeTYPE(_, _, _, _, _, _, _, _, _);
+    fmi3EnterConfigurationMode: fmi3EnterConfigurationModeTYPE(_);
+    fmi3ExitConfigurationMode: fmi3ExitConfigurationModeTYPE(_);
+    fmi3GetIntervalDecimal: fmi3GetIntervalDecimalTYPE(_, _, _, _, _);
+    fmi3GetIntervalFraction: fmi3GetIntervalFractionTYPE(_, _, _, _, _, _);
+    fmi3GetShiftDecimal: fmi3GetShiftDecimalTYPE(_, _, _, _);
+    fmi3GetShiftFraction: fmi3GetShiftFractionTYPE(_, _, _, _, _);
+    fmi3SetIntervalDecimal: fmi3SetIntervalDecimalTYPE(_, _, _, _);
+    fmi3SetIntervalFraction: fmi3SetIntervalFractionTYPE(_, _, _, _, _);
+    fmi3SetShiftDecimal: fmi3SetShiftDecimalTYPE(_, _, _, _);
+    fmi3SetShiftFraction: fmi3SetShiftFractionTYPE(_, _, _, _, _);
+    fmi3EvaluateDiscreteStates: fmi3EvaluateDiscreteStatesTYPE(_);
+    fmi3UpdateDiscreteStates: fmi3UpdateDiscreteStatesTYPE(_, _, _, _, _, _, _);
+    fmi3EnterContinuousTimeMode: fmi3EnterContinuousTimeModeTYPE(_);
+    fmi3CompletedIntegratorStep: fmi3CompletedIntegratorStepTYPE(_, _, _, _);
+    fmi3SetTime: fmi3SetTimeTYPE(_, _);
+    fmi3SetContinuousStates: fmi3SetContinuousStatesTYPE(_, _, _);
+    fmi3GetContinuousStateDerivatives: fmi3GetContinuousStateDerivativesTYPE(_, _, _);
+    fmi3GetEventIndicators: fmi3GetEventIndicatorsTYPE(_, _, _);
+    fmi3GetContinuousStates: fmi3GetContinuousStatesTYPE(_, _, _);
+    fmi3GetNominalsOfContinuousStates: fmi3GetNominalsOfContinuousStatesTYPE(_, _, _);
+    fmi3GetNumberOfEventIndicators: fmi3GetNumberOfEventIndicatorsTYPE(_, _);
+    fmi3GetNumberOfContinuousStates: fmi3GetNumberOfContinuousStatesTYPE(_, _);
+    fmi3EnterStepMode: fmi3EnterStepModeTYPE(_);
+    fmi3GetOutputDerivatives: fmi3GetOutputDerivativesTYPE(_, _, _, _, _, _);
+    fmi3DoStep: fmi3DoStepTYPE(_, _, _, _, _, _, _, _);
+    fmi3ActivateModelPartition: fmi3ActivateModelPartitionTYPE(_, _, _);
+}
+
+#[test]
+fn every_function_of_fmi3_functions_h_is_proven() {
+    // fmi3FunctionTypes.h declares 75 function types; each is listed once above.
+    let mut names = PROVEN_FMI3_EXPORTS.to_vec();
+    names.sort_unstable();
+    names.dedup();
+    assert_eq!(names.len(), 75);
 }

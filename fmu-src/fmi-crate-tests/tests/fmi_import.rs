@@ -702,7 +702,7 @@ fn the_tracker_refuses_d3_zero_then_accepts_a_fixed_d3() {
 }
 
 #[test]
-fn every_shipped_binary_exports_the_34_functions_and_nothing_of_fmi_sys() {
+fn every_shipped_binary_exports_the_34_fmi2_and_75_fmi3_functions_and_nothing_of_fmi_sys() {
     for id in FMU_IDS {
         let fmu = import(id);
         let library = fmu
