@@ -185,8 +185,8 @@ unsafe fn instance<'a, M: Model>(
             Status::Error,
             Category::StatusError,
             &format!(
-                "{function}: this component was instantiated from another FMU or another FMI version, not from {} (GUID {identity}); \
-                 pass each FMU its own instances",
+                "{function}: this component was instantiated from another FMU, not from {} (GUID {identity}), \
+                 or through the other FMI version's functions; pass each FMU its own instances",
                 M::INFO.model_identifier,
             ),
         );

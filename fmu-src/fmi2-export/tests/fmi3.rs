@@ -330,9 +330,7 @@ fn the_instantiation_token_event_mode_and_the_other_front_end_are_checked() {
         let (status, _, message) = common::last(&fmi2_lines);
         assert_eq!(status, fmi2_export::ffi::Status::Error);
         assert!(
-            message.contains(
-                "fmi3Reset: this component was instantiated from another FMU or another FMI version"
-            ),
+            message.contains("fmi3Reset: this component was instantiated from another FMU"),
             "logged through the instance's own (FMI 2.0) logger: {message}"
         );
         let fmi3 = initialized(&lines);
@@ -341,7 +339,7 @@ fn the_instantiation_token_event_mode_and_the_other_front_end_are_checked() {
             ERROR
         );
         assert!(
-            logged(&lines, "another FMU or another FMI version"),
+            logged(&lines, "or through the other FMI version's functions"),
             "{lines:?}"
         );
         free(fmi3);
