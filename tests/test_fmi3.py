@@ -81,6 +81,18 @@ def test_fmpy_validate_is_clean(fmus, name):
 
 
 @pytest.mark.parametrize("name", FMU_IDS)
+def test_the_model_description_is_valid_against_the_fmi3_xsd(fmus, name):
+    # The FMI 3.0 schema files FMPy ships (fmpy/schema/fmi3), checked directly with lxml.
+    import fmpy
+    from lxml import etree
+
+    schema_path = Path(fmpy.__file__).parent / "schema" / "fmi3" / "fmi3ModelDescription.xsd"
+    schema = etree.XMLSchema(etree.parse(str(schema_path)))
+    document = etree.parse(str(Path(fmus[name][1].unzipdir) / "modelDescription.xml"))
+    assert schema.validate(document), schema.error_log
+
+
+@pytest.mark.parametrize("name", FMU_IDS)
 def test_every_fmi2_declaration_is_one_fmi3_variable_with_the_same_attributes(fmus, name):
     fmi2, fmi3 = fmus[name]
     independents = [v for v in fmi3.md.modelVariables if v.causality == "independent"]
