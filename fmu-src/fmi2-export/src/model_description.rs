@@ -209,40 +209,10 @@ fn write_unknown<M: Model>(
     xml.push_str("/>\n");
 }
 
-/// Writes the modelDescription of `M` from its variable table.
-pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription {
-    let info = M::INFO;
-    let defaults = M::new();
-    let mut xml = String::with_capacity(64 * 1024);
-    let _ = write!(
-        xml,
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-<fmiModelDescription\n  fmiVersion=\"2.0\"\n  modelName=\"{id}\"\n  guid=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
-generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"{}\">\n",
-        escape(info.description),
-        env!("CARGO_PKG_VERSION"),
-        M::MODEL_EXCHANGE.map_or(0, |me| me.event_indicator_count),
-        id = info.model_identifier,
-    );
-    let provides_directional_derivative = M::DIRECTIONAL_DERIVATIVE.is_some();
-    if M::MODEL_EXCHANGE.is_some() {
-        let _ = write!(
-            xml,
-            "  <ModelExchange\n    modelIdentifier=\"{}\"\n    completedIntegratorStepNotNeeded=\"true\"\n    \
-canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
-canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"{provides_directional_derivative}\"/>\n",
-            info.model_identifier
-        );
-    }
-    let _ = write!(
-        xml,
-        "  <CoSimulation\n    modelIdentifier=\"{}\"\n    canHandleVariableCommunicationStepSize=\"true\"\n    \
-canInterpolateInputs=\"false\"\n    maxOutputDerivativeOrder=\"0\"\n    canRunAsynchronuously=\"false\"\n    \
-canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
-canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"{provides_directional_derivative}\"/>\n",
-        info.model_identifier
-    );
-
+/// `<UnitDefinitions>` of every unit the table uses, with their display units (the same in
+/// FMI 2.0 and 3.0).
+pub(crate) fn unit_definitions<M>(table: &VariableTable<M>) -> String {
+    let mut xml = String::new();
     let mut units: Vec<&str> = table.variables().iter().filter_map(|v| v.unit).collect();
     units.sort_unstable();
     units.dedup();
@@ -281,19 +251,25 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
         xml.push_str("    </Unit>\n");
     }
     xml.push_str("  </UnitDefinitions>\n");
+    xml
+}
 
-    xml.push_str("  <LogCategories>\n");
+/// `<LogCategories>` and `<DefaultExperiment>` (the same elements in FMI 2.0 and 3.0);
+/// `words` puts the categories' descriptions into the version's words.
+pub(crate) fn log_categories_and_experiment<M: Model>(
+    words: impl Fn(&str) -> std::borrow::Cow<'_, str>,
+) -> String {
+    let mut xml = String::from("  <LogCategories>\n");
     for category in Category::ALL {
         let _ = writeln!(
             xml,
             "    <Category name=\"{}\" description=\"{}\"/>",
             category.name(),
-            escape(category.description())
+            escape(&words(category.description()))
         );
     }
     xml.push_str("  </LogCategories>\n");
-
-    let experiment = info.default_experiment;
+    let experiment = M::INFO.default_experiment;
     let _ = writeln!(
         xml,
         "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
@@ -301,6 +277,46 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
         format_real(experiment.stop_time),
         format_real(experiment.step_size)
     );
+    xml
+}
+
+/// Writes the modelDescription of `M` from its variable table.
+pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription {
+    let info = M::INFO;
+    let defaults = M::new();
+    let mut xml = String::with_capacity(64 * 1024);
+    let _ = write!(
+        xml,
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+<fmiModelDescription\n  fmiVersion=\"2.0\"\n  modelName=\"{id}\"\n  guid=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
+generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"{}\">\n",
+        escape(info.description),
+        env!("CARGO_PKG_VERSION"),
+        M::MODEL_EXCHANGE.map_or(0, |me| me.event_indicator_count),
+        id = info.model_identifier,
+    );
+    let provides_directional_derivative = M::DIRECTIONAL_DERIVATIVE.is_some();
+    if M::MODEL_EXCHANGE.is_some() {
+        let _ = write!(
+            xml,
+            "  <ModelExchange\n    modelIdentifier=\"{}\"\n    completedIntegratorStepNotNeeded=\"true\"\n    \
+canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
+canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"{provides_directional_derivative}\"/>\n",
+            info.model_identifier
+        );
+    }
+    let _ = write!(
+        xml,
+        "  <CoSimulation\n    modelIdentifier=\"{}\"\n    canHandleVariableCommunicationStepSize=\"true\"\n    \
+canInterpolateInputs=\"false\"\n    maxOutputDerivativeOrder=\"0\"\n    canRunAsynchronuously=\"false\"\n    \
+canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
+canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"{provides_directional_derivative}\"/>\n",
+        info.model_identifier
+    );
+
+    xml.push_str(&unit_definitions(table));
+
+    xml.push_str(&log_categories_and_experiment::<M>(|text| text.into()));
 
     let pairs = state_derivative_pairs(table);
     xml.push_str("  <ModelVariables>\n");
