@@ -17,6 +17,7 @@ use serde::Serialize;
 pub mod closed_loop;
 pub mod plant;
 pub mod rotator;
+pub mod rotor_mixer;
 pub mod so3;
 pub mod tracker;
 pub mod trajectory;
