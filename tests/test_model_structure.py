@@ -29,6 +29,18 @@ PARAMETER_SETS = {
     ],
     "ToolTipTrajectory": [{}, {"shape": 3}, {"shape": 2}],
     "Worksite": [{}, {"B_rot": 0.1, "y_s[3]": 0.02}, {"K": 0.0}],
+    # At the operating point lambda_d = 0.77, tau_d = (0.81, 0.08, -0.72) the rotors would be at
+    # (-12.32, 9.86, -9.77, 13.00) N without limits. With motor_time_constant 0 the outputs are
+    # the allocation: inside, and a move of lambda_d, tau_d[1] or tau_d[2] saturates; saturated,
+    # and a move of tau_d[3] does not; yaw given up; roll and pitch scaled.
+    "RotorMixer": [
+        {},
+        {"motor_time_constant": 0.0, "f_min": -1e3, "f_max": 1e3},
+        {"motor_time_constant": 0.0, "f_min": -12.33, "f_max": 13.01},
+        {"motor_time_constant": 0.0, "f_min": -12.33, "f_max": 12.99},
+        {"motor_time_constant": 0.0, "f_min": -2.0, "f_max": 2.0},
+        {"motor_time_constant": 0.0, "f_min": -1.0, "f_max": 1.0},
+    ],
 }
 
 ROLL, PITCH, YAW = 0.3, -0.4, 0.8
@@ -57,6 +69,7 @@ def declared(fmu) -> set[tuple[str, str]]:
 def measured(fmu, new_instance, parameters: dict) -> set[tuple[str, str]]:
     inputs = [v.name for v in fmu.select(causality="input")]
     outputs = [v.name for v in fmu.select(causality="output") if v.type == "Real"]
+    flags = [v.name for v in fmu.select(causality="output") if v.type == "Boolean"]
     instance = new_instance(fmu)
     assert instance.setup_experiment() == OK
     for name, value in parameters.items():
@@ -72,13 +85,24 @@ def measured(fmu, new_instance, parameters: dict) -> set[tuple[str, str]]:
         assert instance.set_real(list(point), list(point.values())) == OK
     before = instance.real(outputs)
     assert all(math.isfinite(x) for x in before)
+    flags_before = booleans(instance, flags)
     pairs = set()
     for name in inputs:
         assert instance.set_real([name], [point[name] + 0.1]) == OK
         after = instance.real(outputs)
+        flags_after = booleans(instance, flags)
         assert instance.set_real([name], [point[name]]) == OK
         pairs |= {(output, name) for output, x, y in zip(outputs, before, after) if x != y}
+        pairs |= {(flag, name) for flag, x, y in zip(flags, flags_before, flags_after) if x != y}
     return pairs
+
+
+def booleans(instance, names: list[str]) -> list[bool]:
+    if not names:
+        return []
+    status, values = instance.get_boolean(names)
+    assert status == OK, instance.log.dump()
+    return values
 
 
 @pytest.mark.parametrize("name", sorted(PARAMETER_SETS))

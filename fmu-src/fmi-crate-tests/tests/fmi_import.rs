@@ -1,4 +1,4 @@
-//! The five `dist/*.fmu`, imported and run by the `fmi` crate (rust-fmi), an importer this
+//! The six `dist/*.fmu`, imported and run by the `fmi` crate (rust-fmi), an importer this
 //! project did not write: its unzipping, its modelDescription parser, its C logger
 //! (`logger.c`, `vsnprintf`) and its reading of every status.
 

@@ -6,13 +6,14 @@ use std::sync::Arc;
 use crate::library::{Library, LoadMode};
 use crate::model_description::ModelDescription;
 
-/// The model identifiers of the project's five FMUs.
-pub const FMU_IDS: [&str; 5] = [
+/// The model identifiers of the project's six FMUs.
+pub const FMU_IDS: [&str; 6] = [
     "QuadrotorTool",
     "ToolTipTracker",
     "ToolRotator",
     "ToolTipTrajectory",
     "Worksite",
+    "RotorMixer",
 ];
 
 /// What to do when the binaries are missing.
@@ -88,7 +89,7 @@ impl Fmu {
         Self::load(id).unwrap_or_else(|e| panic!("{e}"))
     }
 
-    /// All five, for tests parametrized over the FMUs.
+    /// All six, for tests parametrized over the FMUs.
     pub fn all() -> Vec<Arc<Fmu>> {
         FMU_IDS.iter().map(|id| Self::expect(id)).collect()
     }

@@ -99,3 +99,8 @@ fn fuzz_tool_tip_trajectory() {
 fn fuzz_worksite() {
     fuzz_one(FMU_IDS[4]);
 }
+
+#[test]
+fn fuzz_rotor_mixer() {
+    fuzz_one(FMU_IDS[5]);
+}

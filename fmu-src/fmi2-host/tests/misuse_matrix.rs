@@ -1,4 +1,4 @@
-//! The misuse matrix (docs/misuse-matrix.md): one test per row, each over all five FMUs,
+//! The misuse matrix (docs/misuse-matrix.md): one test per row, each over all six FMUs,
 //! through the real C ABI of the built shared objects. Each asserts the status, that the
 //! reason was logged (category, `"%s"` format, key phrases of the message), and where it
 //! matters that nothing was changed and the instance is still usable.
@@ -63,7 +63,7 @@ fn every_call_in_every_wrong_state_is_refused() {
             }
         }
     }
-    println!("{refused} wrong-state calls refused over the five FMUs");
+    println!("{refused} wrong-state calls refused over the six FMUs");
     // 67 (function, state) pairs that FMI 2.0 forbids, for each FMU.
     assert_eq!(refused, 5 * 67);
 }
@@ -967,7 +967,7 @@ fn out_of_range_parameters_are_refused_at_initialization() {
 /// variable and the bound, with the old value kept; initialization then succeeds.
 #[test]
 fn parameters_outside_their_declared_range_are_refused_when_set() {
-    let cases: [(&str, &str, f64, &str); 4] = [
+    let cases: [(&str, &str, f64, &str); 5] = [
         (
             "QuadrotorTool",
             "m",
@@ -991,6 +991,12 @@ fn parameters_outside_their_declared_range_are_refused_when_set() {
             "K",
             -1.0,
             "fmi2SetReal: value[0]: K (value reference 0) = -1 is below its minimum 0",
+        ),
+        (
+            "RotorMixer",
+            "arm_length",
+            -1.0,
+            "fmi2SetReal: value[0]: arm_length (value reference 0) = -1 is below its minimum 0",
         ),
     ];
     for (id, name, value, phrase) in cases {

@@ -1,4 +1,4 @@
-//! Many instances on many threads: 64 instances of the five FMUs spread over 8 threads give
+//! Many instances on many threads: 64 instances of the six FMUs spread over 8 threads give
 //! results bit-identical to running them one after another.
 
 mod common;
@@ -89,12 +89,12 @@ fn sixty_four_instances_on_eight_threads_match_one_after_another_bit_for_bit() {
         assert!(
             a.bit_identical(b),
             "instance {k} ({}) differs between the sequential and the threaded run",
-            FMU_IDS[k % 5]
+            FMU_IDS[k % FMU_IDS.len()]
         );
         assert_eq!(a.hash(), b.hash());
     }
     // Distinct seeds give distinct runs: the comparison is not between empty trajectories.
-    assert_ne!(sequential[0].hash(), sequential[5].hash());
+    assert_ne!(sequential[0].hash(), sequential[FMU_IDS.len()].hash());
     println!(
         "{INSTANCES} instances ({} per FMU) x {} steps of 1 ms on {THREADS} threads: {samples} output samples bit-identical \
          to the sequential run; {} fmi2DoStep calls (each with an fmi2SetReal and an fmi2GetReal); sequential {:.2} s, threaded {:.2} s",

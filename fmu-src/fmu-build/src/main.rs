@@ -15,6 +15,7 @@ use fmi2_export::variables::Variable;
 use fmi2_export::{Fmu, Model};
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;
+use quadtool_fmus::rotor_mixer::RotorMixer;
 use quadtool_fmus::tracker::ToolTipTracker;
 use quadtool_fmus::trajectory::ToolTipTrajectory;
 use quadtool_fmus::worksite::Worksite;
@@ -44,6 +45,7 @@ fn entries() -> Vec<Entry> {
         entry::<ToolRotator>(),
         entry::<ToolTipTrajectory>(),
         entry::<Worksite>(),
+        entry::<RotorMixer>(),
     ]
 }
 

@@ -155,24 +155,36 @@ impl MixerParameters {
         let inside = |f: &Vector4<f64>| f.iter().all(|&f_i| (low..=high).contains(&f_i));
 
         let full = thrust_part + roll_pitch + yaw;
-        let (commanded, give_up) = if inside(&full) {
-            (full, GiveUp::Nothing)
+        let (commanded, give_up, thrust_kept, torque_kept) = if inside(&full) {
+            (full, GiveUp::Nothing, thrust, *torque)
         } else if inside(&(thrust_part + roll_pitch)) {
             let base = thrust_part + roll_pitch;
             let kept = largest_fraction(&base, &yaw, low, high);
-            (base + yaw * kept, GiveUp::Yaw { kept })
+            let torque_kept = Vector3::new(torque[0], torque[1], kept * torque[2]);
+            (base + yaw * kept, GiveUp::Yaw { kept }, thrust, torque_kept)
         } else if (low..=high).contains(&(thrust / 4.0)) {
             let kept = largest_fraction(&thrust_part, &roll_pitch, low, high);
-            (thrust_part + roll_pitch * kept, GiveUp::RollPitch { kept })
-        } else {
+            let torque_kept = Vector3::new(kept * torque[0], kept * torque[1], 0.0);
             (
-                Vector4::repeat(thrust.clamp(4.0 * low, 4.0 * high) / 4.0),
+                thrust_part + roll_pitch * kept,
+                GiveUp::RollPitch { kept },
+                thrust,
+                torque_kept,
+            )
+        } else {
+            let clamped = thrust.clamp(4.0 * low, 4.0 * high);
+            (
+                Vector4::repeat(clamped / 4.0),
                 GiveUp::Thrust,
+                clamped,
+                Vector3::zeros(),
             )
         };
         Allocation {
-            thrust: commanded.map(|f_i| f_i.clamp(low, high)),
+            rotor_thrust: commanded.map(|f_i| f_i.clamp(low, high)),
             give_up,
+            thrust_kept,
+            torque_kept,
         }
     }
 
@@ -222,8 +234,12 @@ pub enum GiveUp {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Allocation {
     /// `f_c`, N, each in `[f_min, f_max]`.
-    pub thrust: Vector4<f64>,
+    pub rotor_thrust: Vector4<f64>,
     pub give_up: GiveUp,
+    /// The thrust (N) and torque (N m) kept of the command, which `M f_c` delivers up to
+    /// round-off: each depends on the commands the give-up order makes it depend on.
+    pub thrust_kept: f64,
+    pub torque_kept: Vector3<f64>,
 }
 
 impl Allocation {
@@ -303,7 +319,7 @@ mod tests {
                 continue;
             }
             checked += 1;
-            let (lambda, tau) = p.delivered(&allocation.thrust);
+            let (lambda, tau) = p.delivered(&allocation.rotor_thrust);
             assert!((lambda - thrust).abs() <= 8.0 * f64::EPSILON * 24.0);
             assert!((tau - torque).amax() <= 8.0 * f64::EPSILON * 24.0);
             worst = worst
@@ -319,14 +335,14 @@ mod tests {
         let p = MixerParameters::default();
         let allocation = p.allocate(9.81, &Vector3::zeros());
         assert_eq!(allocation.give_up, GiveUp::Nothing);
-        assert_eq!(allocation.thrust, Vector4::repeat(9.81 / 4.0));
+        assert_eq!(allocation.rotor_thrust, Vector4::repeat(9.81 / 4.0));
     }
 
     /// Checks that `allocation` keeps exactly the fraction it reports: the rotors deliver the
     /// thrust, the kept torques, and one rotor sits on a limit (the fraction is the largest).
     fn assert_on_limit(p: &MixerParameters, allocation: &Allocation) {
         let on_limit = allocation
-            .thrust
+            .rotor_thrust
             .iter()
             .any(|&f| (f - p.f_min).abs() <= 1e-12 || (f - p.f_max).abs() <= 1e-12);
         assert!(on_limit, "{allocation:?}");
@@ -342,7 +358,7 @@ mod tests {
         };
         assert!(kept > 0.0 && kept < 1.0);
         assert_on_limit(&p, &allocation);
-        let (lambda, tau) = p.delivered(&allocation.thrust);
+        let (lambda, tau) = p.delivered(&allocation.rotor_thrust);
         assert!((lambda - thrust).abs() <= 1e-14);
         assert!((tau.xy() - torque.xy()).amax() <= 1e-14);
         assert!((tau[2] - kept * torque[2]).abs() <= 1e-14);
@@ -361,7 +377,7 @@ mod tests {
         };
         assert!(kept > 0.0 && kept < 1.0);
         assert_on_limit(&p, &allocation);
-        let (lambda, tau) = p.delivered(&allocation.thrust);
+        let (lambda, tau) = p.delivered(&allocation.rotor_thrust);
         assert!((lambda - thrust).abs() <= 1e-14);
         assert!((tau.xy() - kept * torque.xy()).amax() <= 1e-14);
         assert!(tau[2].abs() <= 1e-15);
@@ -375,10 +391,10 @@ mod tests {
         let torque = Vector3::new(0.5, 0.5, 0.05);
         let up = p.allocate(30.0, &torque);
         assert_eq!(up.give_up, GiveUp::Thrust);
-        assert_eq!(up.thrust, Vector4::repeat(p.f_max));
+        assert_eq!(up.rotor_thrust, Vector4::repeat(p.f_max));
         let down = p.allocate(-4.5, &torque);
         assert_eq!(down.give_up, GiveUp::Thrust);
-        assert_eq!(down.thrust, Vector4::repeat(p.f_min));
+        assert_eq!(down.rotor_thrust, Vector4::repeat(p.f_min));
     }
 
     #[test]
@@ -391,9 +407,19 @@ mod tests {
             let allocation = p.allocate(thrust, &torque);
             assert!(
                 allocation
-                    .thrust
+                    .rotor_thrust
                     .iter()
                     .all(|&f| (p.f_min..=p.f_max).contains(&f))
+            );
+            // What the rotors deliver is what the allocation says it kept.
+            let (lambda, tau) = p.delivered(&allocation.rotor_thrust);
+            assert!(
+                (lambda - allocation.thrust_kept).abs() <= 1e-13,
+                "{allocation:?}"
+            );
+            assert!(
+                (tau - allocation.torque_kept).amax() <= 1e-13,
+                "{allocation:?}"
             );
             assert_eq!(allocation, p.allocate(thrust, &torque));
         }

@@ -8,6 +8,7 @@ mod common;
 
 pub mod plant;
 pub mod rotator;
+pub mod rotor_mixer;
 pub mod tracker;
 pub mod trajectory;
 pub mod worksite;

@@ -7,6 +7,7 @@ use fmi2_export::variables::{Access, Causality, Variable};
 use fmi2_export::{Fmu, Model};
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;
+use quadtool_fmus::rotor_mixer::RotorMixer;
 use quadtool_fmus::tracker::ToolTipTracker;
 use quadtool_fmus::trajectory::ToolTipTrajectory;
 use quadtool_fmus::worksite::Worksite;
@@ -68,8 +69,10 @@ fn every_declared_range_is_the_models_own() {
         bounded_parameters_are_refused_outside_their_range::<ToolRotator>(),
         bounded_parameters_are_refused_outside_their_range::<ToolTipTrajectory>(),
         bounded_parameters_are_refused_outside_their_range::<Worksite>(),
+        bounded_parameters_are_refused_outside_their_range::<RotorMixer>(),
     ];
     // m, g, max_angular_rate, max_internal_step | m, g, k, b, alpha, beta | axis, theta_max,
-    // omega_ratio, m, g, alpha, beta | shape, radius | K, B, B_rot
-    assert_eq!(counts, [4, 6, 7, 2, 3]);
+    // omega_ratio, m, g, alpha, beta | shape, radius | K, B, B_rot | arm_length,
+    // yaw_coefficient, motor_time_constant
+    assert_eq!(counts, [4, 6, 7, 2, 3, 3]);
 }

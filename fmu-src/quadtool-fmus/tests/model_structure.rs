@@ -12,6 +12,7 @@ use fmi2_export::{Fmu, Model};
 use nalgebra::Rotation3;
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;
+use quadtool_fmus::rotor_mixer::RotorMixer;
 use quadtool_fmus::tracker::ToolTipTracker;
 use quadtool_fmus::trajectory::ToolTipTrajectory;
 use quadtool_fmus::worksite::Worksite;
@@ -197,4 +198,40 @@ fn tool_tip_trajectory_outputs_depend_on_no_input() {
 #[test]
 fn worksite_structure_holds_with_rotational_friction() {
     assert_true::<Worksite>(&[&[], &[("B_rot", 0.1), ("y_s[3]", 0.02)], &[("K", 0.0)]]);
+}
+
+#[test]
+fn rotor_mixer_outputs_depend_on_the_inputs_without_motor_lag() {
+    assert_true::<RotorMixer>(&[
+        // T_m > 0: every output but saturated follows the rotor state.
+        &[],
+        // T_m = 0, inside the limits: the allocation M⁻¹ of the inputs.
+        &[
+            ("motor_time_constant", 0.0),
+            ("f_min", -1e3),
+            ("f_max", 1e3),
+        ],
+        // T_m = 0, each give-up stage at the operating point (lambda_d = -0.58,
+        // tau_d = (0.30, 0.36, 0.42): rotors at (6.6, -8.0, 6.4, -5.6) N without limits).
+        // Inside, but a move of any input saturates:
+        &[
+            ("motor_time_constant", 0.0),
+            ("f_min", -8.0),
+            ("f_max", 6.62),
+        ],
+        // Yaw given up (its fraction depends on every input):
+        &[
+            ("motor_time_constant", 0.0),
+            ("f_min", -2.0),
+            ("f_max", 2.0),
+        ],
+        // Roll and pitch scaled (their fraction depends on the thrust too):
+        &[
+            ("motor_time_constant", 0.0),
+            ("f_min", -1.0),
+            ("f_max", 1.0),
+        ],
+        // Thrust clamped:
+        &[("motor_time_constant", 0.0)],
+    ]);
 }
