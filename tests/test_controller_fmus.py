@@ -14,7 +14,7 @@ from fmpy.validation import validate_fmu
 
 from fmi2_harness import ERROR, OK, WARNING, fmu_path
 
-CONTROLLERS = ["ToolTipTracker", "ToolRotator", "ToolTipTrajectory", "Worksite"]
+CONTROLLERS = ["ToolTipTracker", "ToolRotator", "ToolTipTrajectory", "Worksite", "RotorMixer"]
 G = 9.81
 R_NAMES = [f"R[{i},{j}]" for i in (1, 2, 3) for j in (1, 2, 3)]
 
@@ -150,6 +150,10 @@ def set_parameter(fmu, instance, parameter, value):
         ("ToolTipTracker", "m", 0.0, "m"),
         ("ToolTipTracker", "J[1,2]", 0.01, "J"),
         ("ToolTipTracker", "k", 0.0, "k"),
+        ("RotorMixer", "arm_length", 0.0, "arm_length"),
+        ("RotorMixer", "yaw_coefficient", 0.0, "yaw_coefficient"),
+        ("RotorMixer", "f_max", 0.0, "f_max"),  # f_max <= f_min
+        ("RotorMixer", "f_min", 6.0, "f_max"),  # f_max <= f_min
     ],
 )
 def test_out_of_range_parameters_are_refused_at_initialization(fmu_cache, new_instance, name, parameter, value, phrase):
@@ -178,6 +182,8 @@ def test_out_of_range_parameters_are_refused_at_initialization(fmu_cache, new_in
         ("Worksite", "B_rot", -1.0, "min"),
         ("ToolTipTracker", "m", -1.0, "min"),
         ("ToolTipTracker", "k", -4.0, "min"),
+        ("RotorMixer", "arm_length", -0.2, "min"),
+        ("RotorMixer", "motor_time_constant", -0.02, "min"),
     ],
 )
 def test_values_outside_the_declared_range_are_refused_when_set(fmu_cache, new_instance, name, parameter, value, bound):

@@ -69,7 +69,7 @@ def declared(fmu) -> set[tuple[str, str]]:
 def measured(fmu, new_instance, parameters: dict) -> set[tuple[str, str]]:
     inputs = [v.name for v in fmu.select(causality="input")]
     outputs = [v.name for v in fmu.select(causality="output") if v.type == "Real"]
-    flags = [v.name for v in fmu.select(causality="output") if v.type == "Boolean"]
+    flags = [v.name for v in fmu.select(causality="output") if v.type in ("Boolean", "Integer")]
     instance = new_instance(fmu)
     assert instance.setup_experiment() == OK
     for name, value in parameters.items():
@@ -85,23 +85,26 @@ def measured(fmu, new_instance, parameters: dict) -> set[tuple[str, str]]:
         assert instance.set_real(list(point), list(point.values())) == OK
     before = instance.real(outputs)
     assert all(math.isfinite(x) for x in before)
-    flags_before = booleans(instance, flags)
+    flags_before = discrete(instance, flags)
     pairs = set()
     for name in inputs:
         assert instance.set_real([name], [point[name] + 0.1]) == OK
         after = instance.real(outputs)
-        flags_after = booleans(instance, flags)
+        flags_after = discrete(instance, flags)
         assert instance.set_real([name], [point[name]]) == OK
         pairs |= {(output, name) for output, x, y in zip(outputs, before, after) if x != y}
         pairs |= {(flag, name) for flag, x, y in zip(flags, flags_before, flags_after) if x != y}
     return pairs
 
 
-def booleans(instance, names: list[str]) -> list[bool]:
-    if not names:
-        return []
-    status, values = instance.get_boolean(names)
-    assert status == OK, instance.log.dump()
+def discrete(instance, names: list[str]) -> list:
+    """The Boolean and Integer outputs `names`, in order."""
+    values = []
+    for name in names:
+        read = instance.get_integer if instance.fmu.variables[name].type == "Integer" else instance.get_boolean
+        status, (value,) = read([name])
+        assert status == OK, instance.log.dump()
+        values.append(value)
     return values
 
 

@@ -230,6 +230,18 @@ pub enum GiveUp {
     Thrust,
 }
 
+impl GiveUp {
+    /// The stage of the give-up order reached: 0 nothing, 1 yaw, 2 roll and pitch, 3 thrust.
+    pub fn stage(&self) -> i32 {
+        match self {
+            GiveUp::Nothing => 0,
+            GiveUp::Yaw { .. } => 1,
+            GiveUp::RollPitch { .. } => 2,
+            GiveUp::Thrust => 3,
+        }
+    }
+}
+
 /// The rotor thrusts commanded for one `(λ_d, τ_d)`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Allocation {

@@ -124,6 +124,17 @@ impl Model for RotorMixer {
                     |s: &Self| s.allocation.saturated(),
                 )
                 .output(Dependencies::AllInputs),
+            )
+            .add(
+                Declaration::integer(
+                    "give_up",
+                    "Stage of the give-up order the allocation of the current command reached: 0 nothing, \
+                     1 part of the yaw torque, 2 all yaw and part of roll/pitch, 3 all torque and the thrust clamped",
+                    |s: &Self| s.allocation.give_up.stage(),
+                )
+                .output(Dependencies::AllInputs)
+                .min(0.0)
+                .max(3.0),
             );
     }
 
