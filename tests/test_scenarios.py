@@ -164,7 +164,7 @@ def kick_response_bound(scenario_id, lc, fp, common, ia, ib) -> float:
     kick and the nonlinearity (measured: 1.08x the tracking estimate, 0.70-0.93x the contact one)."""
     k = int(np.searchsorted(common, 2))
     dv = float(np.linalg.norm(lc.vector("plant.y_dot")[ia][k] - fp.vector("plant.y_dot")[ib][k]))
-    if scenario_id in ("tracking", "escape"):
+    if definition.controller_of(definition.scenario(scenario_id)) == "tracker":
         peak = dv / (2 * math.e)
     else:
         stiffness, damping, mass = 500.0, 20.0, 1.0
@@ -345,7 +345,7 @@ def test_the_main_job_writes_csvs_figures_and_the_summary(ssps, runs, tmp_path, 
     assert main.main(["--out", str(out), "--ssp-dir", str(tmp_path / "ssp"), "--no-fmpy", "--no-ecos"]) == 0
     printed = capsys.readouterr().out
     assert "| `tracking` | Fig. 5 |" in printed  # it prints the table
-    assert "[ 1/7] libcosim" in printed  # and its progress
+    assert f"[ 1/{len(definition.SCENARIOS)}] libcosim" in printed  # and its progress
     for scenario in definition.SCENARIOS:
         path = out / f"{scenario.id}.csv"
         run = runs("libcosim", scenario.id)  # the same run: libcosim is deterministic
@@ -372,7 +372,7 @@ def test_the_main_job_writes_csvs_figures_and_the_summary(ssps, runs, tmp_path, 
             assert table[-1, 0] < 0.6  # stops at the last good point
         else:
             assert table[-1, 0] == pytest.approx(scenario.stop_time)
-    for name in ("fig3_escape.png", "fig5_tracking.png", "fig6_screwdriver.png", "fig7_jack.png"):
+    for name in ("fig3_escape.png", "fig5_tracking.png", "fig6_screwdriver.png", "fig7_jack.png", "rotors.png"):
         png = out / name
         assert png.stat().st_size > 30_000, name
         assert non_blank(png) > 0.03, name  # curves, axes and labels, not an empty canvas

@@ -125,12 +125,43 @@ def refused(scenario: Scenario, run: Run) -> Metrics:
     return Metrics(scenario.id, run.status, run.message, run.last_time)
 
 
+def saturated(run: Run) -> np.ndarray:
+    """Where the mixer's allocation gave part of the command up (its `give_up` stage > 0;
+    libcosim's observer records Integers but not the Boolean `saturated`)."""
+    return run["mixer.give_up"] > 0
+
+
+def rotors(scenario: Scenario, run: Run, m: Metrics) -> Metrics:
+    """The mixer's figures: the fraction of communication points at which its allocation gave
+    part of the command up, at which stage, and the range of the rotor thrusts."""
+    f = np.column_stack([run[f"mixer.f_rotor[{i}]"] for i in (1, 2, 3, 4)])
+    stage = run["mixer.give_up"]
+    given_up = saturated(run)
+    m.figures.update(
+        yaw_fraction=float(np.mean(stage == 1)), roll_pitch_fraction=float(np.mean(stage == 2)),
+        thrust_fraction=float(np.mean(stage == 3)),
+        saturated_fraction=float(np.mean(given_up)),
+        saturated_fraction_after=float(np.mean(given_up[run.time >= transient(scenario)])),
+        min_rotor_thrust=float(f.min()), max_rotor_thrust=float(f.max()),
+        last_saturated=float(run.time[given_up].max()) if given_up.any() else math.nan,
+    )
+    return m
+
+
+def transient(scenario: Scenario) -> float:
+    return ROTATION_TRANSIENT if "rotator" in {c.name for c in scenario.components} else TRACKING_TRANSIENT
+
+
 def metrics(scenario: Scenario, run: Run) -> Metrics:
     if run.status == "refused" or not len(run.steps):
-        return refused(scenario, run)
-    if run.status == "escape":
-        return escape(scenario, run)
-    if "rotator" in {c.name for c in scenario.components}:
-        return rotation(scenario, run)
-    return tracking(scenario, run)
+        m = refused(scenario, run)
+    elif run.status == "escape":
+        m = escape(scenario, run)
+    elif "rotator" in {c.name for c in scenario.components}:
+        m = rotation(scenario, run)
+    else:
+        m = tracking(scenario, run)
+    if len(run.steps) and "mixer.give_up" in run.data:
+        rotors(scenario, run, m)
+    return m
 

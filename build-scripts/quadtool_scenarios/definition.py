@@ -18,6 +18,7 @@ its start value from the FMU's modelDescription, so the `.ssp` files hold every 
 from __future__ import annotations
 
 import math
+import dataclasses
 from dataclasses import dataclass, field
 
 STEP_SIZE = 1e-3
@@ -32,24 +33,34 @@ MODEL_ERROR = 1.03
 FORCE_SENSOR_GAIN = 1.05
 """The controllers' force sensor reads 5 % high."""
 
-# Model identifiers of the five FMUs (dist/<id>.fmu).
+# Model identifiers of the six FMUs (dist/<id>.fmu).
 PLANT_FMU = "QuadrotorTool"
 TRACKER_FMU = "ToolTipTracker"
 ROTATOR_FMU = "ToolRotator"
 TRAJECTORY_FMU = "ToolTipTrajectory"
 WORKSITE_FMU = "Worksite"
-FMU_IDS = (PLANT_FMU, TRACKER_FMU, ROTATOR_FMU, TRAJECTORY_FMU, WORKSITE_FMU)
+MIXER_FMU = "RotorMixer"
+FMU_IDS = (PLANT_FMU, TRACKER_FMU, ROTATOR_FMU, TRAJECTORY_FMU, WORKSITE_FMU, MIXER_FMU)
 
-# Signal shapes of Interface v1 (DESIGN.md): a vector is name[1..3], a matrix name[i,j].
+ROTORS = {"arm_length": 0.2, "yaw_coefficient": 0.016, "f_min": 0.0, "f_max": 6.0,
+          "motor_time_constant": 0.02}
+"""The rotor scenarios' mixer (issue #12): l = 0.2 m, c_tau = 0.016 m, 0 to 6 N per rotor
+(24 N in all, 2.4 times the hover thrust), motors with T_m = 20 ms."""
+
+# Signal shapes of Interfaces v1 and v2 (DESIGN.md): a vector is name[1..3], a matrix
+# name[i,j]; the rotor thrusts are f_rotor[1..4].
 VECTORS = {"x", "v", "w", "y", "y_dot", "tau", "f_e", "tau_e", "y_d", "y_d_dot",
-           "y_d_ddot", "u", "e", "w_dot_d", "d", "center", "target", "y_s"}
+           "y_d_ddot", "u", "e", "w_dot_d", "d", "center", "target", "y_s", "tau_d"}
 MATRICES = {"R", "J"}
+ROTOR_VECTORS = {"f_rotor"}
 
 
 def expand(signal: str) -> list[str]:
     """The FMI scalar names of an Interface-v1 signal: `y` -> `y[1]`, `y[2]`, `y[3]`."""
     if signal in VECTORS:
         return [f"{signal}[{i}]" for i in (1, 2, 3)]
+    if signal in ROTOR_VECTORS:
+        return [f"{signal}[{i}]" for i in (1, 2, 3, 4)]
     if signal in MATRICES:
         return [f"{signal}[{i},{j}]" for i in (1, 2, 3) for j in (1, 2, 3)]
     return [signal]
@@ -165,7 +176,34 @@ def rotation_system(tool: str, axis: int, theta_max: float, omega_ratio: float) 
                     f"by theta_d = theta_max sin(omega t) about {axis_name}^O")
 
 
-SCENARIOS: tuple[Scenario, ...] = (
+def controller_of(scenario: Scenario) -> str:
+    """The component whose `lambda`, `tau` drive the plant (directly or through the mixer)."""
+    names = {c.name for c in scenario.components}
+    return "tracker" if "tracker" in names else "rotator"
+
+
+def has_rotors(scenario: Scenario) -> bool:
+    return any(c.fmu == MIXER_FMU for c in scenario.components)
+
+
+def with_rotors(base: Scenario, id: str | None = None, **mixer_values) -> Scenario:
+    """`base` with the RotorMixer between its controller and the plant (controller lambda,
+    tau -> mixer lambda_d, tau_d; mixer lambda, tau -> plant), every other FMU unchanged."""
+    controller = controller_of(base)
+    values = {**ROTORS, **mixer_values}
+    kept = tuple(c for c in base.connections if not (c.start_element == controller and c.end_element == "plant"))
+    commands = tuple(Connection(controller, s, "mixer", s.replace("lambda", "lambda_d").replace("tau", "tau_d"))
+                     for s in expand("lambda") + expand("tau"))
+    return dataclasses.replace(
+        base, id=id or f"{base.id}_rotors", title=f"{base.title}, through four rotors",
+        components=base.components + (Component("mixer", MIXER_FMU, values),),
+        connections=kept + commands + tuple(connect("mixer", "plant", "lambda", "tau")),
+        description=f"{base.description}; the commands go through the RotorMixer (X layout, l = "
+                    f"{values['arm_length']:g} m, c_tau = {values['yaw_coefficient']:g} m, f_i in "
+                    f"[{values['f_min']:g}, {values['f_max']:g}] N, T_m = {values['motor_time_constant'] * 1e3:g} ms)")
+
+
+PAPER_SCENARIOS: tuple[Scenario, ...] = (
     tracking_system(
         "tracking", "tool-tip tracking of the saddle", "Fig. 5", TOOL_OFFSET[2], "complete",
         "Sec. 4.1, (14), (8), (15): y_d = (r cos t, r sin t, -1 - a cos 2t), r = 0.5, a = 0.2; "
@@ -183,6 +221,12 @@ SCENARIOS: tuple[Scenario, ...] = (
     rotation_system("jack", 2, math.pi / 4, 0.5),
     rotation_system("jack", 2, math.pi / 4, 1.0),
 )
+
+ROTOR_SCENARIOS: tuple[Scenario, ...] = tuple(
+    with_rotors(s) for s in PAPER_SCENARIOS
+    if s.id in ("tracking", "screwdriver_w1", "screwdriver_w05", "jack_w05", "jack_w1"))
+
+SCENARIOS: tuple[Scenario, ...] = PAPER_SCENARIOS + ROTOR_SCENARIOS
 
 BY_ID = {s.id: s for s in SCENARIOS}
 

@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .analysis import ROTATION_PLANE  # noqa: E402
+from .analysis import ROTATION_PLANE, saturated as saturated_points  # noqa: E402
 from .engines import Run  # noqa: E402
 
 AXIS_NAMES = ("N", "E", "D")
@@ -165,6 +165,32 @@ def fig_rotation(runs: list[tuple[str, Run]], axis: int, number: int, title: str
                    transform=c.transAxes, fontsize=7, va="top")
     fig.suptitle(f"Fig. {number} — {title} ({runs[0][1].engine}, h = {runs[0][1].step_size * 1e3:g} ms)",
                  fontsize=11)
+    return _save(fig, path)
+
+
+def fig_rotors(runs: list[tuple[str, Run]], limits: tuple[float, float], path: Path) -> Path:
+    """The rotor thrusts f_1..f_4 of each rotor scenario, one panel each, with the limits
+    [f_min, f_max] drawn and the intervals in which the allocation saturated shaded."""
+    fig, axes = plt.subplots(len(runs), 1, figsize=(12, 2.6 * len(runs)), squeeze=False)
+    for ax, (label, run) in zip(axes[:, 0], runs):
+        t = run.time
+        saturated = saturated_points(run)
+        # Shade each saturated interval [t_a, t_b) of communication points.
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], saturated.astype(int), [0]])))
+        for a, b in zip(edges[::2], edges[1::2]):
+            ax.axvspan(t[a], t[min(b, len(t) - 1)], color="tab:red", alpha=0.15, lw=0)
+        for i, colour in enumerate(("tab:blue", "tab:orange", "tab:green", "tab:purple"), start=1):
+            ax.plot(t, run[f"mixer.f_rotor[{i}]"], color=colour, lw=0.9, label=f"$f_{i}$")
+        for limit in limits:
+            ax.axhline(limit, color="k", lw=0.8, ls="--")
+        ax.set_ylabel("rotor thrust [N]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper right", fontsize=7, ncol=4)
+        ax.set_title(f"{label}: saturated {100 * np.mean(saturated):.1f} % of the time (shaded)", fontsize=10)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"Rotor thrusts through the RotorMixer, limits {limits[0]:g} to {limits[1]:g} N dashed "
+                 f"({runs[0][1].engine}, h = {runs[0][1].step_size * 1e3:g} ms)", fontsize=11)
+    fig.tight_layout()
     return _save(fig, path)
 
 

@@ -125,11 +125,16 @@ def main(argv=None) -> int:
             ("screwdriver", 1, 6, "tool rotation about the N-axis (screwdriver), θ₁ᵈ = π/6 sin ωt", 0.2),
             ("jack", 2, 7, "tool rotation about the E-axis (vertical jack), θ₂ᵈ = π/4 sin ωt", float(np.hypot(0.3, 0.2)))):
         chosen_runs = [(("ω = ω_n" if s.id.endswith("_w1") else "ω = ω_n/2"), by_id[s.id])
-                       for s in chosen if s.id.startswith(tool) and by_id[s.id].status == "complete"]
+                       for s in chosen if s.id.startswith(tool) and not definition.has_rotors(s)
+                       and by_id[s.id].status == "complete"]
         chosen_runs.sort(key=lambda lr: 0 if lr[0] == "ω = ω_n" else 1)
         if chosen_runs:
             made.append(figures.fig_rotation(chosen_runs, axis, number, title,
                                              args.out / f"fig{number}_{tool}.png", radius))
+    rotor_runs = [(s.id, by_id[s.id]) for s in chosen if definition.has_rotors(s) and len(by_id[s.id].steps)]
+    if rotor_runs:
+        mixer = next(s for s in chosen if definition.has_rotors(s)).component("mixer").values
+        made.append(figures.fig_rotors(rotor_runs, (mixer["f_min"], mixer["f_max"]), args.out / "rotors.png"))
     for path in made:
         print(f"   {path.name}")
 

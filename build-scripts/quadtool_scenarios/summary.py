@@ -89,6 +89,33 @@ def engine_table(pairs: list[tuple[Scenario, Run, Run]], other: str = "FMPy", co
     return lines
 
 
+def rotor_table(rows) -> list[str]:
+    """Each rotor scenario against its plain one (when both ran): what four real rotors cost."""
+    plain = {s.id: m for s, r, m, o in rows}
+    lines = ["| scenario | saturated (all / after the transient) | given up: yaw / roll-pitch / thrust "
+             "| rotor thrust range [N] | last saturated [s] "
+             "| tip error RMS [m] (plain) | contact force max after the transient [N] (plain) |",
+             "|---|---|---|---|---|---|---|"]
+    for scenario, run, m, other in rows:
+        f = m.figures
+        if "saturated_fraction" not in f:
+            continue
+        base = plain.get(scenario.id.removesuffix("_rotors"))
+        reference = base.figures if base is not None else {}
+        error = force = "–"
+        if "rms_error" in f:
+            error = f"{f['rms_error']:.4f} ({reference.get('rms_error', math.nan):.4f})"
+        if "max_force_after" in f:
+            force = f"{f['max_force_after']:.3f} ({reference.get('max_force_after', math.nan):.3f})"
+        last = "–" if math.isnan(f["last_saturated"]) else f"{f['last_saturated']:.3f}"
+        lines.append(f"| `{scenario.id}` | {100 * f['saturated_fraction']:.1f} % / "
+                     f"{100 * f['saturated_fraction_after']:.1f} % | {100 * f['yaw_fraction']:.1f} / "
+                     f"{100 * f['roll_pitch_fraction']:.1f} / {100 * f['thrust_fraction']:.1f} % "
+                     f"| {f['min_rotor_thrust']:.2f} to "
+                     f"{f['max_rotor_thrust']:.2f} | {last} | {error} | {force} |")
+    return lines
+
+
 def render(rows, pairs, step_size: float, ecos_pairs=()) -> str:
     out = [
         "# The paper's scenarios: summary",
@@ -132,6 +159,18 @@ def render(rows, pairs, step_size: float, ecos_pairs=()) -> str:
                        f"(RMS dλ/dt) {f['lambda_roughness']:.1f} N/s, min λ {f['min_lambda']:.2f} N, arc "
                        f"θ swing {np.degrees(f['arc_angle']):.1f}° (commanded {np.degrees(f['commanded_arc']):.0f}°), x swings "
                        f"{np.degrees(f['x_arc_angle']):.1f}° about the work site.")
+    if any("saturated_fraction" in m.figures for s, r, m, o in rows):
+        out += [
+            "",
+            "## Through four rotors",
+            "",
+            "The `_rotors` scenarios put the RotorMixer (X layout, l = 0.2 m, c_τ = 0.016 m, 0 ≤ f_i ≤ 6 N, "
+            "T_m = 20 ms) between the controller and the plant. Saturated: the fraction of communication "
+            "points at which the allocation gave part of the command up (yaw, then roll/pitch, then thrust). "
+            "In brackets: the plain scenario (docs/rotors.md).",
+            "",
+        ]
+        out += rotor_table(rows)
     if pairs:
         out += [
             "",
