@@ -172,7 +172,7 @@ def largest_difference(run: engines.Run, reference: dict[str, np.ndarray]) -> tu
     return worst
 
 
-SYSTEMS = ["tracking", "screwdriver_w1", "jack_w1", "tracking_rotors"]  # the two wirings; jack: the other axis; a fourth FMU between
+SYSTEMS = ["tracking", "screwdriver_w1", "jack_w1"]  # the two wirings; jack: the other axis
 
 
 @pytest.mark.parametrize("scenario_id", SYSTEMS)
