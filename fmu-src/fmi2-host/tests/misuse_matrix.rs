@@ -65,7 +65,7 @@ fn every_call_in_every_wrong_state_is_refused() {
     }
     println!("{refused} wrong-state calls refused over the six FMUs");
     // 67 (function, state) pairs that FMI 2.0 forbids, for each FMU.
-    assert_eq!(refused, 5 * 67);
+    assert_eq!(refused, fmus().len() * 67);
 }
 
 /// Row "fmi2CancelStep": refused in every state (no asynchronous step exists).

@@ -98,7 +98,7 @@ fn sixty_four_instances_on_eight_threads_match_one_after_another_bit_for_bit() {
     println!(
         "{INSTANCES} instances ({} per FMU) x {} steps of 1 ms on {THREADS} threads: {samples} output samples bit-identical \
          to the sequential run; {} fmi2DoStep calls (each with an fmi2SetReal and an fmi2GetReal); sequential {:.2} s, threaded {:.2} s",
-        INSTANCES / 5,
+        INSTANCES / FMU_IDS.len(),
         steps(),
         INSTANCES * steps(),
         t_seq.as_secs_f64(),
