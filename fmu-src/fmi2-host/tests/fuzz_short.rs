@@ -90,4 +90,5 @@ fuzz_tests!(
     fuzz_tool_rotator: 2,
     fuzz_tool_tip_trajectory: 3,
     fuzz_worksite: 4,
+    fuzz_rotor_mixer: 5,
 );

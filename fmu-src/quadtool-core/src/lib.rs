@@ -18,6 +18,7 @@ pub mod closed_loop;
 pub mod plant;
 pub mod plant_ode;
 pub mod rotator;
+pub mod rotor_mixer;
 pub mod so3;
 pub mod tracker;
 pub mod trajectory;

@@ -9,6 +9,7 @@ mod common;
 pub mod plant;
 mod plant_exchange;
 pub mod rotator;
+pub mod rotor_mixer;
 pub mod tracker;
 pub mod trajectory;
 pub mod worksite;

@@ -1,4 +1,4 @@
-//! The misuse matrix (docs/misuse-matrix.md): one test per row, each over all five FMUs,
+//! The misuse matrix (docs/misuse-matrix.md): one test per row, each over all six FMUs,
 //! through the real C ABI of the built shared objects. Each asserts the status, that the
 //! reason was logged (category, `"%s"` format, key phrases of the message), and where it
 //! matters that nothing was changed and the instance is still usable.
@@ -66,9 +66,9 @@ fn every_call_in_every_wrong_state_is_refused() {
             }
         }
     }
-    println!("{refused} wrong-state calls refused over the five FMUs");
+    println!("{refused} wrong-state calls refused over the six FMUs");
     // 67 (function, state) pairs that FMI 2.0 forbids, for each FMU.
-    assert_eq!(refused, 5 * 67);
+    assert_eq!(refused, fmus().len() * 67);
 }
 
 /// Row "fmi2CancelStep": refused in every state (no asynchronous step exists).

@@ -371,7 +371,7 @@ fn out_of_range_parameters_are_refused_at_initialization() {
 /// variable and the bound, with the old value kept; initialization then succeeds.
 #[test]
 fn parameters_outside_their_declared_range_are_refused_when_set() {
-    let cases: [(&str, &str, f64, &str); 4] = [
+    let cases: [(&str, &str, f64, &str); 5] = [
         (
             "QuadrotorTool",
             "m",
@@ -395,6 +395,12 @@ fn parameters_outside_their_declared_range_are_refused_when_set() {
             "K",
             -1.0,
             "fmi2SetReal: value[0]: K (value reference 0) = -1 is below its minimum 0",
+        ),
+        (
+            "RotorMixer",
+            "arm_length",
+            -1.0,
+            "fmi2SetReal: value[0]: arm_length (value reference 0) = -1 is below its minimum 0",
         ),
     ];
     for (id, name, value, phrase) in cases {
