@@ -28,14 +28,14 @@ pub use fmu_state::{
     deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
     serialized_fmu_state_size, set_fmu_state,
 };
+pub(crate) use fmu_state::{
+    deserialize_fmu_state_of, free_fmu_state_of, get_fmu_state_of, serialize_fmu_state_of,
+    serialized_fmu_state_size_of, set_fmu_state_of,
+};
 pub use model_exchange::{
     completed_integrator_step, enter_continuous_time_mode, enter_event_mode, get_continuous_states,
     get_derivatives, get_directional_derivative, get_event_indicators,
     get_nominals_of_continuous_states, new_discrete_states, set_continuous_states, set_time,
-};
-pub(crate) use fmu_state::{
-    deserialize_fmu_state_of, free_fmu_state_of, get_fmu_state_of, serialize_fmu_state_of,
-    serialized_fmu_state_size_of, set_fmu_state_of,
 };
 pub use status::{
     Unsupported, get_boolean_status, get_integer_status, get_real_status, get_status,
