@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="QuadrotorTool"
-  instantiationToken="{21e62e38-dbf7-444d-e572-84ecc98483fc}"
+  instantiationToken="{57b4fe01-28a5-323e-eac5-218f998b2e77}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -23,6 +23,9 @@
     hasEventMode="false"
     providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
@@ -50,6 +53,9 @@
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -113,6 +119,21 @@
     <Float64 name="pitch" valueReference="21" description="Pitch angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
     <Float64 name="yaw" valueReference="22" description="Yaw angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
     <Boolean name="diverged" valueReference="23" description="True once the motion escaped (non-finite state or |w| &gt; max_angular_rate); the state is the last good one" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="q" valueReference="24" description="Attitude quaternion (scalar first) as integrated; R is the rotation of q/|q|" causality="local" variability="continuous">
+      <Dimension start="4"/>
+    </Float64>
+    <Float64 name="der(x)" valueReference="25" description="Time derivative of x" causality="local" variability="continuous" unit="m/s">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="der(v)" valueReference="26" description="Time derivative of v, (1)" causality="local" variability="continuous" unit="m/s2">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="der(q)" valueReference="27" description="Time derivative of q: ½ q ⊗ (0, w)" causality="local" variability="continuous" unit="1/s">
+      <Dimension start="4"/>
+    </Float64>
+    <Float64 name="der(w)" valueReference="28" description="Time derivative of w, (2) with (4)" causality="local" variability="continuous" unit="rad/s2">
+      <Dimension start="3"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="14" dependencies=""/>
