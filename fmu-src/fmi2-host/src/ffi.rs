@@ -123,22 +123,12 @@ pub type SetupExperimentFn =
 /// `fmi2EnterInitializationMode`, `fmi2ExitInitializationMode`, `fmi2Terminate`,
 /// `fmi2Reset`, `fmi2CancelStep`.
 pub type ComponentFn = unsafe extern "C" fn(Component) -> RawStatus;
-pub type GetRealFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Real) -> RawStatus;
-pub type GetIntegerFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Integer) -> RawStatus;
-pub type GetBooleanFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Boolean) -> RawStatus;
-pub type GetStringFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut FmiString) -> RawStatus;
-pub type SetRealFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *const Real) -> RawStatus;
-pub type SetIntegerFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *const Integer) -> RawStatus;
-pub type SetBooleanFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *const Boolean) -> RawStatus;
-pub type SetStringFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *const FmiString) -> RawStatus;
+/// `fmi2GetReal`, `fmi2GetInteger`, `fmi2GetBoolean`, `fmi2GetString`: `T` is the value type.
+pub type GetValuesFn<T> =
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut T) -> RawStatus;
+/// `fmi2SetReal`, `fmi2SetInteger`, `fmi2SetBoolean`, `fmi2SetString`.
+pub type SetValuesFn<T> =
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *const T) -> RawStatus;
 pub type GetFmuStateFn = unsafe extern "C" fn(Component, *mut FmuState) -> RawStatus;
 pub type SetFmuStateFn = unsafe extern "C" fn(Component, FmuState) -> RawStatus;
 pub type FreeFmuStateFn = unsafe extern "C" fn(Component, *mut FmuState) -> RawStatus;

@@ -16,84 +16,72 @@ pub enum LoadMode {
     Global,
 }
 
-/// The FMI 2.0 CS functions of one loaded binary, as raw C function pointers. They are valid
-/// while the [`Library`] that holds them is alive; calling them is `unsafe` and nothing stops
-/// a caller from passing NULLs, wrong states or random arguments: that is the point.
-#[derive(Clone, Copy)]
-pub struct Functions {
-    pub get_types_platform: GetTypesPlatformFn,
-    pub get_version: GetVersionFn,
-    pub set_debug_logging: SetDebugLoggingFn,
-    pub instantiate: InstantiateFn,
-    pub free_instance: FreeInstanceFn,
-    pub setup_experiment: SetupExperimentFn,
-    pub enter_initialization_mode: ComponentFn,
-    pub exit_initialization_mode: ComponentFn,
-    pub terminate: ComponentFn,
-    pub reset: ComponentFn,
-    pub get_real: GetRealFn,
-    pub get_integer: GetIntegerFn,
-    pub get_boolean: GetBooleanFn,
-    pub get_string: GetStringFn,
-    pub set_real: SetRealFn,
-    pub set_integer: SetIntegerFn,
-    pub set_boolean: SetBooleanFn,
-    pub set_string: SetStringFn,
-    pub get_fmu_state: GetFmuStateFn,
-    pub set_fmu_state: SetFmuStateFn,
-    pub free_fmu_state: FreeFmuStateFn,
-    pub serialized_fmu_state_size: SerializedFmuStateSizeFn,
-    pub serialize_fmu_state: SerializeFmuStateFn,
-    pub de_serialize_fmu_state: DeSerializeFmuStateFn,
-    pub get_directional_derivative: GetDirectionalDerivativeFn,
-    pub set_real_input_derivatives: SetRealInputDerivativesFn,
-    pub get_real_output_derivatives: GetRealOutputDerivativesFn,
-    pub do_step: DoStepFn,
-    pub cancel_step: ComponentFn,
-    pub get_status: GetStatusFn,
-    pub get_real_status: GetRealStatusFn,
-    pub get_integer_status: GetIntegerStatusFn,
-    pub get_boolean_status: GetBooleanStatusFn,
-    pub get_string_status: GetStringStatusFn,
+/// Declares [`Functions`], [`FUNCTION_NAMES`] and `Functions::resolve` from one list of
+/// field, C type and symbol.
+macro_rules! fmi2_functions {
+    ($($field:ident: $type:ty = $name:literal,)*) => {
+        /// The FMI 2.0 CS functions of one loaded binary, as raw C function pointers. They are
+        /// valid while the [`Library`] that holds them is alive; calling them is `unsafe` and
+        /// nothing stops a caller from passing NULLs, wrong states or random arguments: that is
+        /// the point.
+        #[derive(Clone, Copy)]
+        pub struct Functions {
+            $(pub $field: $type,)*
+        }
+
+        /// The names of the 34 functions, in the order of [`Functions`].
+        pub const FUNCTION_NAMES: [&str; 34] = [$($name,)*];
+
+        impl Functions {
+            /// Resolves every function of `library`.
+            fn resolve(library: &UnixLibrary, path: &Path) -> Result<Functions, String> {
+                Ok(Functions {
+                    $(
+                        // SAFETY: the field's type is the FMI 2.0 C type of that function.
+                        $field: unsafe { resolve(library, path, $name)? },
+                    )*
+                })
+            }
+        }
+    };
 }
 
-/// The names of the 34 functions, in the order of [`Functions`].
-pub const FUNCTION_NAMES: [&str; 34] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
+fmi2_functions! {
+    get_types_platform: GetTypesPlatformFn = "fmi2GetTypesPlatform",
+    get_version: GetVersionFn = "fmi2GetVersion",
+    set_debug_logging: SetDebugLoggingFn = "fmi2SetDebugLogging",
+    instantiate: InstantiateFn = "fmi2Instantiate",
+    free_instance: FreeInstanceFn = "fmi2FreeInstance",
+    setup_experiment: SetupExperimentFn = "fmi2SetupExperiment",
+    enter_initialization_mode: ComponentFn = "fmi2EnterInitializationMode",
+    exit_initialization_mode: ComponentFn = "fmi2ExitInitializationMode",
+    terminate: ComponentFn = "fmi2Terminate",
+    reset: ComponentFn = "fmi2Reset",
+    get_real: GetValuesFn<Real> = "fmi2GetReal",
+    get_integer: GetValuesFn<Integer> = "fmi2GetInteger",
+    get_boolean: GetValuesFn<Boolean> = "fmi2GetBoolean",
+    get_string: GetValuesFn<FmiString> = "fmi2GetString",
+    set_real: SetValuesFn<Real> = "fmi2SetReal",
+    set_integer: SetValuesFn<Integer> = "fmi2SetInteger",
+    set_boolean: SetValuesFn<Boolean> = "fmi2SetBoolean",
+    set_string: SetValuesFn<FmiString> = "fmi2SetString",
+    get_fmu_state: GetFmuStateFn = "fmi2GetFMUstate",
+    set_fmu_state: SetFmuStateFn = "fmi2SetFMUstate",
+    free_fmu_state: FreeFmuStateFn = "fmi2FreeFMUstate",
+    serialized_fmu_state_size: SerializedFmuStateSizeFn = "fmi2SerializedFMUstateSize",
+    serialize_fmu_state: SerializeFmuStateFn = "fmi2SerializeFMUstate",
+    de_serialize_fmu_state: DeSerializeFmuStateFn = "fmi2DeSerializeFMUstate",
+    get_directional_derivative: GetDirectionalDerivativeFn = "fmi2GetDirectionalDerivative",
+    set_real_input_derivatives: SetRealInputDerivativesFn = "fmi2SetRealInputDerivatives",
+    get_real_output_derivatives: GetRealOutputDerivativesFn = "fmi2GetRealOutputDerivatives",
+    do_step: DoStepFn = "fmi2DoStep",
+    cancel_step: ComponentFn = "fmi2CancelStep",
+    get_status: GetStatusFn = "fmi2GetStatus",
+    get_real_status: GetRealStatusFn = "fmi2GetRealStatus",
+    get_integer_status: GetIntegerStatusFn = "fmi2GetIntegerStatus",
+    get_boolean_status: GetBooleanStatusFn = "fmi2GetBooleanStatus",
+    get_string_status: GetStringStatusFn = "fmi2GetStringStatus",
+}
 
 /// A loaded FMU binary.
 pub struct Library {
@@ -130,52 +118,7 @@ impl Library {
         // caller's choice to load.
         let library = unsafe { UnixLibrary::open(Some(OsStr::new(path)), flags) }
             .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
-        macro_rules! resolve_all {
-            ($($field:ident: $name:literal),* $(,)?) => {
-                Functions {
-                    $(
-                        // SAFETY: the field's type is the FMI 2.0 C type of that function.
-                        $field: unsafe { resolve(&library, path, $name)? },
-                    )*
-                }
-            };
-        }
-        let f = resolve_all!(
-            get_types_platform: "fmi2GetTypesPlatform",
-            get_version: "fmi2GetVersion",
-            set_debug_logging: "fmi2SetDebugLogging",
-            instantiate: "fmi2Instantiate",
-            free_instance: "fmi2FreeInstance",
-            setup_experiment: "fmi2SetupExperiment",
-            enter_initialization_mode: "fmi2EnterInitializationMode",
-            exit_initialization_mode: "fmi2ExitInitializationMode",
-            terminate: "fmi2Terminate",
-            reset: "fmi2Reset",
-            get_real: "fmi2GetReal",
-            get_integer: "fmi2GetInteger",
-            get_boolean: "fmi2GetBoolean",
-            get_string: "fmi2GetString",
-            set_real: "fmi2SetReal",
-            set_integer: "fmi2SetInteger",
-            set_boolean: "fmi2SetBoolean",
-            set_string: "fmi2SetString",
-            get_fmu_state: "fmi2GetFMUstate",
-            set_fmu_state: "fmi2SetFMUstate",
-            free_fmu_state: "fmi2FreeFMUstate",
-            serialized_fmu_state_size: "fmi2SerializedFMUstateSize",
-            serialize_fmu_state: "fmi2SerializeFMUstate",
-            de_serialize_fmu_state: "fmi2DeSerializeFMUstate",
-            get_directional_derivative: "fmi2GetDirectionalDerivative",
-            set_real_input_derivatives: "fmi2SetRealInputDerivatives",
-            get_real_output_derivatives: "fmi2GetRealOutputDerivatives",
-            do_step: "fmi2DoStep",
-            cancel_step: "fmi2CancelStep",
-            get_status: "fmi2GetStatus",
-            get_real_status: "fmi2GetRealStatus",
-            get_integer_status: "fmi2GetIntegerStatus",
-            get_boolean_status: "fmi2GetBooleanStatus",
-            get_string_status: "fmi2GetStringStatus",
-        );
+        let f = Functions::resolve(&library, path)?;
         Ok(Library {
             path: path.to_owned(),
             mode,

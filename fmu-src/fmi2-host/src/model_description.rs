@@ -2,39 +2,35 @@
 
 use std::path::Path;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BaseType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-    Enumeration,
+/// Declares an FMI 2.0 enumeration and `NAMES`, each variant's spelling in the XML (2.2.7).
+macro_rules! xml_enum {
+    ($enum:ident { $($variant:ident = $name:literal),+ $(,)? }) => {
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum $enum {
+            $($variant),+
+        }
+
+        impl $enum {
+            const NAMES: &[(&str, Self)] = &[$(($name, Self::$variant)),+];
+        }
+    };
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
+xml_enum!(BaseType { Real = "Real", Integer = "Integer", Boolean = "Boolean", String = "String",
+    Enumeration = "Enumeration" });
+xml_enum!(Causality { Parameter = "parameter", CalculatedParameter = "calculatedParameter",
+    Input = "input", Output = "output", Local = "local", Independent = "independent" });
+xml_enum!(Variability { Constant = "constant", Fixed = "fixed", Tunable = "tunable",
+    Discrete = "discrete", Continuous = "continuous" });
+xml_enum!(Initial { Exact = "exact", Approx = "approx", Calculated = "calculated" });
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
+/// The value `text` names in `table`, or `text` back as the error.
+fn named<'t, T: Copy>(table: &[(&str, T)], text: &'t str) -> Result<T, &'t str> {
+    table
+        .iter()
+        .find(|(n, _)| *n == text)
+        .map(|&(_, value)| value)
+        .ok_or(text)
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -120,38 +116,23 @@ impl ModelDescription {
                 .children()
                 .find(|n| n.is_element())
                 .ok_or_else(|| format!("{name} has no type element"))?;
-            let base_type = match type_node.tag_name().name() {
-                "Real" => BaseType::Real,
-                "Integer" => BaseType::Integer,
-                "Boolean" => BaseType::Boolean,
-                "String" => BaseType::String,
-                "Enumeration" => BaseType::Enumeration,
-                other => return Err(format!("{name}: unknown type <{other}>")),
-            };
-            let causality = match node.attribute("causality").unwrap_or("local") {
-                "parameter" => Causality::Parameter,
-                "calculatedParameter" => Causality::CalculatedParameter,
-                "input" => Causality::Input,
-                "output" => Causality::Output,
-                "local" => Causality::Local,
-                "independent" => Causality::Independent,
-                other => return Err(format!("{name}: causality {other}")),
-            };
-            let variability = match node.attribute("variability").unwrap_or("continuous") {
-                "constant" => Variability::Constant,
-                "fixed" => Variability::Fixed,
-                "tunable" => Variability::Tunable,
-                "discrete" => Variability::Discrete,
-                "continuous" => Variability::Continuous,
-                other => return Err(format!("{name}: variability {other}")),
-            };
-            let initial = match node.attribute("initial") {
-                None => None,
-                Some("exact") => Some(Initial::Exact),
-                Some("approx") => Some(Initial::Approx),
-                Some("calculated") => Some(Initial::Calculated),
-                Some(other) => return Err(format!("{name}: initial {other}")),
-            };
+            let base_type = named(BaseType::NAMES, type_node.tag_name().name())
+                .map_err(|other| format!("{name}: unknown type <{other}>"))?;
+            let causality = named(
+                Causality::NAMES,
+                node.attribute("causality").unwrap_or("local"),
+            )
+            .map_err(|other| format!("{name}: causality {other}"))?;
+            let variability = named(
+                Variability::NAMES,
+                node.attribute("variability").unwrap_or("continuous"),
+            )
+            .map_err(|other| format!("{name}: variability {other}"))?;
+            let initial = node
+                .attribute("initial")
+                .map(|text| named(Initial::NAMES, text))
+                .transpose()
+                .map_err(|other| format!("{name}: initial {other}"))?;
             // FMI 2.0, 2.2.7: parameters and inputs without `initial` are "exact".
             let initial = initial.or(match causality {
                 Causality::Parameter | Causality::Input => Some(Initial::Exact),
