@@ -326,10 +326,19 @@ class Instance:
 
     # -- values -----------------------------------------------------------------------
 
-    def get_real(self, names: Sequence) -> tuple[int, list[float]]:
-        values = (c_double * len(names))()
-        status = self.call("fmi2GetReal", self.vr_array(names), len(names), values)
+    def get_values(self, kind: str, ctype, names: Sequence) -> tuple[int, list]:
+        """fmi2Get<kind> (Real, Integer, Boolean) of `names` into a `ctype` array."""
+        values = (ctype * len(names))()
+        status = self.call(f"fmi2Get{kind}", self.vr_array(names), len(names), values)
         return status, list(values)
+
+    def set_values(self, kind: str, ctype, names: Sequence, values: Sequence) -> int:
+        """fmi2Set<kind> of `names` from a `ctype` array."""
+        array = (ctype * len(values))(*values)
+        return self.call(f"fmi2Set{kind}", self.vr_array(names), len(names), array)
+
+    def get_real(self, names: Sequence) -> tuple[int, list[float]]:
+        return self.get_values("Real", c_double, names)
 
     def real(self, names: Sequence) -> list[float]:
         """The values, asserting fmi2OK."""
@@ -338,26 +347,20 @@ class Instance:
         return values
 
     def set_real(self, names: Sequence, values: Sequence[float]) -> int:
-        array = (c_double * len(values))(*values)
-        return self.call("fmi2SetReal", self.vr_array(names), len(names), array)
+        return self.set_values("Real", c_double, names, values)
 
     def get_integer(self, names: Sequence) -> tuple[int, list[int]]:
-        values = (c_int * len(names))()
-        status = self.call("fmi2GetInteger", self.vr_array(names), len(names), values)
-        return status, list(values)
+        return self.get_values("Integer", c_int, names)
 
     def set_integer(self, names: Sequence, values: Sequence[int]) -> int:
-        array = (c_int * len(values))(*values)
-        return self.call("fmi2SetInteger", self.vr_array(names), len(names), array)
+        return self.set_values("Integer", c_int, names, values)
 
     def get_boolean(self, names: Sequence) -> tuple[int, list[bool]]:
-        values = (c_int * len(names))()
-        status = self.call("fmi2GetBoolean", self.vr_array(names), len(names), values)
+        status, values = self.get_values("Boolean", c_int, names)
         return status, [bool(v) for v in values]
 
     def set_boolean(self, names: Sequence, values: Sequence[int]) -> int:
-        array = (c_int * len(values))(*values)
-        return self.call("fmi2SetBoolean", self.vr_array(names), len(names), array)
+        return self.set_values("Boolean", c_int, names, values)
 
     # -- stepping and status ----------------------------------------------------------
 

@@ -72,12 +72,25 @@ def test_tracker_pushes_the_tool_tip_towards_the_reference():
     assert np.allclose(result["w_dot_d[2]"], 2.0, rtol=1e-14)
 
 
-def test_tracker_refuses_d3_zero_with_the_prop_1_reason(fmu_cache, new_instance):
-    instance = new_instance(fmu_cache.get("ToolTipTracker"))
+def initialized_with(fmu, instance, parameter, value) -> int:
+    """SetupExperiment, `parameter = value` (asserted fmi2OK), Enter- and
+    ExitInitializationMode: the status of fmi2ExitInitializationMode."""
     assert instance.setup_experiment() == OK
-    assert instance.set_real(["d[3]"], [0.0]) == OK
+    assert set_parameter(fmu, instance, parameter, value) == OK
     assert instance.enter_initialization_mode() == OK
-    assert instance.exit_initialization_mode() == ERROR
+    return instance.exit_initialization_mode()
+
+
+def set_parameter(fmu, instance, parameter, value):
+    if fmu.variables[parameter].type == "Integer":
+        return instance.set_integer([parameter], [int(value)])
+    return instance.set_real([parameter], [float(value)])
+
+
+def test_tracker_refuses_d3_zero_with_the_prop_1_reason(fmu_cache, new_instance):
+    tracker = fmu_cache.get("ToolTipTracker")
+    instance = new_instance(tracker)
+    assert initialized_with(tracker, instance, "d[3]", 0.0) == ERROR
     line = instance.log.expect("logStatusError", "fmi2ExitInitializationMode", "d[3]", "Prop. 1")
     assert "d3 < 0" in line.message, "the message says what to change"
     # Nothing is lost: the parameter can be fixed and initialization retried.
@@ -86,11 +99,9 @@ def test_tracker_refuses_d3_zero_with_the_prop_1_reason(fmu_cache, new_instance)
 
 
 def test_tracker_warns_that_d3_positive_may_escape(fmu_cache, new_instance):
-    instance = new_instance(fmu_cache.get("ToolTipTracker"))
-    assert instance.setup_experiment() == OK
-    assert instance.set_real(["d[3]"], [0.2]) == OK
-    assert instance.enter_initialization_mode() == OK
-    assert instance.exit_initialization_mode() == WARNING
+    tracker = fmu_cache.get("ToolTipTracker")
+    instance = new_instance(tracker)
+    assert initialized_with(tracker, instance, "d[3]", 0.2) == WARNING
     instance.log.expect("logStatusWarning", "Prop. 2", "finite time")
     assert instance.do_step(0.0, 1e-3) == OK, "the FMU still runs (the escape scenario needs it)"
 
@@ -130,12 +141,6 @@ def test_rotator_commands_m_g_at_rest_and_follows_theta_d():
         assert np.all(result["theta"] == 0.0), "R input stays I: theta = 0"
 
 
-def set_parameter(fmu, instance, parameter, value):
-    if fmu.variables[parameter].type == "Integer":
-        return instance.set_integer([parameter], [int(value)])
-    return instance.set_real([parameter], [float(value)])
-
-
 # Inside the declared min/max, but refused by the model's own checks (strict bounds, J's
 # symmetry, Prop. 1's d3 = 0).
 @pytest.mark.parametrize(
@@ -155,10 +160,7 @@ def set_parameter(fmu, instance, parameter, value):
 def test_out_of_range_parameters_are_refused_at_initialization(fmu_cache, new_instance, name, parameter, value, phrase):
     fmu = fmu_cache.get(name)
     instance = new_instance(fmu)
-    assert instance.setup_experiment() == OK
-    assert set_parameter(fmu, instance, parameter, value) == OK
-    assert instance.enter_initialization_mode() == OK
-    assert instance.exit_initialization_mode() == ERROR
+    assert initialized_with(fmu, instance, parameter, value) == ERROR
     instance.log.expect("logStatusError", "fmi2ExitInitializationMode", f"parameter {phrase}")
 
 

@@ -37,6 +37,7 @@ from quadtool_scenarios import definition, engines, ssp  # noqa: E402
 
 DIST = ROOT / "dist"
 HORIZON = 0.3  # s: 300 steps are plenty to see any difference in the exchange order
+STEPS = int(round(HORIZON / 1e-3))
 
 
 def _require_fmus():
@@ -175,22 +176,23 @@ def largest_difference(run: engines.Run, reference: dict[str, np.ndarray]) -> tu
 SYSTEMS = ["tracking", "screwdriver_w1", "jack_w1"]  # the two wirings; jack: the other axis
 
 
+def difference_from_the_reference(ssp_dir, scenario_id, run_engine, start, clock, record="stepped"):
+    """(largest difference, output) of the engine's run of the scenario against reference_master."""
+    path = write(ssp_dir, scenario_id)
+    return largest_difference(run_engine(path, HORIZON), reference_master(path, STEPS, start, clock, record))
+
+
 @pytest.mark.parametrize("scenario_id", SYSTEMS)
 def test_fmpy_is_a_jacobi_master_starting_from_zero(ssp_dir, scenario_id):
-    path = write(ssp_dir, scenario_id)
-    steps = int(round(HORIZON / 1e-3))
-    run = engines.run_fmpy(path, HORIZON)
-    difference, name = largest_difference(run, reference_master(path, steps, "zero", "accumulated"))
+    difference, name = difference_from_the_reference(ssp_dir, scenario_id, engines.run_fmpy, "zero", "accumulated")
     # Bit for bit: any other order of get/set/step, or another start, differs at once.
     assert difference == 0.0, f"{name} differs by {difference}"
 
 
 @pytest.mark.parametrize("scenario_id", SYSTEMS)
 def test_libcosim_is_a_jacobi_master_starting_from_propagated_outputs(ssp_dir, scenario_id):
-    path = write(ssp_dir, scenario_id)
-    steps = int(round(HORIZON / 1e-3))
-    run = engines.run_libcosim(path, HORIZON)
-    difference, name = largest_difference(run, reference_master(path, steps, "propagated", "nanoseconds"))
+    difference, name = difference_from_the_reference(
+        ssp_dir, scenario_id, engines.run_libcosim, "propagated", "nanoseconds")
     assert difference == 0.0, f"{name} differs by {difference}"
 
 
@@ -201,27 +203,23 @@ def test_ecos_is_a_jacobi_master_starting_from_propagated_outputs_on_an_accumula
     clock is FMPy's (t += h in double), and after each transfer it sets the new inputs and
     reads the outputs again: a controller's recorded command is its law at the inputs of t_n,
     which the plant gets in the next step, where libcosim records the one it got in this one."""
-    path = write(ssp_dir, scenario_id)
-    steps = int(round(HORIZON / 1e-3))
-    run = engines.run_ecos(path, HORIZON)
-    reference = reference_master(path, steps, "propagated", "accumulated", record="inputs set")
-    difference, name = largest_difference(run, reference)
+    difference, name = difference_from_the_reference(
+        ssp_dir, scenario_id, engines.run_ecos, "propagated", "accumulated", record="inputs set")
     assert difference == 0.0, f"{name} differs by {difference}"
 
 
 def test_the_clock_arithmetic_is_round_off(ssp_dir):
     """FMPy's accumulated t and libcosim's integer nanoseconds change only the last bits."""
     path = write(ssp_dir, "screwdriver_w1")  # time enters through theta_d(t)
-    steps = int(round(HORIZON / 1e-3))
-    accumulated = reference_master(path, steps, "zero", "accumulated")
-    nanoseconds = reference_master(path, steps, "zero", "nanoseconds")
+    accumulated = reference_master(path, STEPS, "zero", "accumulated")
+    nanoseconds = reference_master(path, STEPS, "zero", "nanoseconds")
     worst = max(float(np.max(np.abs(accumulated[k] - nanoseconds[k]) / (1.0 + np.abs(nanoseconds[k]))))
                 for k in accumulated)
     # t differs by at most a few ulp of 0.3 s (~1e-16 s); through theta_d = theta_max sin(omega t)
     # and 300 RK4 steps that stays far below 1e-10 (relative), against differences of 1e-4..1e-1
     # that the start produces (next test).
     assert worst < 1e-10
-    started = reference_master(path, steps, "propagated", "nanoseconds")
+    started = reference_master(path, STEPS, "propagated", "nanoseconds")
     kick = max(float(np.max(np.abs(started[k] - nanoseconds[k]))) for k in started if k.startswith("plant.v"))
     assert kick > 1e-3  # the start is what separates the engines
 
