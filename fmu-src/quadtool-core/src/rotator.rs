@@ -11,38 +11,13 @@ use crate::so3;
 use crate::tracker::MIN_ABS_D3;
 use crate::validate;
 
-/// The axis the tool turns about; body and inertial axis coincide in the paper's motions.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum RotationAxis {
-    /// 1: screwdriver, `R` of (10).
-    North,
-    /// 2: vertical jack, `R` of (12).
-    East,
-}
-
-impl TryFrom<i32> for RotationAxis {
-    type Error = ParameterError;
-
-    fn try_from(code: i32) -> Result<Self, ParameterError> {
-        match code {
-            1 => Ok(Self::North),
-            2 => Ok(Self::East),
-            _ => Err(validate::refuse(
-                "axis",
-                format!(
-                    "axis = {code} must be 1 (N-axis, screwdriver) or 2 (E-axis, vertical jack)"
-                ),
-            )),
-        }
-    }
-}
-
-impl From<RotationAxis> for i32 {
-    fn from(axis: RotationAxis) -> i32 {
-        match axis {
-            RotationAxis::North => 1,
-            RotationAxis::East => 2,
-        }
+validate::coded_enum! {
+    /// The axis the tool turns about; body and inertial axis coincide in the paper's motions.
+    pub enum RotationAxis for "axis" {
+        /// 1: screwdriver, `R` of (10).
+        North = 1, "N-axis, screwdriver";
+        /// 2: vertical jack, `R` of (12).
+        East = 2, "E-axis, vertical jack";
     }
 }
 

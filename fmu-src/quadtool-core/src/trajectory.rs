@@ -6,39 +6,14 @@ use serde::{Deserialize, Serialize};
 use crate::ParameterError;
 use crate::validate;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum TrajectoryShape {
-    /// 1: the saddle of Fig. 5.
-    Saddle,
-    /// 2: stay at `center`.
-    Hold,
-    /// 3: minimum-jerk from `center` to `target`, then stay.
-    Approach,
-}
-
-impl TryFrom<i32> for TrajectoryShape {
-    type Error = ParameterError;
-
-    fn try_from(code: i32) -> Result<Self, ParameterError> {
-        match code {
-            1 => Ok(Self::Saddle),
-            2 => Ok(Self::Hold),
-            3 => Ok(Self::Approach),
-            _ => Err(validate::refuse(
-                "shape",
-                format!("shape = {code} must be 1 (saddle), 2 (hold) or 3 (approach)"),
-            )),
-        }
-    }
-}
-
-impl From<TrajectoryShape> for i32 {
-    fn from(shape: TrajectoryShape) -> i32 {
-        match shape {
-            TrajectoryShape::Saddle => 1,
-            TrajectoryShape::Hold => 2,
-            TrajectoryShape::Approach => 3,
-        }
+validate::coded_enum! {
+    pub enum TrajectoryShape for "shape" {
+        /// 1: the saddle of Fig. 5.
+        Saddle = 1, "saddle";
+        /// 2: stay at `center`.
+        Hold = 2, "hold";
+        /// 3: minimum-jerk from `center` to `target`, then stay.
+        Approach = 3, "approach";
     }
 }
 

@@ -20,6 +20,65 @@ const SYMMETRY_TOLERANCE: f64 = 1e-12;
 /// Smallest Cholesky pivot of `J`, relative to its largest element, taken as positive.
 const PIVOT_TOLERANCE: f64 = 1e-12;
 
+/// Declares an enumeration that a model reads from an FMI Integer parameter: each variant
+/// with its code and the words that name it in the refusal of any other code, and
+/// `TryFrom<i32>` and `From<_> for i32` from that one list.
+macro_rules! coded_enum {
+    (
+        $(#[$meta:meta])*
+        pub enum $enum:ident for $parameter:literal {
+            $($(#[$variant_meta:meta])* $variant:ident = $code:literal, $words:literal;)+
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+        pub enum $enum {
+            $($(#[$variant_meta])* $variant,)+
+        }
+
+        impl TryFrom<i32> for $enum {
+            type Error = $crate::ParameterError;
+
+            fn try_from(code: i32) -> Result<Self, $crate::ParameterError> {
+                match code {
+                    $($code => Ok(Self::$variant),)+
+                    _ => Err($crate::validate::not_a_code($parameter, code, &[$(($code, $words)),+])),
+                }
+            }
+        }
+
+        impl From<$enum> for i32 {
+            fn from(value: $enum) -> i32 {
+                match value {
+                    $($enum::$variant => $code,)+
+                }
+            }
+        }
+    };
+}
+pub(crate) use coded_enum;
+
+/// `shape = 4 must be 1 (saddle), 2 (hold) or 3 (approach)`.
+pub(crate) fn not_a_code(
+    parameter: &'static str,
+    code: i32,
+    choices: &[(i32, &str)],
+) -> ParameterError {
+    let named: Vec<String> = choices
+        .iter()
+        .map(|(code, words)| format!("{code} ({words})"))
+        .collect();
+    let (last, rest) = named
+        .split_last()
+        .expect("a coded enumeration has variants");
+    let choices = if rest.is_empty() {
+        last.clone()
+    } else {
+        format!("{} or {last}", rest.join(", "))
+    };
+    refuse(parameter, format!("{parameter} = {code} must be {choices}"))
+}
+
 pub(crate) fn refuse(parameter: &'static str, message: String) -> ParameterError {
     ParameterError { parameter, message }
 }
@@ -135,4 +194,36 @@ pub(crate) fn vehicle(
 fn matrix_text(m: &Matrix3<f64>) -> String {
     let row = |i: usize| format!("[{}, {}, {}]", m[(i, 0)], m[(i, 1)], m[(i, 2)]);
     format!("[{}, {}, {}]", row(0), row(1), row(2))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::rotator::RotationAxis;
+    use crate::trajectory::TrajectoryShape;
+
+    #[test]
+    fn coded_enumerations_round_trip_and_name_every_code_in_the_refusal() {
+        for axis in [RotationAxis::North, RotationAxis::East] {
+            assert_eq!(RotationAxis::try_from(i32::from(axis)), Ok(axis));
+        }
+        for shape in [
+            TrajectoryShape::Saddle,
+            TrajectoryShape::Hold,
+            TrajectoryShape::Approach,
+        ] {
+            assert_eq!(TrajectoryShape::try_from(i32::from(shape)), Ok(shape));
+        }
+        let axis = RotationAxis::try_from(3).unwrap_err();
+        assert_eq!(axis.parameter, "axis");
+        assert_eq!(
+            axis.message,
+            "axis = 3 must be 1 (N-axis, screwdriver) or 2 (E-axis, vertical jack)"
+        );
+        let shape = TrajectoryShape::try_from(0).unwrap_err();
+        assert_eq!(shape.parameter, "shape");
+        assert_eq!(
+            shape.message,
+            "shape = 0 must be 1 (saddle), 2 (hold) or 3 (approach)"
+        );
+    }
 }
