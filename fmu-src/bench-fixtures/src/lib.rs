@@ -214,9 +214,10 @@ pub fn mirror<W: Fixture>(table: &mut VariableTable<W>) {
     }
 }
 
+/// One fixture: the wrapper `$fixture` of `$real`, exported under model identifier `$fixture`.
 macro_rules! fixture {
-    ($fixture:ident, $real:ty, $id:literal) => {
-        #[doc = concat!("The no-work fixture of `", stringify!($real), "`, model identifier `", $id, "`.")]
+    ($fixture:ident, $real:ty) => {
+        #[doc = concat!("The no-work fixture of `", stringify!($real), "`, model identifier `", stringify!($fixture), "`.")]
         #[derive(Clone, serde::Serialize, serde::Deserialize)]
         #[serde(transparent)]
         #[repr(transparent)]
@@ -229,7 +230,7 @@ macro_rules! fixture {
 
         impl Model for $fixture {
             const INFO: ModelInfo = ModelInfo {
-                model_identifier: $id,
+                model_identifier: stringify!($fixture),
                 description: concat!(
                     "Benchmark fixture: the variable table of ",
                     stringify!($real),
@@ -266,40 +267,30 @@ macro_rules! fixture {
     };
 }
 
-fixture!(NoWorkQuadrotorTool, QuadrotorTool, "NoWorkQuadrotorTool");
-fixture!(NoWorkToolTipTracker, ToolTipTracker, "NoWorkToolTipTracker");
-fixture!(NoWorkToolRotator, ToolRotator, "NoWorkToolRotator");
-fixture!(
-    NoWorkToolTipTrajectory,
-    ToolTipTrajectory,
-    "NoWorkToolTipTrajectory"
-);
-fixture!(NoWorkWorksite, Worksite, "NoWorkWorksite");
+/// The fixtures and [`model_descriptions`] from one list.
+macro_rules! fixtures {
+    ($($fixture:ident: $real:ident),+ $(,)?) => {
+        $(fixture!($fixture, $real);)+
 
-/// `(fixture, real)` model identifiers.
-pub const FIXTURES: [(&str, &str); 5] = [
-    ("NoWorkQuadrotorTool", "QuadrotorTool"),
-    ("NoWorkToolTipTracker", "ToolTipTracker"),
-    ("NoWorkToolRotator", "ToolRotator"),
-    ("NoWorkToolTipTrajectory", "ToolTipTrajectory"),
-    ("NoWorkWorksite", "Worksite"),
-];
+        /// The modelDescription.xml of each fixture, by model identifier.
+        pub fn model_descriptions() -> Vec<(&'static str, String)> {
+            fn xml<M: Model>() -> (&'static str, String) {
+                (
+                    M::INFO.model_identifier,
+                    fmi2_export::Fmu::<M>::new().description.xml,
+                )
+            }
+            vec![$(xml::<$fixture>()),+]
+        }
+    };
+}
 
-/// The modelDescription.xml of each fixture, by model identifier.
-pub fn model_descriptions() -> Vec<(&'static str, String)> {
-    fn xml<M: Model>() -> (&'static str, String) {
-        (
-            M::INFO.model_identifier,
-            fmi2_export::Fmu::<M>::new().description.xml,
-        )
-    }
-    vec![
-        xml::<NoWorkQuadrotorTool>(),
-        xml::<NoWorkToolTipTracker>(),
-        xml::<NoWorkToolRotator>(),
-        xml::<NoWorkToolTipTrajectory>(),
-        xml::<NoWorkWorksite>(),
-    ]
+fixtures! {
+    NoWorkQuadrotorTool: QuadrotorTool,
+    NoWorkToolTipTracker: ToolTipTracker,
+    NoWorkToolRotator: ToolRotator,
+    NoWorkToolTipTrajectory: ToolTipTrajectory,
+    NoWorkWorksite: Worksite,
 }
 
 #[cfg(test)]
