@@ -144,3 +144,28 @@ pub fn under_valgrind() -> bool {
 pub fn scaled(native: usize, valgrind: usize) -> usize {
     if under_valgrind() { valgrind } else { native }
 }
+
+/// Runs one of this crate's helper binaries (`env!("CARGO_BIN_EXE_<name>")`) with `args`,
+/// asserts that it succeeded and returns its standard output.
+pub fn run_helper<S: AsRef<std::ffi::OsStr> + std::fmt::Debug>(binary: &str, args: &[S]) -> String {
+    let output = std::process::Command::new(binary)
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {binary}: {e}"));
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(
+        output.status.success(),
+        "{binary} {args:?} failed ({}): {stdout} {}",
+        output.status,
+        String::from_utf8_lossy(&output.stderr)
+    );
+    stdout
+}
+
+/// The value of the word `name=<value>` in a helper binary's output.
+pub fn output_field<'a>(stdout: &'a str, name: &str) -> &'a str {
+    stdout
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix(name)?.strip_prefix('='))
+        .unwrap_or_else(|| panic!("no {name} in {stdout:?}"))
+}

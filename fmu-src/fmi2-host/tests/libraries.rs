@@ -3,7 +3,6 @@
 //! with RTLD_GLOBAL. None interferes with another: each gives the results it gives alone,
 //! alone meaning in a process of its own (the `sim` binary).
 
-use std::process::Command;
 use std::sync::Arc;
 
 use fmi2_host::fmu::{copy_library, temp_dir};
@@ -18,21 +17,8 @@ fn steps() -> usize {
 
 /// The hash a workload has in a process of its own.
 fn alone(args: &[&str]) -> u64 {
-    let output = Command::new(env!("CARGO_BIN_EXE_sim"))
-        .args(args)
-        .output()
-        .expect("runs the sim binary");
-    let text = String::from_utf8_lossy(&output.stdout);
-    assert!(
-        output.status.success(),
-        "sim {args:?}: {text} {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let hash = text
-        .split_whitespace()
-        .find_map(|w| w.strip_prefix("hash="))
-        .unwrap_or_else(|| panic!("no hash in {text:?}"));
-    u64::from_str_radix(hash, 16).expect("hex")
+    let text = run_helper(env!("CARGO_BIN_EXE_sim"), args);
+    u64::from_str_radix(output_field(&text, "hash"), 16).expect("hex")
 }
 
 fn solo_alone(id: &str, seed: u64) -> u64 {

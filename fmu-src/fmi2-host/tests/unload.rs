@@ -10,11 +10,12 @@
 //! nothing behind either.
 #![cfg(target_os = "linux")]
 
+use std::ffi::OsStr;
 use std::path::Path;
-use std::process::Command;
 
 use fmi2_host::FMU_IDS;
 use fmi2_host::fmu::{library_path, model_description_path};
+use fmi2_host::testing::{output_field, run_helper};
 
 const CYCLES: u64 = 200;
 /// What an FMU may add per cycle beyond the C FMU (issue 10).
@@ -45,27 +46,19 @@ fn cycles(id: &str, binary: &Path, xml: &Path, options: &[&str]) -> Left {
         binary.display(),
         fmi2_host::fmu::BUILD_HINT
     );
-    let output = Command::new(env!("CARGO_BIN_EXE_unload-cycles"))
-        .arg(id)
-        .arg(binary)
-        .arg(xml)
-        .arg(CYCLES.to_string())
-        .args(options)
-        .output()
-        .expect("runs unload-cycles");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(
-        output.status.success(),
-        "unload-cycles {id} {options:?} failed ({}): {stdout} {}",
-        output.status,
-        String::from_utf8_lossy(&output.stderr)
-    );
+    let cycles = CYCLES.to_string();
+    let mut args = vec![
+        OsStr::new(id),
+        binary.as_os_str(),
+        xml.as_os_str(),
+        OsStr::new(&cycles),
+    ];
+    args.extend(options.iter().map(OsStr::new));
+    let stdout = run_helper(env!("CARGO_BIN_EXE_unload-cycles"), &args);
     let field = |name: &str| -> i64 {
-        stdout
-            .split_whitespace()
-            .find_map(|w| w.strip_prefix(name)?.strip_prefix('='))
-            .and_then(|v| v.parse().ok())
-            .unwrap_or_else(|| panic!("no {name} in {stdout:?}"))
+        output_field(&stdout, name)
+            .parse()
+            .unwrap_or_else(|e| panic!("{name}: {e} in {stdout:?}"))
     };
     let added_kib = field("rss_after_kib") - field("rss_before_kib");
     Left {

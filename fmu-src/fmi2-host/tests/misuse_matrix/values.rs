@@ -5,11 +5,27 @@ use std::ptr;
 
 use fmi2_host::ffi::*;
 use fmi2_host::fuzz::Phase;
-use fmi2_host::model_description::{BaseType, Causality, Initial, Variability};
+use fmi2_host::model_description::{BaseType, Causality, Initial, ScalarVariable, Variability};
 use fmi2_host::testing::*;
 use fmi2_host::{Instance, Status};
 
 use super::status;
+
+/// Sets `v`, an Integer or a Real, to `x`.
+fn set_number(i: &mut Instance, v: &ScalarVariable, x: f64) -> Status {
+    match v.base_type {
+        BaseType::Integer => i.set_integer(&[v.value_reference], &[x as i32]),
+        _ => i.set_real(&[v.value_reference], &[x]),
+    }
+}
+
+/// The value of `v`, an Integer or a Real.
+fn get_number(i: &mut Instance, v: &ScalarVariable) -> f64 {
+    match v.base_type {
+        BaseType::Integer => f64::from(i.get_integer(&[v.value_reference]).1[0]),
+        _ => i.get_real(&[v.value_reference]).1[0],
+    }
+}
 
 /// fmi2GetString of one value reference into one slot (the wrapper has no String calls:
 /// these FMUs have no String variables).
@@ -343,11 +359,12 @@ fn out_of_range_parameters_are_refused_at_initialization() {
         let (mut i, _) = in_phase(&fmu, Phase::InitializationMode, "range");
         let v = fmu.description.variable(name).unwrap();
         let old = v.start.clone().unwrap();
-        let set = |i: &mut Instance, x: f64| match v.base_type {
-            BaseType::Integer => i.set_integer(&[v.value_reference], &[x as i32]),
-            _ => i.set_real(&[v.value_reference], &[x]),
-        };
-        assert_eq!(set(&mut i, value), Status::Ok, "{id}: {:?}", i.log());
+        assert_eq!(
+            set_number(&mut i, v, value),
+            Status::Ok,
+            "{id}: {:?}",
+            i.log()
+        );
         assert_refused(
             &format!("{id} {name} = {value}"),
             i.exit_initialization_mode(),
@@ -357,7 +374,7 @@ fn out_of_range_parameters_are_refused_at_initialization() {
                 "The instance stays in InitializationMode",
             ],
         );
-        assert_eq!(set(&mut i, old.parse().unwrap()), Status::Ok);
+        assert_eq!(set_number(&mut i, v, old.parse().unwrap()), Status::Ok);
         assert_eq!(
             i.exit_initialization_mode(),
             Status::Ok,
@@ -401,26 +418,16 @@ fn parameters_outside_their_declared_range_are_refused_when_set() {
         let fmu = fmu(id);
         let (mut i, _) = in_phase(&fmu, Phase::InitializationMode, "range");
         let v = fmu.description.variable(name).unwrap();
-        let vr = v.value_reference;
         let start: f64 = v.start.clone().unwrap().parse().unwrap();
-        let (refused, kept) = match v.base_type {
-            BaseType::Integer => (
-                i.set_integer(&[vr], &[value as i32]),
-                i.get_integer(&[vr])
-                    .1
-                    .iter()
-                    .map(|&x| f64::from(x))
-                    .collect(),
-            ),
-            _ => (i.set_real(&[vr], &[value]), i.get_real(&[vr]).1),
-        };
+        let refused = set_number(&mut i, v, value);
+        let kept = get_number(&mut i, v);
         assert_refused(
             &format!("{id} {name} = {value}"),
             refused,
             &i.log(),
             &[phrase],
         );
-        assert_eq!(kept, vec![start], "{id}: {name} keeps its start value");
+        assert_eq!(kept, start, "{id}: {name} keeps its start value");
         assert_eq!(
             i.exit_initialization_mode(),
             Status::Ok,
