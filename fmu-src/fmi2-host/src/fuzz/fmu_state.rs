@@ -27,15 +27,11 @@ impl Fuzzer<'_> {
         let index = self.handle_index(target, existing);
         let p = if let Some(p) = self.null_or_state(Function::GetFmuState, target, null_pointer) {
             p
-        } else if existing.is_null() || index.is_some() {
-            ok()
         } else {
-            error("was not made by this instance")
+            null_or_own_handle(existing, index)
         };
-        let mut state = existing;
-        let pointer: *mut FmuState = or_null_mut(null_pointer, &raw mut state);
-        // SAFETY: `c` as for every call; `pointer` is NULL or a local handle.
-        let raw = unsafe { (self.target.library.f.get_fmu_state)(c, pointer) };
+        let get_fmu_state = self.target.library.f.get_fmu_state;
+        let (raw, state) = call_on_handle(get_fmu_state, c, null_pointer, existing);
         let status = self.check(Function::GetFmuState, target, raw, &p)?;
         if status != Status::Ok {
             if state != existing {
@@ -140,15 +136,11 @@ impl Fuzzer<'_> {
             ok()
         } else if let Some(p) = self.by_state(Function::FreeFmuState, target) {
             p
-        } else if handle.is_null() || index.is_some() {
-            ok()
         } else {
-            error("was not made by this instance")
+            null_or_own_handle(handle, index)
         };
-        let mut state = handle;
-        let pointer: *mut FmuState = or_null_mut(null_pointer, &raw mut state);
-        // SAFETY: `c` as for every call; `pointer` is NULL or a local handle (only compared).
-        let raw = unsafe { (self.target.library.f.free_fmu_state)(c, pointer) };
+        let free_fmu_state = self.target.library.f.free_fmu_state;
+        let (raw, state) = call_on_handle(free_fmu_state, c, null_pointer, handle);
         let status = self.check(Function::FreeFmuState, target, raw, &p)?;
         if null_pointer {
             return Ok(());
@@ -513,6 +505,32 @@ impl Fuzzer<'_> {
             snap,
         )
     }
+}
+
+/// The prediction for a handle passed in `*FMUstate` (`index` if it is one of the
+/// instance's): NULL asks for a new state, one's own is reused, any other is refused.
+fn null_or_own_handle(handle: FmuState, index: Option<usize>) -> Prediction {
+    if handle.is_null() || index.is_some() {
+        ok()
+    } else {
+        error("was not made by this instance")
+    }
+}
+
+/// Calls fmi2GetFMUstate or fmi2FreeFMUstate (`function`) with a NULL `FMUstate*` or one to
+/// a copy of `handle`: the raw status and the handle as the call left it.
+fn call_on_handle(
+    function: unsafe extern "C" fn(Component, *mut FmuState) -> RawStatus,
+    c: Component,
+    null_pointer: bool,
+    handle: FmuState,
+) -> (RawStatus, FmuState) {
+    let mut state = handle;
+    let pointer: *mut FmuState = or_null_mut(null_pointer, &raw mut state);
+    // SAFETY: `c` as for every call; `pointer` is NULL or a local handle, which fmi2FreeFMUstate
+    // only compares and fmi2GetFMUstate may replace.
+    let raw = unsafe { function(c, pointer) };
+    (raw, state)
 }
 
 /// The prediction for a handle that is NULL or not one of the instance's (`index`), if so.

@@ -11,6 +11,40 @@ use crate::ffi::*;
 use crate::model_description::{BaseType, Causality};
 
 impl Fuzzer<'_> {
+    /// Calls fmi2Get/Set{Real,Integer,Boolean} (`function`) with the value references `vrs`
+    /// and `reals` or `ints` (of `vrs.len()` elements each, or empty for the other type) as
+    /// the value array, passing NULL for either array where asked.
+    #[allow(clippy::too_many_arguments)]
+    fn call_values(
+        &self,
+        function: Function,
+        c: Component,
+        vrs: &[ValueReference],
+        null_vr: bool,
+        null_value: bool,
+        reals: &mut [f64],
+        ints: &mut [c_int],
+    ) -> RawStatus {
+        let f = &self.target.library.f;
+        let n = vrs.len();
+        let vr_ptr = if null_vr { ptr::null() } else { vrs.as_ptr() };
+        let real = or_null_mut(null_value, reals.as_mut_ptr());
+        let int = or_null_mut(null_value, ints.as_mut_ptr());
+        // SAFETY: `c` as for every call; `vr_ptr` is NULL or `n` value references; the value
+        // array is NULL or `n` elements of the function's type, writable for the getters.
+        unsafe {
+            match function {
+                Function::GetReal => (f.get_real)(c, vr_ptr, n, real),
+                Function::GetInteger => (f.get_integer)(c, vr_ptr, n, int),
+                Function::GetBoolean => (f.get_boolean)(c, vr_ptr, n, int),
+                Function::SetReal => (f.set_real)(c, vr_ptr, n, real),
+                Function::SetInteger => (f.set_integer)(c, vr_ptr, n, int),
+                Function::SetBoolean => (f.set_boolean)(c, vr_ptr, n, int),
+                _ => unreachable!("{function:?} gets or sets no values"),
+            }
+        }
+    }
+
     pub(super) fn get_values(&mut self, function: Function) -> Result<(), String> {
         let t = match function {
             Function::GetReal => BaseType::Real,
@@ -51,23 +85,11 @@ impl Fuzzer<'_> {
         } else {
             ok()
         };
-        let vr_ptr = if null_vr { ptr::null() } else { vrs.as_ptr() };
-        let f = &self.target.library.f;
         let mut reals = vec![f64::from_bits(0x7FF8_DEAD_0000_0001); n];
         let mut ints: Vec<c_int> = vec![0x5A5A_5A5A; n];
-        // SAFETY: `c` as for every call; `vr_ptr` is NULL or `n` value references; the value
-        // array is NULL or `n` writable elements of the function's type.
-        let raw = unsafe {
-            match function {
-                Function::GetReal => {
-                    (f.get_real)(c, vr_ptr, n, or_null_mut(null_value, reals.as_mut_ptr()))
-                }
-                Function::GetInteger => {
-                    (f.get_integer)(c, vr_ptr, n, or_null_mut(null_value, ints.as_mut_ptr()))
-                }
-                _ => (f.get_boolean)(c, vr_ptr, n, or_null_mut(null_value, ints.as_mut_ptr())),
-            }
-        };
+        let raw = self.call_values(
+            function, c, &vrs, null_vr, null_value, &mut reals, &mut ints,
+        );
         let status = self.check(function, target, raw, &p)?;
         if status != Status::Ok || n == 0 {
             return Ok(());
@@ -213,21 +235,9 @@ impl Fuzzer<'_> {
                 error_any(reasons)
             }
         };
-        let vr_ptr = if null_vr { ptr::null() } else { vrs.as_ptr() };
-        let f = &self.target.library.f;
-        // SAFETY: `c` as for every call; `vr_ptr` and the value array are NULL or `n` readable
-        // elements.
-        let raw = unsafe {
-            match function {
-                Function::SetReal => {
-                    (f.set_real)(c, vr_ptr, n, or_null(null_value, reals.as_ptr()))
-                }
-                Function::SetInteger => {
-                    (f.set_integer)(c, vr_ptr, n, or_null(null_value, ints.as_ptr()))
-                }
-                _ => (f.set_boolean)(c, vr_ptr, n, or_null(null_value, ints.as_ptr())),
-            }
-        };
+        let raw = self.call_values(
+            function, c, &vrs, null_vr, null_value, &mut reals, &mut ints,
+        );
         let status = self.check(function, target, raw, &p)?;
         if status == Status::Ok
             && n > 0

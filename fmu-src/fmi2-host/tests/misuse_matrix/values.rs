@@ -27,6 +27,17 @@ fn get_number(i: &mut Instance, v: &ScalarVariable) -> f64 {
     }
 }
 
+/// fmi2ExitInitializationMode succeeds: the refusal before it left the instance usable.
+#[track_caller]
+fn assert_initializes(i: &mut Instance, id: &str) {
+    assert_eq!(
+        i.exit_initialization_mode(),
+        Status::Ok,
+        "{id}: {:?}",
+        i.log()
+    );
+}
+
 /// fmi2GetString of one value reference into one slot (the wrapper has no String calls:
 /// these FMUs have no String variables).
 fn get_string(i: &Instance, vr: u32) -> Status {
@@ -375,12 +386,7 @@ fn out_of_range_parameters_are_refused_at_initialization() {
             ],
         );
         assert_eq!(set_number(&mut i, v, old.parse().unwrap()), Status::Ok);
-        assert_eq!(
-            i.exit_initialization_mode(),
-            Status::Ok,
-            "{id}: {:?}",
-            i.log()
-        );
+        assert_initializes(&mut i, id);
     }
 }
 
@@ -428,12 +434,7 @@ fn parameters_outside_their_declared_range_are_refused_when_set() {
             &[phrase],
         );
         assert_eq!(kept, start, "{id}: {name} keeps its start value");
-        assert_eq!(
-            i.exit_initialization_mode(),
-            Status::Ok,
-            "{id}: {:?}",
-            i.log()
-        );
+        assert_initializes(&mut i, id);
     }
 }
 
