@@ -5,6 +5,7 @@
 use crate::ffi::*;
 use crate::library::FUNCTION_NAMES;
 use crate::log::{CATEGORIES, LogSink};
+use crate::model_description::BaseType;
 use crate::state_bytes;
 
 /// The FMI states of a synchronous Co-Simulation slave (FMI 2.0, 4.2.4); `Error` is the
@@ -93,6 +94,16 @@ functions!(
 impl Function {
     pub fn name(self) -> &'static str {
         FUNCTION_NAMES[self as usize]
+    }
+
+    /// The type of the values of fmi2Get/Set{Real,Integer,Boolean}.
+    pub(super) fn value_type(self) -> BaseType {
+        match self {
+            Function::GetReal | Function::SetReal => BaseType::Real,
+            Function::GetInteger | Function::SetInteger => BaseType::Integer,
+            Function::GetBoolean | Function::SetBoolean => BaseType::Boolean,
+            _ => unreachable!("{self:?} gets or sets no values"),
+        }
     }
 
     /// Whether the function takes an instance (all but the two platform queries and

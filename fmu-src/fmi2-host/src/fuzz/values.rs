@@ -11,6 +11,14 @@ use crate::ffi::*;
 use crate::model_description::{BaseType, Causality};
 
 impl Fuzzer<'_> {
+    /// Whether to pass a NULL value-reference array and a NULL value array: now and then,
+    /// where there are `n` > 0 values.
+    fn null_arrays(&mut self, n: usize) -> (bool, bool) {
+        let null_vr = n > 0 && self.odd(0.03);
+        let null_value = n > 0 && self.odd(0.03);
+        (null_vr, null_value)
+    }
+
     /// Calls fmi2Get/Set{Real,Integer,Boolean} (`function`) with the value references `vrs`
     /// and `reals` or `ints` (of `vrs.len()` elements each, or empty for the other type) as
     /// the value array, passing NULL for either array where asked.
@@ -46,17 +54,12 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn get_values(&mut self, function: Function) -> Result<(), String> {
-        let t = match function {
-            Function::GetReal => BaseType::Real,
-            Function::GetInteger => BaseType::Integer,
-            _ => BaseType::Boolean,
-        };
+        let t = function.value_type();
         let target = self.pick_target();
         let c = self.component(target);
         let (vrs, typed) = self.vrs(t);
         let n = vrs.len();
-        let null_vr = n > 0 && self.odd(0.03);
-        let null_value = n > 0 && self.odd(0.03);
+        let (null_vr, null_value) = self.null_arrays(n);
         self.describe(format!(
             "{}({target:?}, vr={vrs:?}{}{})",
             function.name(),
@@ -161,11 +164,7 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn set_values(&mut self, function: Function) -> Result<(), String> {
-        let t = match function {
-            Function::SetReal => BaseType::Real,
-            Function::SetInteger => BaseType::Integer,
-            _ => BaseType::Boolean,
-        };
+        let t = function.value_type();
         let target = self.pick_target();
         let c = self.component(target);
         let (vrs, _) = self.vrs(t);
@@ -184,8 +183,7 @@ impl Fuzzer<'_> {
                 _ => ints.push(self.boolean_value()),
             }
         }
-        let null_vr = n > 0 && self.odd(0.03);
-        let null_value = n > 0 && self.odd(0.03);
+        let (null_vr, null_value) = self.null_arrays(n);
         self.describe(format!(
             "{}({target:?}, vr={vrs:?}, value={}{}{})",
             function.name(),

@@ -38,6 +38,29 @@ fn assert_initializes(i: &mut Instance, id: &str) {
     );
 }
 
+/// fmi2Get and fmi2Set of `vr` as a Real, an Integer and a Boolean are each refused,
+/// logging the function's name and `phrase`.
+fn assert_get_and_set_refused(i: &mut Instance, vr: u32, phrase: &str) {
+    type Call = fn(&mut Instance, u32) -> Status;
+    let calls: [(&str, Call); 6] = [
+        ("fmi2GetReal", |i, vr| i.get_real(&[vr]).0),
+        ("fmi2SetReal", |i, vr| i.set_real(&[vr], &[1.0])),
+        ("fmi2GetInteger", |i, vr| i.get_integer(&[vr]).0),
+        ("fmi2SetInteger", |i, vr| i.set_integer(&[vr], &[1])),
+        ("fmi2GetBoolean", |i, vr| i.get_boolean(&[vr]).0),
+        ("fmi2SetBoolean", |i, vr| i.set_boolean(&[vr], &[true])),
+    ];
+    for (function, call) in calls {
+        let status = call(i, vr);
+        assert_refused(
+            function,
+            status,
+            &i.log(),
+            &[&format!("{function}: "), phrase],
+        );
+    }
+}
+
 /// fmi2GetString of one value reference into one slot (the wrapper has no String calls:
 /// these FMUs have no String variables).
 fn get_string(i: &Instance, vr: u32) -> Status {
@@ -58,30 +81,7 @@ fn unknown_value_references_are_refused() {
                 fmu.id,
                 end - 1
             );
-            let (s, _) = i.get_real(&[vr]);
-            assert_refused("fmi2GetReal", s, &i.log(), &["fmi2GetReal: ", &phrase]);
-            assert_refused(
-                "fmi2SetReal",
-                i.set_real(&[vr], &[1.0]),
-                &i.log(),
-                &["fmi2SetReal: ", &phrase],
-            );
-            let (s, _) = i.get_integer(&[vr]);
-            assert_refused("fmi2GetInteger", s, &i.log(), &[&phrase]);
-            assert_refused(
-                "fmi2SetInteger",
-                i.set_integer(&[vr], &[1]),
-                &i.log(),
-                &[&phrase],
-            );
-            let (s, _) = i.get_boolean(&[vr]);
-            assert_refused("fmi2GetBoolean", s, &i.log(), &[&phrase]);
-            assert_refused(
-                "fmi2SetBoolean",
-                i.set_boolean(&[vr], &[true]),
-                &i.log(),
-                &[&phrase],
-            );
+            assert_get_and_set_refused(&mut i, vr, &phrase);
             assert_refused(
                 "fmi2GetString",
                 get_string(&i, vr),
