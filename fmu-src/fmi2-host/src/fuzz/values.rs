@@ -11,6 +11,38 @@ use crate::ffi::*;
 use crate::model_description::{BaseType, Causality};
 
 impl Fuzzer<'_> {
+    /// The instance, its component and the value references (and whether all are of type
+    /// `t`) of a call on values of type `t`.
+    fn value_call(&mut self, t: BaseType) -> (Target, Component, Vec<u32>, bool) {
+        let target = self.pick_target();
+        let c = self.component(target);
+        let (vrs, typed) = self.vrs(t);
+        (target, c, vrs, typed)
+    }
+
+    /// Describes fmi2GetString or fmi2SetString (`function`) and predicts it: refused for a
+    /// NULL value array or in the state, else for any value reference (these FMUs have no
+    /// String variables).
+    fn string_call(
+        &mut self,
+        function: Function,
+        target: Target,
+        vrs: &[u32],
+        null_value: bool,
+    ) -> Prediction {
+        self.describe(format!(
+            "{}({target:?}, vr={vrs:?}, null_value={null_value})",
+            function.name()
+        ));
+        if let Some(p) = self.null_or_state(function, target, null_value) {
+            p
+        } else if vrs.is_empty() {
+            ok()
+        } else {
+            error("no String variables")
+        }
+    }
+
     /// Whether to pass a NULL value-reference array and a NULL value array: now and then,
     /// where there are `n` > 0 values.
     fn null_arrays(&mut self, n: usize) -> (bool, bool) {
@@ -55,9 +87,7 @@ impl Fuzzer<'_> {
 
     pub(super) fn get_values(&mut self, function: Function) -> Result<(), String> {
         let t = function.value_type();
-        let target = self.pick_target();
-        let c = self.component(target);
-        let (vrs, typed) = self.vrs(t);
+        let (target, c, vrs, typed) = self.value_call(t);
         let n = vrs.len();
         let (null_vr, null_value) = self.null_arrays(n);
         self.describe(format!(
@@ -140,21 +170,10 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn get_string(&mut self) -> Result<(), String> {
-        let target = self.pick_target();
-        let c = self.component(target);
-        let (vrs, _) = self.vrs(BaseType::String);
+        let (target, c, vrs, _) = self.value_call(BaseType::String);
         let n = vrs.len();
         let null_value = n > 0 && self.odd(0.05);
-        self.describe(format!(
-            "fmi2GetString({target:?}, vr={vrs:?}, null_value={null_value})"
-        ));
-        let p = if let Some(p) = self.null_or_state(Function::GetString, target, null_value) {
-            p
-        } else if n == 0 {
-            ok()
-        } else {
-            error("no String variables")
-        };
+        let p = self.string_call(Function::GetString, target, &vrs, null_value);
         let mut out: Vec<FmiString> = vec![ptr::null(); n];
         let value = or_null_mut(null_value, out.as_mut_ptr());
         // SAFETY: `c` as for every call; `n` value references and NULL or `n` writable slots.
@@ -165,9 +184,7 @@ impl Fuzzer<'_> {
 
     pub(super) fn set_values(&mut self, function: Function) -> Result<(), String> {
         let t = function.value_type();
-        let target = self.pick_target();
-        let c = self.component(target);
-        let (vrs, _) = self.vrs(t);
+        let (target, c, vrs, _) = self.value_call(t);
         let n = vrs.len();
         let mut reals = Vec::with_capacity(n);
         let mut ints: Vec<c_int> = Vec::with_capacity(n);
@@ -271,9 +288,7 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn set_string(&mut self) -> Result<(), String> {
-        let target = self.pick_target();
-        let c = self.component(target);
-        let (vrs, _) = self.vrs(BaseType::String);
+        let (target, c, vrs, _) = self.value_call(BaseType::String);
         let n = vrs.len();
         let null_value = n > 0 && self.odd(0.05);
         let strings: Vec<FmiString> = (0..n)
@@ -285,16 +300,7 @@ impl Fuzzer<'_> {
                 }
             })
             .collect();
-        self.describe(format!(
-            "fmi2SetString({target:?}, vr={vrs:?}, null_value={null_value})"
-        ));
-        let p = if let Some(p) = self.null_or_state(Function::SetString, target, null_value) {
-            p
-        } else if n == 0 {
-            ok()
-        } else {
-            error("no String variables")
-        };
+        let p = self.string_call(Function::SetString, target, &vrs, null_value);
         let value = or_null(null_value, strings.as_ptr());
         // SAFETY: `c` as for every call; `n` value references and NULL or `n` string pointers
         // (each NULL or a static string).
@@ -304,9 +310,7 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn derivatives(&mut self, function: Function) -> Result<(), String> {
-        let target = self.pick_target();
-        let c = self.component(target);
-        let (vrs, _) = self.vrs(BaseType::Real);
+        let (target, c, vrs, _) = self.value_call(BaseType::Real);
         let n = vrs.len();
         self.describe(format!("{}({target:?}, vr={vrs:?})", function.name()));
         let p = if let Some(p) = self.by_state(function, target) {
