@@ -1,86 +1,38 @@
 //! A panic inside a model stops at the FMI boundary: the call returns fmi2Error, the panic's
 //! message reaches the FMI logger (not the host's stderr), and the instance is left in the
-//! Error state, from which fmi2Reset recovers it.
+//! Error state, from which fmi2Reset recovers it. The model is the `Panicking` fixture
+//! (`fmu-src/test-fixtures/panicking-fmu`), here driven in process through the layer's
+//! generic exports.
 
 use std::ffi::c_void;
 
+use Panicking::Panicking;
 use fmi2_export::ffi::{CallbackFunctions, FMI2_CO_SIMULATION, Status};
-use fmi2_export::{
-    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
-    VariableTable, exports, exports::StaticFmu,
-};
-use serde::{Deserialize, Serialize};
+use fmi2_export::{exports, exports::StaticFmu};
 
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
 mod common;
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
-struct Panicky {
-    trigger: f64,
-}
-
-impl Model for Panicky {
-    const INFO: ModelInfo = ModelInfo {
-        model_identifier: "Panicky",
-        description: "panics in fmi2DoStep when trigger > 0",
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            step_size: 0.1,
-        },
-        documentation_html: "",
-    };
-    fn new() -> Self {
-        Panicky { trigger: 0.0 }
-    }
-    fn declare_variables(table: &mut VariableTable<Self>) {
-        table
-            .add(
-                Declaration::real("trigger", Shape::Scalar, "panic when > 0", |s: &Self, _| {
-                    s.trigger
-                })
-                .input()
-                .set_real(|s, _, v| s.trigger = v),
-            )
-            .add(
-                Declaration::real("echo", Shape::Scalar, "the trigger", |s: &Self, _| {
-                    s.trigger
-                })
-                .output(Dependencies::AllInputs),
-            );
-    }
-    fn exit_initialization_mode(&mut self, _: f64) -> Result<Vec<String>, String> {
-        Ok(vec![])
-    }
-    fn calculate_values(&mut self, _: f64) -> Result<(), String> {
-        Ok(())
-    }
-    fn do_step(&mut self, _: f64, _: f64) -> StepOutcome {
-        assert!(self.trigger <= 0.0, "trigger = {} went off", self.trigger);
-        StepOutcome::Complete
-    }
-}
-
-static FMU: StaticFmu<Panicky> = StaticFmu::new();
+static FMU: StaticFmu<Panicking> = StaticFmu::new();
 
 /// Initializes the instance behind `c` and takes one good step from t = 0.
 ///
 /// # Safety
-/// `c` is a live instance of `Panicky`.
+/// `c` is a live instance of `Panicking`.
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
 unsafe fn initialize_and_step(c: fmi2_export::ffi::Component) {
     // SAFETY: by the contract above.
     unsafe {
         assert_eq!(
-            exports::enter_initialization_mode::<Panicky>(&FMU, c),
+            exports::enter_initialization_mode::<Panicking>(&FMU, c),
             Status::Ok
         );
         assert_eq!(
-            exports::exit_initialization_mode::<Panicky>(&FMU, c),
+            exports::exit_initialization_mode::<Panicking>(&FMU, c),
             Status::Ok
         );
         assert_eq!(
-            exports::do_step::<Panicky>(&FMU, c, 0.0, 0.1, 1),
+            exports::do_step::<Panicking>(&FMU, c, 0.0, 0.1, 1),
             Status::Ok
         );
     }
@@ -101,7 +53,7 @@ fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
     let guid = std::ffi::CString::new(FMU.description.guid.clone()).unwrap();
     // SAFETY: valid strings and callbacks that outlive the instance.
     unsafe {
-        let c = exports::instantiate::<Panicky>(
+        let c = exports::instantiate::<Panicking>(
             &FMU,
             c"p".as_ptr(),
             FMI2_CO_SIMULATION,
@@ -114,11 +66,11 @@ fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
         assert!(!c.is_null());
         initialize_and_step(c);
         assert_eq!(
-            exports::set_real::<Panicky>(&FMU, c, [0u32].as_ptr(), 1, [2.5].as_ptr()),
+            exports::set_real::<Panicking>(&FMU, c, [0u32].as_ptr(), 1, [2.5].as_ptr()),
             Status::Ok
         );
         assert_eq!(
-            exports::do_step::<Panicky>(&FMU, c, 0.1, 0.1, 1),
+            exports::do_step::<Panicking>(&FMU, c, 0.1, 0.1, 1),
             Status::Error
         );
         {
@@ -126,7 +78,7 @@ fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
             assert_eq!(status, Status::Error);
             assert_eq!(category, "logStatusError");
             assert!(
-                message.contains("fmi2DoStep") && message.contains("trigger = 2.5 went off"),
+                message.contains("fmi2DoStep") && message.contains("the fixture's trigger is 2.5"),
                 "{message}"
             );
             assert!(message.contains("Error state"), "{message}");
@@ -134,16 +86,16 @@ fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
         // In the Error state only reading, resetting, restoring and freeing are allowed.
         let mut echo = [0.0];
         assert_eq!(
-            exports::get_real::<Panicky>(&FMU, c, [1u32].as_ptr(), 1, echo.as_mut_ptr()),
+            exports::get_real::<Panicking>(&FMU, c, [1u32].as_ptr(), 1, echo.as_mut_ptr()),
             Status::Ok
         );
         assert_eq!(echo[0], 2.5);
         assert_eq!(
-            exports::do_step::<Panicky>(&FMU, c, 0.1, 0.1, 1),
+            exports::do_step::<Panicking>(&FMU, c, 0.1, 0.1, 1),
             Status::Error
         );
-        assert_eq!(exports::reset::<Panicky>(&FMU, c), Status::Ok);
+        assert_eq!(exports::reset::<Panicking>(&FMU, c), Status::Ok);
         initialize_and_step(c);
-        exports::free_instance::<Panicky>(&FMU, c);
+        exports::free_instance::<Panicking>(&FMU, c);
     }
 }

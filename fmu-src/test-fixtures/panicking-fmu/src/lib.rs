@@ -2,7 +2,8 @@
 //! built like them (`build-scripts/build-fmus.sh`), but never packaged. Its `fmi2DoStep`
 //! panics while the input `trigger` is positive, so that `fmi2-host`'s `tests/unload.rs` can
 //! check that a panic in a shipped-configuration binary still reaches the FMI logger and
-//! leaves nothing behind once the binary is unloaded. Its modelDescription is checked in
+//! leaves nothing behind once the binary is unloaded; `fmi2-export`'s `tests/panic.rs` drives
+//! the same model in process. Its modelDescription is checked in
 //! next to it (`modelDescription.xml`; a unit test keeps it current).
 #![allow(non_snake_case)]
 
