@@ -74,12 +74,11 @@ impl Chart for TrackingState {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use quadtool_core::test_support::Rng;
+    use quadtool_core::test_support::random_cases;
 
     #[test]
     fn chart_round_trips() {
-        let mut rng = Rng::new(3);
-        for _ in 0..20 {
+        random_cases(3, 20, |_, rng| {
             let base = TrackingState {
                 plant: rng.plant_state(2.0),
                 rate_integral: rng.vector(1.0),
@@ -87,6 +86,6 @@ mod tests {
             let delta = Deviation::from_fn(|_, _| rng.uniform(-0.3, 0.3));
             let back = base.displaced(&delta).deviation_from(&base);
             assert!((back - delta).norm() < 1e-12, "{}", (back - delta).norm());
-        }
+        });
     }
 }

@@ -60,23 +60,21 @@ mod tests {
     use std::f64::consts::PI;
 
     use super::*;
-    use crate::test_support::{Rng, assert_close};
+    use crate::test_support::{assert_close, random_cases};
 
     #[test]
     fn hat_is_the_cross_product_and_vee_inverts_it() {
-        let mut rng = Rng::new(1);
-        for _ in 0..100 {
+        random_cases(1, 100, |_, rng| {
             let (v, u) = (rng.vector(3.0), rng.vector(3.0));
             assert_close(&(hat(&v) * u), &v.cross(&u), 1e-15);
             assert_eq!(vee(&hat(&v)), v);
             assert_eq!(hat(&v).transpose(), -hat(&v));
-        }
+        });
     }
 
     #[test]
     fn euler_angles_are_zyx_and_round_trip() {
-        let mut rng = Rng::new(2);
-        for _ in 0..100 {
+        random_cases(2, 100, |_, rng| {
             let roll = rng.uniform(-PI, PI);
             let pitch = rng.uniform(-1.5, 1.5);
             let yaw = rng.uniform(-PI, PI);
@@ -90,13 +88,12 @@ mod tests {
             assert!(
                 (r - roll).abs() < 1e-12 && (p - pitch).abs() < 1e-12 && (y - yaw).abs() < 1e-12
             );
-        }
+        });
     }
 
     #[test]
     fn attitude_error_is_the_angle_difference_about_one_axis() {
-        let mut rng = Rng::new(3);
-        for _ in 0..100 {
+        random_cases(3, 100, |_, rng| {
             let axis = nalgebra::Unit::new_normalize(rng.vector(1.0));
             let desired = rng.uniform(-1.5, 1.5);
             let actual = rng.uniform(-1.5, 1.5);
@@ -108,7 +105,7 @@ mod tests {
             let error = attitude_error(&rotation(desired), &rotation(actual));
             // atan2 keeps full relative precision, so only round-off of the products remains.
             assert_close(&error, &((actual - desired) * axis.into_inner()), 1e-14);
-        }
+        });
         assert_eq!(
             attitude_error(&Matrix3::identity(), &Matrix3::identity()),
             Vector3::zeros()

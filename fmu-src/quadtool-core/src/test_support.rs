@@ -51,6 +51,15 @@ impl Rng {
     }
 }
 
+/// Runs `check` on `cases` random cases, each given its number and the one generator seeded
+/// with `seed`.
+pub fn random_cases(seed: u64, cases: usize, mut check: impl FnMut(usize, &mut Rng)) {
+    let mut rng = Rng::new(seed);
+    for case in 0..cases {
+        check(case, &mut rng);
+    }
+}
+
 /// `‖actual − expected‖ ≤ tolerance · max(1, ‖expected‖)`: relative for large values,
 /// absolute near zero.
 #[track_caller]

@@ -269,7 +269,7 @@ pub fn advance_rate_integral(
 mod tests {
     use super::*;
     use crate::so3::hat;
-    use crate::test_support::{Rng, Spoiled, assert_close};
+    use crate::test_support::{Rng, Spoiled, assert_close, random_cases};
 
     fn random_inputs(rng: &mut Rng) -> TrackerInputs {
         TrackerInputs {
@@ -286,8 +286,7 @@ mod tests {
 
     #[test]
     fn allocation_produces_the_desired_force() {
-        let mut rng = Rng::new(11);
-        for case in 0..1000 {
+        random_cases(11, 1000, |case, rng| {
             let p = TrackerParameters {
                 mass: rng.uniform(0.5, 2.0),
                 tool_offset: Vector3::new(
@@ -307,7 +306,7 @@ mod tests {
                 },
                 ..TrackerParameters::default()
             };
-            let input = random_inputs(&mut rng);
+            let input = random_inputs(rng);
             let out = tracking_law(&p, &input, &rng.vector(1.0));
             let (r, w, d) = (input.rotation, input.angular_velocity, p.tool_offset);
             let w_dot = out.desired_angular_acceleration;
@@ -323,7 +322,7 @@ mod tests {
                 "case {case}"
             );
             assert_eq!(w_dot.z, p.yaw_acceleration);
-        }
+        });
     }
 
     #[test]

@@ -72,12 +72,11 @@ pub fn contact(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::test_support::{Rng, assert_close};
+    use crate::test_support::{assert_close, random_cases};
 
     #[test]
     fn spring_damper_and_rotational_friction() {
-        let mut rng = Rng::new(31);
-        for _ in 0..100 {
+        random_cases(31, 100, |_, rng| {
             let p = WorksiteParameters {
                 stiffness: rng.uniform(0.0, 1000.0),
                 damping: rng.uniform(0.0, 50.0),
@@ -92,7 +91,7 @@ mod tests {
                 assert!((c.force[i] - force).abs() <= 1e-15 * force.abs().max(1.0));
             }
             assert_close(&c.torque, &(-p.rotational_damping * (r * w)), 1e-15);
-        }
+        });
         let at_rest = contact(
             &WorksiteParameters::default(),
             &Vector3::zeros(),
