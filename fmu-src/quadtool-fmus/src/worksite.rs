@@ -11,6 +11,12 @@ use crate::common::{
     TOOL_TIP_VELOCITY, VECTOR, calculated, refusal,
 };
 
+/// `f_e[i] = -B y_dot[i] - K (y[i] - y_s[i])`: element `i` of `y` and `y_dot`.
+const FORCE_INPUTS: &[Input] = &[Input::SameElement("y"), Input::SameElement("y_dot")];
+
+/// `tau_e[i] = -B_rot (R w)[i]`: row `i` of `R` and all of `w`.
+const TORQUE_INPUTS: &[Input] = &[Input::SameRow("R"), Input::All("w")];
+
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Inputs {
     tool_tip_position: Vector3<f64>,
@@ -67,18 +73,12 @@ impl Model for Worksite {
             .add(
                 CONTACT_FORCE
                     .declaration(|s: &Self, i| s.contact.force[i])
-                    .output(Dependencies::Inputs(&[
-                        Input::SameElement("y"),
-                        Input::SameElement("y_dot"),
-                    ])),
+                    .output(Dependencies::Inputs(FORCE_INPUTS)),
             )
             .add(
                 CONTACT_TORQUE
                     .declaration(|s: &Self, i| s.contact.torque[i])
-                    .output(Dependencies::Inputs(&[
-                        Input::SameRow("R"),
-                        Input::All("w"),
-                    ])),
+                    .output(Dependencies::Inputs(TORQUE_INPUTS)),
             );
     }
 
