@@ -3,7 +3,7 @@
 
 use nalgebra::Complex;
 use quadtool_analysis::{
-    ATTITUDE, Chart, ContinuousLoop, Deviation, eigenvalues, floquet_spectrum, follow,
+    ATTITUDE, Chart, ContinuousLoop, Deviation, TrackingRun, eigenvalues, floquet_spectrum, follow,
     hover_characteristic_polynomial, hover_spectrum, polynomial_roots, run_tracking,
 };
 use quadtool_core::closed_loop::{COMMUNICATION_STEP, TrackingLoop, TrackingState};
@@ -51,28 +51,24 @@ fn exact_hover_spectrum_is_the_quartic_of_the_derivation() {
 
 const H: f64 = COMMUNICATION_STEP;
 
+/// The tracking scenario at gains `k`, `b`, swing damping `c` and d3 = −0.2, run for
+/// `duration` s, the error taken over the last `late_window` s.
+fn tracking(k: f64, b: f64, c: f64, duration: f64, late_window: f64) -> TrackingRun {
+    run_tracking(
+        &TrackingLoop::tracking_scenario(k, b, c, -0.2),
+        duration,
+        late_window,
+        H,
+    )
+}
+
 #[test]
 fn stiff_gains_escape_with_the_paper_law_and_stay_bounded_with_swing_damping() {
-    let paper_stiff = run_tracking(
-        &TrackingLoop::tracking_scenario(16.0, 8.0, 0.0, -0.2),
-        60.0,
-        20.0,
-        H,
-    );
-    let damped_stiff = run_tracking(
-        &TrackingLoop::tracking_scenario(16.0, 8.0, 4.0, -0.2),
-        60.0,
-        20.0,
-        H,
-    );
+    let paper_stiff = tracking(16.0, 8.0, 0.0, 60.0, 20.0);
+    let damped_stiff = tracking(16.0, 8.0, 4.0, 60.0, 20.0);
     // The paper's law at its own gains over its own 20 s (over 60 s it is marginal: see the
     // next test), error over the last 10 s.
-    let paper = run_tracking(
-        &TrackingLoop::tracking_scenario(4.0, 4.0, 0.0, -0.2),
-        20.0,
-        10.0,
-        H,
-    );
+    let paper = tracking(4.0, 4.0, 0.0, 20.0, 10.0);
     println!(
         "k = 16: paper's law {paper_stiff:?}\n        c = 4: {damped_stiff:?}\nk = 4, 20 s: {paper:?}"
     );
@@ -101,18 +97,8 @@ fn stiff_gains_escape_with_the_paper_law_and_stay_bounded_with_swing_damping() {
 fn at_the_paper_gains_swing_damping_shrinks_the_late_swing_more_than_tenfold() {
     // 40 s runs, last 20 s: the sampled paper's law escapes at ≈ 49.8 s of a 60 s run (its
     // swing grows; the engines' Jacobi exchange, one step later, keeps it bounded for 60 s).
-    let paper = run_tracking(
-        &TrackingLoop::tracking_scenario(4.0, 4.0, 0.0, -0.2),
-        40.0,
-        20.0,
-        H,
-    );
-    let damped = run_tracking(
-        &TrackingLoop::tracking_scenario(4.0, 4.0, 4.0, -0.2),
-        40.0,
-        20.0,
-        H,
-    );
+    let paper = tracking(4.0, 4.0, 0.0, 40.0, 20.0);
+    let damped = tracking(4.0, 4.0, 4.0, 40.0, 20.0);
     println!("k = 4, 40 s: paper {paper:?}\n             c = 4: {damped:?}");
     assert!(paper.escape_time.is_none() && damped.escape_time.is_none());
     // Seen: 0.77 m/s against 2.8e-4 m/s.
