@@ -11,18 +11,85 @@ use crate::ffi::*;
 use crate::model_description::{BaseType, Causality};
 
 impl Fuzzer<'_> {
-    pub(super) fn get_values(&mut self, function: Function) -> Result<(), String> {
-        let t = match function {
-            Function::GetReal => BaseType::Real,
-            Function::GetInteger => BaseType::Integer,
-            _ => BaseType::Boolean,
-        };
+    /// The instance, its component and the value references (and whether all are of type
+    /// `t`) of a call on values of type `t`.
+    fn value_call(&mut self, t: BaseType) -> (Target, Component, Vec<u32>, bool) {
         let target = self.pick_target();
         let c = self.component(target);
         let (vrs, typed) = self.vrs(t);
-        let n = vrs.len();
+        (target, c, vrs, typed)
+    }
+
+    /// Describes fmi2GetString or fmi2SetString (`function`) and predicts it: refused for a
+    /// NULL value array or in the state, else for any value reference (these FMUs have no
+    /// String variables).
+    fn string_call(
+        &mut self,
+        function: Function,
+        target: Target,
+        vrs: &[u32],
+        null_value: bool,
+    ) -> Prediction {
+        self.describe(format!(
+            "{}({target:?}, vr={vrs:?}, null_value={null_value})",
+            function.name()
+        ));
+        if let Some(p) = self.null_or_state(function, target, null_value) {
+            p
+        } else if vrs.is_empty() {
+            ok()
+        } else {
+            error("no String variables")
+        }
+    }
+
+    /// Whether to pass a NULL value-reference array and a NULL value array: now and then,
+    /// where there are `n` > 0 values.
+    fn null_arrays(&mut self, n: usize) -> (bool, bool) {
         let null_vr = n > 0 && self.odd(0.03);
         let null_value = n > 0 && self.odd(0.03);
+        (null_vr, null_value)
+    }
+
+    /// Calls fmi2Get/Set{Real,Integer,Boolean} (`function`) with the value references `vrs`
+    /// and `reals` or `ints` (of `vrs.len()` elements each, or empty for the other type) as
+    /// the value array, passing NULL for either array where asked.
+    #[allow(clippy::too_many_arguments)]
+    fn call_values(
+        &self,
+        function: Function,
+        c: Component,
+        vrs: &[ValueReference],
+        null_vr: bool,
+        null_value: bool,
+        reals: &mut [f64],
+        ints: &mut [c_int],
+    ) -> RawStatus {
+        let f = &self.target.library.f;
+        let n = vrs.len();
+        let vr_ptr = if null_vr { ptr::null() } else { vrs.as_ptr() };
+        let real = or_null_mut(null_value, reals.as_mut_ptr());
+        let int = or_null_mut(null_value, ints.as_mut_ptr());
+        // SAFETY: `c` as for every call; `vr_ptr` is NULL or `n` value references; the value
+        // array is NULL or `n` elements of the function's type, writable for the getters.
+        unsafe {
+            match function {
+                Function::GetReal => (f.get_real)(c, vr_ptr, n, real),
+                Function::GetInteger => (f.get_integer)(c, vr_ptr, n, int),
+                Function::GetBoolean => (f.get_boolean)(c, vr_ptr, n, int),
+                Function::SetReal => (f.set_real)(c, vr_ptr, n, real),
+                Function::SetInteger => (f.set_integer)(c, vr_ptr, n, int),
+                Function::SetBoolean => (f.set_boolean)(c, vr_ptr, n, int),
+                _ => unreachable!("{function:?} gets or sets no values"),
+            }
+        }
+    }
+
+    pub(super) fn get_values(&mut self, function: Function) -> Result<(), String> {
+        let t = function.value_type();
+        let (target, c, vrs, typed) = self.value_call(t);
+        let n = vrs.len();
+        let (null_vr, null_value) = self.null_arrays(n);
         self.describe(format!(
             "{}({target:?}, vr={vrs:?}{}{})",
             function.name(),
@@ -51,23 +118,11 @@ impl Fuzzer<'_> {
         } else {
             ok()
         };
-        let vr_ptr = if null_vr { ptr::null() } else { vrs.as_ptr() };
-        let f = &self.target.library.f;
         let mut reals = vec![f64::from_bits(0x7FF8_DEAD_0000_0001); n];
         let mut ints: Vec<c_int> = vec![0x5A5A_5A5A; n];
-        // SAFETY: `c` as for every call; `vr_ptr` is NULL or `n` value references; the value
-        // array is NULL or `n` writable elements of the function's type.
-        let raw = unsafe {
-            match function {
-                Function::GetReal => {
-                    (f.get_real)(c, vr_ptr, n, or_null_mut(null_value, reals.as_mut_ptr()))
-                }
-                Function::GetInteger => {
-                    (f.get_integer)(c, vr_ptr, n, or_null_mut(null_value, ints.as_mut_ptr()))
-                }
-                _ => (f.get_boolean)(c, vr_ptr, n, or_null_mut(null_value, ints.as_mut_ptr())),
-            }
-        };
+        let raw = self.call_values(
+            function, c, &vrs, null_vr, null_value, &mut reals, &mut ints,
+        );
         let status = self.check(function, target, raw, &p)?;
         if status != Status::Ok || n == 0 {
             return Ok(());
@@ -115,21 +170,10 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn get_string(&mut self) -> Result<(), String> {
-        let target = self.pick_target();
-        let c = self.component(target);
-        let (vrs, _) = self.vrs(BaseType::String);
+        let (target, c, vrs, _) = self.value_call(BaseType::String);
         let n = vrs.len();
         let null_value = n > 0 && self.odd(0.05);
-        self.describe(format!(
-            "fmi2GetString({target:?}, vr={vrs:?}, null_value={null_value})"
-        ));
-        let p = if let Some(p) = self.null_or_state(Function::GetString, target, null_value) {
-            p
-        } else if n == 0 {
-            ok()
-        } else {
-            error("no String variables")
-        };
+        let p = self.string_call(Function::GetString, target, &vrs, null_value);
         let mut out: Vec<FmiString> = vec![ptr::null(); n];
         let value = or_null_mut(null_value, out.as_mut_ptr());
         // SAFETY: `c` as for every call; `n` value references and NULL or `n` writable slots.
@@ -139,14 +183,8 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn set_values(&mut self, function: Function) -> Result<(), String> {
-        let t = match function {
-            Function::SetReal => BaseType::Real,
-            Function::SetInteger => BaseType::Integer,
-            _ => BaseType::Boolean,
-        };
-        let target = self.pick_target();
-        let c = self.component(target);
-        let (vrs, _) = self.vrs(t);
+        let t = function.value_type();
+        let (target, c, vrs, _) = self.value_call(t);
         let n = vrs.len();
         let mut reals = Vec::with_capacity(n);
         let mut ints: Vec<c_int> = Vec::with_capacity(n);
@@ -162,8 +200,7 @@ impl Fuzzer<'_> {
                 _ => ints.push(self.boolean_value()),
             }
         }
-        let null_vr = n > 0 && self.odd(0.03);
-        let null_value = n > 0 && self.odd(0.03);
+        let (null_vr, null_value) = self.null_arrays(n);
         self.describe(format!(
             "{}({target:?}, vr={vrs:?}, value={}{}{})",
             function.name(),
@@ -213,21 +250,9 @@ impl Fuzzer<'_> {
                 error_any(reasons)
             }
         };
-        let vr_ptr = if null_vr { ptr::null() } else { vrs.as_ptr() };
-        let f = &self.target.library.f;
-        // SAFETY: `c` as for every call; `vr_ptr` and the value array are NULL or `n` readable
-        // elements.
-        let raw = unsafe {
-            match function {
-                Function::SetReal => {
-                    (f.set_real)(c, vr_ptr, n, or_null(null_value, reals.as_ptr()))
-                }
-                Function::SetInteger => {
-                    (f.set_integer)(c, vr_ptr, n, or_null(null_value, ints.as_ptr()))
-                }
-                _ => (f.set_boolean)(c, vr_ptr, n, or_null(null_value, ints.as_ptr())),
-            }
-        };
+        let raw = self.call_values(
+            function, c, &vrs, null_vr, null_value, &mut reals, &mut ints,
+        );
         let status = self.check(function, target, raw, &p)?;
         if status == Status::Ok
             && n > 0
@@ -263,9 +288,7 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn set_string(&mut self) -> Result<(), String> {
-        let target = self.pick_target();
-        let c = self.component(target);
-        let (vrs, _) = self.vrs(BaseType::String);
+        let (target, c, vrs, _) = self.value_call(BaseType::String);
         let n = vrs.len();
         let null_value = n > 0 && self.odd(0.05);
         let strings: Vec<FmiString> = (0..n)
@@ -277,16 +300,7 @@ impl Fuzzer<'_> {
                 }
             })
             .collect();
-        self.describe(format!(
-            "fmi2SetString({target:?}, vr={vrs:?}, null_value={null_value})"
-        ));
-        let p = if let Some(p) = self.null_or_state(Function::SetString, target, null_value) {
-            p
-        } else if n == 0 {
-            ok()
-        } else {
-            error("no String variables")
-        };
+        let p = self.string_call(Function::SetString, target, &vrs, null_value);
         let value = or_null(null_value, strings.as_ptr());
         // SAFETY: `c` as for every call; `n` value references and NULL or `n` string pointers
         // (each NULL or a static string).
@@ -296,9 +310,7 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn derivatives(&mut self, function: Function) -> Result<(), String> {
-        let target = self.pick_target();
-        let c = self.component(target);
-        let (vrs, _) = self.vrs(BaseType::Real);
+        let (target, c, vrs, _) = self.value_call(BaseType::Real);
         let n = vrs.len();
         self.describe(format!("{}({target:?}, vr={vrs:?})", function.name()));
         let description = &self.target.description;
