@@ -25,6 +25,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from quadtool_scenarios import cluster  # noqa: E402
 from stability import grid, plot, sweep  # noqa: E402
 
 
@@ -63,7 +64,7 @@ def main(argv=None) -> int:
     where = args.scheduler or f"a LocalCluster ({args.workers or 'one worker per core'})"
     print(f"stability map: {len(points)} co-simulations of {args.stop_time:g} s in {args.engine} on {where}", flush=True)
     started = time.perf_counter()
-    with sweep.dask_client(args.scheduler, args.workers) as client:
+    with cluster.dask_client(args.scheduler, args.workers) as client:
         results = sweep.run_sweep(client, points, args.fmu_dir, args.engine, args.stop_time, args.late_window,
                                   progress=not args.no_progress)
     elapsed = time.perf_counter() - started

@@ -1,20 +1,14 @@
-"""The sweep on Dask: a LocalCluster by default, a user's cluster given its scheduler address.
+"""The sweep on Dask: a LocalCluster by default, a user's cluster given its scheduler address
+(`quadtool_scenarios.cluster`, which also ships the code to a user's workers).
 
 Every point is one `task.run_point` future; the FMU bytes are scattered once to every worker.
-With a user's scheduler the Python code of the sweep (this package and `quadtool_scenarios`) is
-shipped to the workers with `Client.upload_file`; the workers need the project's Python
-requirements (requirements.txt: FMPy, libcosimpy, numpy, lxml, dask[distributed]) installed.
 """
 
 from __future__ import annotations
 
 import csv
-import logging
 import math
 import os
-import tempfile
-import zipfile
-from contextlib import contextmanager
 from pathlib import Path
 
 from .grid import Point
@@ -23,38 +17,6 @@ from .task import read_fmus, run_point
 COLUMNS = ("law", "k", "b", "c", "d3", "status", "flipped", "escape_time", "last_time", "late_rms_error",
            "late_max_error", "late_swing", "late_max_relative_speed", "least_thrust", "late_least_thrust",
            "final_up", "engine", "stop_time", "late_window", "wall_time")
-
-PACKAGES = ("stability", "quadtool_scenarios")
-"""Shipped to a user's workers (they live beside each other in build-scripts/)."""
-
-
-def code_archive(directory: Path) -> Path:
-    """A zip of `PACKAGES` (their .py files) for `Client.upload_file`."""
-    root = Path(__file__).resolve().parent.parent
-    path = directory / "quadtool_stability_code.zip"
-    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
-        for package in PACKAGES:
-            for source in sorted((root / package).rglob("*.py")):
-                z.write(source, source.relative_to(root).as_posix())
-    return path
-
-
-@contextmanager
-def dask_client(scheduler: str | None = None, workers: int | None = None):
-    """A Dask client: of a new LocalCluster (one single-threaded worker process per core, or
-    `workers`), or of the cluster whose scheduler is at `scheduler` (e.g. tcp://host:8786), to
-    which the sweep's code is uploaded."""
-    from distributed import Client, LocalCluster
-
-    if scheduler:
-        with Client(scheduler) as client, tempfile.TemporaryDirectory() as tmp:
-            client.upload_file(str(code_archive(Path(tmp))))
-            yield client
-        return
-    n = workers or os.cpu_count() or 1
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
-        yield client
 
 
 def run_sweep(client, points: list[Point], fmu_dir: Path, engine: str = "libcosim",

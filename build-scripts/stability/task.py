@@ -10,12 +10,13 @@ engine and returns plain numbers.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import os
 import shutil
 import tempfile
 import time as clock
 from pathlib import Path
+
+from quadtool_scenarios import cluster
 
 from .grid import Point
 from .metrics import tracking_metrics
@@ -23,28 +24,10 @@ from .metrics import tracking_metrics
 FMUS = ("QuadrotorTool", "ToolTipTracker", "ToolTipTrajectory")
 """The tracking scenario's FMUs."""
 
-_EXTRACTED: dict[str, Path] = {}
-"""Per worker process: the directory holding the FMUs of each set of FMU bytes."""
-
 
 def read_fmus(fmu_dir: Path) -> dict[str, bytes]:
     """The tracking scenario's FMU files, as the bytes every task receives."""
-    missing = [name for name in FMUS if not (fmu_dir / f"{name}.fmu").exists()]
-    if missing:
-        raise FileNotFoundError(f"{', '.join(missing)} not in {fmu_dir}: build them with ./build-scripts/build-fmus.sh")
-    return {name: (fmu_dir / f"{name}.fmu").read_bytes() for name in FMUS}
-
-
-def fmu_directory(fmus: dict[str, bytes]) -> Path:
-    """This process's copy of `fmus` (written on first use)."""
-    digest = hashlib.sha256(b"".join(hashlib.sha256(fmus[n]).digest() for n in sorted(fmus))).hexdigest()[:16]
-    directory = _EXTRACTED.get(digest)
-    if directory is None or not directory.exists():
-        directory = Path(tempfile.mkdtemp(prefix=f"quadtool-fmus-{digest}-{os.getpid()}-"))
-        for name, blob in fmus.items():
-            (directory / f"{name}.fmu").write_bytes(blob)
-        _EXTRACTED[digest] = directory
-    return directory
+    return cluster.read_fmus(fmu_dir, FMUS)
 
 
 def scenario_for(point: Point, stop_time: float):
@@ -73,7 +56,7 @@ def run_point(point: Point, fmus: dict[str, bytes], engine: str = "libcosim", st
     scenario = scenario_for(point, stop_time)
     workdir = Path(tempfile.mkdtemp(prefix="quadtool-stability-"))
     try:
-        path = ssp.write_ssp(scenario, fmu_directory(fmus), workdir)
+        path = ssp.write_ssp(scenario, cluster.fmu_directory(fmus), workdir)
         run = engines.run(engine, path, stop_time)
     finally:
         shutil.rmtree(workdir, ignore_errors=True)
