@@ -81,9 +81,13 @@ def run_case(seed: int, index: int, case_id: str, fmus: dict[str, bytes], engine
     process, once; `overrides`: {(index, case_id): {"component.variable": value}}."""
     testing = testing or {}
     marker = testing.get("kill_marker")
-    if marker is not None and os.path.exists(marker):
-        os.remove(marker)
-        os.kill(os.getpid(), signal.SIGKILL)
+    if marker is not None:
+        try:
+            os.remove(marker)  # atomic: of two workers that see the marker, one removes it
+        except FileNotFoundError:
+            pass
+        else:
+            os.kill(os.getpid(), signal.SIGKILL)
     case = draws.BY_ID[case_id]
     d = draws.draw(seed, index)
     row = {**d.as_row(), "case": case_id, "engine": engine}
