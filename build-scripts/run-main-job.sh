@@ -7,3 +7,4 @@ cd "$(dirname "$0")/.."
 ./build-scripts/build-fmus.sh
 .venv/bin/python build-scripts/run_scenarios.py
 .venv/bin/python build-scripts/stability_map.py --small --no-progress
+.venv/bin/python build-scripts/monte_carlo.py --runs 40 --no-progress --summary out/summary.md

@@ -139,3 +139,16 @@ def test_resume_runs_exactly_the_missing_rows(swept, tmp_path):
     rerun = after[len(kept) - 1:]
     assert {key(line) for line in rerun} == removed and len(rerun) == len(removed)
     assert sorted(after[1:]) == sorted(full[1:])  # and they are the rows the sweep wrote
+
+
+def test_the_table_replaces_its_own_section_of_the_summary(tmp_path):
+    import monte_carlo
+
+    path = tmp_path / "summary.md"
+    path.write_text("# The paper's scenarios: summary\n\ntable\n")
+    for n in (1, 2):
+        monte_carlo.update_summary(path, f"{monte_carlo.SUMMARY_SECTION}\n\n{n} draws\n")
+    assert path.read_text() == f"# The paper's scenarios: summary\n\ntable\n\n{monte_carlo.SUMMARY_SECTION}\n\n2 draws\n"
+    path.write_text(f"# s\n\n{monte_carlo.SUMMARY_SECTION}\n\nold\n\n## after\n\nkept\n")
+    monte_carlo.update_summary(path, f"{monte_carlo.SUMMARY_SECTION}\n\nnew\n")
+    assert path.read_text() == f"# s\n\n## after\n\nkept\n\n{monte_carlo.SUMMARY_SECTION}\n\nnew\n"
