@@ -17,6 +17,9 @@ TITLES = {"tracking_c0": "tracking, paper's law (c = 0)", "tracking_c4": "tracki
           "screwdriver_w1": "screwdriver, ω = ω_n"}
 
 
+COLOURS = {"tracking_c0": "C0", "tracking_c4": "C1", "screwdriver_w1": "C2"}
+
+
 def wilson(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
     """The Wilson score interval of a binomial proportion (Wilson 1927)."""
     if n == 0:
@@ -102,24 +105,29 @@ def draw_figure(rows: list[dict], path: Path) -> Path:
         return np.array([r[column] * scale for r in rows if r["case"] == case and r["status"] == "complete"
                          and math.isfinite(r[column])])
 
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
+    fig = plt.figure(figsize=(13, 8))
+    grid = fig.add_gridspec(2, 6)
+    top = [fig.add_subplot(grid[0, :3])]
+    top.append(fig.add_subplot(grid[0, 3:], sharex=top[0]))
+    bottom = [fig.add_subplot(grid[1, 2 * j:2 * j + 2]) for j in range(3)]
     tracking = [values(c, "rms_tip_error", 1e3) for c in ("tracking_c0", "tracking_c4")]
-    finite = np.concatenate(tracking) if any(len(t) for t in tracking) else np.zeros(0)
+    finite = np.concatenate(tracking)
     bins = np.linspace(finite.min(), finite.max(), 31) if len(finite) and np.ptp(finite) > 0 else 30
-    for ax, case, data in zip(axes[0], ("tracking_c0", "tracking_c4"), tracking):
-        ax.hist(data, bins=bins, color="C0" if case == "tracking_c0" else "C1")
+    for ax, case, data in zip(top, ("tracking_c0", "tracking_c4"), tracking):
+        ax.hist(data, bins=bins, color=COLOURS[case])
         ax.set_title(f"{TITLES[case]}: {len(data)} bounded")
         ax.set_xlabel("RMS tip error, t ≥ 10 s [mm]")
         ax.set_ylabel("runs")
-    if len(finite):
-        axes[0][1].sharex(axes[0][0])
-    force = values("screwdriver_w1", "max_contact_force")
-    axes[1][0].hist(force, bins=30, color="C2")
-    axes[1][0].set_title(f"{TITLES['screwdriver_w1']}: {len(force)} runs")
-    axes[1][0].set_xlabel("max contact force |f_e| [N]")
-    axes[1][0].set_ylabel("runs")
-    ax = axes[1][1]
-    names, fractions, errors = [], [], [[], []]
+    screwdriver = (("rms_tip_error", 1e3, "RMS tip error at the work site, t ≥ 1 s [mm]"),
+                   ("max_contact_force", 1.0, "max contact force |f_e| [N]"))
+    for ax, (column, scale, label) in zip(bottom, screwdriver):
+        data = values("screwdriver_w1", column, scale)
+        ax.hist(data, bins=30, color=COLOURS["screwdriver_w1"])
+        ax.set_title(f"{TITLES['screwdriver_w1']}: {len(data)} runs")
+        ax.set_xlabel(label)
+        ax.set_ylabel("runs")
+    ax = bottom[2]
+    names, fractions, errors, colours = [], [], [[], []], []
     for case in draws.CASES:
         s = case_statistics(rows, case.id)
         if not s["ended"]:
@@ -128,9 +136,10 @@ def draw_figure(rows: list[dict], path: Path) -> Path:
         low, high = s["escape_interval"]
         names.append(case.id)
         fractions.append(p)
-        errors[0].append(p - low)
-        errors[1].append(high - p)
-    ax.bar(names, fractions, yerr=errors, capsize=6, color=["C0", "C1", "C2"][:len(names)])
+        errors[0].append(max(0.0, p - low))  # round-off may put p a hair outside its interval
+        errors[1].append(max(0.0, high - p))
+        colours.append(COLOURS[case.id])
+    ax.bar(names, fractions, yerr=errors, capsize=6, color=colours)
     ax.set_ylim(0, 1)
     ax.set_ylabel("escape fraction (95 % Wilson interval)")
     ax.set_title("escapes")
