@@ -42,10 +42,10 @@ def ssp_engine(name: str):
 ENGINES = {name: ssp_engine(name) for name in engines.ENGINES}
 """Engine name -> runner (scenario, FMU directory) -> `engines.Run`; a new engine is one entry."""
 DEFAULT_ENGINE = "libcosim"
-"""The fastest of the three here, and it reports every FMI status itself. Measured on 2 cores:
-one run of the 20 s tracking case alone, libcosim 1.6 s, Ecos 1.45 s, FMPy 4.6 s; a 10-draw
-sweep (30 runs, 2 workers, machine loaded by other jobs) libcosim 131 s, Ecos 221 s, with the
-same table. Ecos ignores every status (its runner reads them back from its log)."""
+"""Measured on this 2-core machine: one run of the 20 s tracking case alone, libcosim 1.6 s, Ecos
+1.45 s, FMPy 4.6 s; a 10-draw sweep (30 runs, 2 workers, while other jobs loaded the machine)
+libcosim 131 s, Ecos 221 s, with the same table. libcosim is as fast as any of them and reports
+every FMI status itself (Ecos ignores them; its runner reads them back from its log)."""
 
 COLUMNS = draws.COLUMNS[:1] + ("case",) + draws.COLUMNS[1:] + (
     "engine", "stop_time", "status", "message", "escape_time", "last_time", "rms_tip_error", "max_contact_force")
