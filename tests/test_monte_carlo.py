@@ -24,6 +24,8 @@ DIST = ROOT / "dist"
 RUNS, SEED, STOP = 3, 11, 1.0
 FAULT = (1, "tracking_c4")
 """The run given an invalid plant mass: the plant refuses to initialize."""
+CRASH = (2, "screwdriver_w1")
+"""The run that kills its worker process every time (as an FMU crashing in-process would)."""
 
 
 def test_the_wilson_interval():
@@ -79,17 +81,22 @@ def key(line: str) -> tuple[int, str]:
 
 @pytest.fixture(scope="module")
 def swept(tmp_path_factory):
-    """A sweep in which one worker kills itself at the start of a task (once) and one run is
-    given an FMU error."""
+    """A sweep in which one worker kills itself at the start of a task (once), one run is given
+    an FMU error and one run kills every worker that runs it. A task may see one worker die
+    under it twice (allowed-failures 2, to keep the test short: Dask's default is 3)."""
+    import dask
+    import distributed  # noqa: F401 - its config defaults must be in before dask.config.set
+
     import monte_carlo
 
     out = tmp_path_factory.mktemp("montecarlo")
     marker = out / "kill-a-worker"
     marker.touch()
-    testing = {"kill_marker": str(marker), "overrides": {FAULT: {"plant.m": -1.0}}}
-    assert monte_carlo.main(args(out, "--testing", repr(testing))) == 0
+    testing = {"kill_marker": str(marker), "overrides": {FAULT: {"plant.m": -1.0}}, "crash": [CRASH]}
+    with dask.config.set({"distributed.scheduler.allowed-failures": 2}):
+        assert monte_carlo.main(args(out, "--testing", repr(testing))) == 0
     assert not marker.exists()  # a task found it: its worker process was killed
-    return out, testing
+    return out, {"overrides": testing["overrides"]}
 
 
 def test_a_killed_worker_and_a_failed_run_lose_nothing(swept):
@@ -100,11 +107,14 @@ def test_a_killed_worker_and_a_failed_run_lose_nothing(swept):
     rows = {(r["draw"], r["case"]): r for r in sweep.read_csv(out / "monte_carlo.csv")}
     fault = rows[FAULT]
     assert fault["status"] == "refused" and "m = -1 must be a finite number > 0" in fault["message"]
+    crash = rows[CRASH]
+    assert crash["status"] == "failed" and crash["message"].startswith("KilledWorker")
+    assert crash["m_hat"] == draws.draw(SEED, CRASH[0]).m_hat  # the row still says which draw it was
     for k, r in rows.items():
-        if k != FAULT:
+        if k not in (FAULT, CRASH):
             assert r["status"] in ("complete", "escape"), (k, r["message"])
             assert r["last_time"] == pytest.approx(STOP) or r["status"] == "escape"
-    screwdriver = [r for r in rows.values() if r["case"] == "screwdriver_w1"]
+    screwdriver = [r for k, r in rows.items() if r["case"] == "screwdriver_w1" and k != CRASH]
     assert all(math.isfinite(r["max_contact_force"]) and r["max_contact_force"] > 0 for r in screwdriver)
     table = (out / "monte_carlo.md").read_text()
     assert "| `tracking_c4` | 3 |" in table and "draw 1 `tracking_c4`: refused" in table
@@ -115,7 +125,7 @@ def test_only_reproduces_a_draw_bit_for_bit(swept):
     import monte_carlo
 
     out, testing = swept
-    assert monte_carlo.main(args(out, "--only", "1", "--testing", repr({"overrides": testing["overrides"]}))) == 0
+    assert monte_carlo.main(args(out, "--only", "1", "--testing", repr(testing))) == 0
     alone = lines(out / "monte_carlo_draw_1.csv")
     assert alone[0] == ",".join(task.COLUMNS)
     in_sweep = {key(line): line for line in lines(out / "monte_carlo.csv")[1:] if key(line)[0] == 1}
@@ -127,13 +137,16 @@ def test_resume_runs_exactly_the_missing_rows(swept, tmp_path):
 
     out, testing = swept
     full = lines(out / "monte_carlo.csv")
-    removed = {key(full[2]), key(full[5])}
-    kept = [line for line in full if line == full[0] or key(line) not in removed]
+    # The crashed run first: it stays (its rerun would not crash, the hook is not passed on).
+    header, *body = full
+    body.sort(key=lambda line: key(line) != CRASH)
+    removed = {key(body[2]), key(body[5])}
+    kept = [header] + [line for line in body if key(line) not in removed]
     # The last row cut short, as a kill in mid-write would leave it: it is missing too.
     removed.add(key(kept[-1]))
     text = "\n".join(kept[:-1]) + "\n" + kept[-1][:20]
     (tmp_path / "monte_carlo.csv").write_text(text)
-    assert monte_carlo.main(args(tmp_path, "--resume", "--testing", repr({"overrides": testing["overrides"]}))) == 0
+    assert monte_carlo.main(args(tmp_path, "--resume", "--testing", repr(testing))) == 0
     after = lines(tmp_path / "monte_carlo.csv")
     assert after[:len(kept) - 1] == kept[:-1]  # the rows that were there are untouched
     rerun = after[len(kept) - 1:]

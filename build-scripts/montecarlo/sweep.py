@@ -4,9 +4,10 @@ flushed as each run finishes, so that an interrupted sweep keeps every finished 
 
 Every (draw, case) is one `task.run_case` future. A worker that dies mid-run costs nothing: the
 scheduler runs its tasks again elsewhere (up to `distributed.scheduler.allowed-failures` times)
-and the row is written once, when its future completes. A future that still fails (the task was
-implicated in too many worker deaths, the cluster went away) leaves its row missing, for
-`--resume`; the sweep reports it.
+and the row is written once, when its future completes. A task that was running on every one of
+those dying workers (an FMU that crashes its process, as FMPy runs it in the worker) is a failed
+row with Dask's message. Any other lost future (the cluster went away) leaves its row missing,
+for `--resume`; the sweep reports it.
 """
 
 from __future__ import annotations
@@ -107,10 +108,10 @@ def run_sweep(client, seed: int, todo: list[tuple[int, str]], fmu_dir: Path, wri
               progress: bool = True) -> list[tuple[tuple[int, str], str]]:
     """Runs every (draw, case) of `todo` on the client's cluster, writing each row as it
     finishes; returns the ones whose future failed, with why (their rows are missing)."""
-    from distributed import as_completed
+    from distributed import KilledWorker, as_completed
     from tqdm import tqdm
 
-    fmus = client.scatter(cluster.read_fmus(fmu_dir, task.FMUS), broadcast=True)
+    fmus = cluster.share(client, cluster.read_fmus(fmu_dir, task.FMUS))
     token = uuid.uuid4().hex[:8]
     futures = {client.submit(task.run_case, seed, i, case, fmus, engine, stop_time, testing, pure=False,
                              key=f"montecarlo-{seed}-{i}-{case}-{token}"): (i, case) for i, case in todo}
@@ -120,9 +121,14 @@ def run_sweep(client, seed: int, todo: list[tuple[int, str]], fmu_dir: Path, wri
         for future in as_completed(futures):
             try:
                 row = future.result()
+            except KilledWorker as error:
+                i, case = futures[future]
+                row = task.draw_row(seed, i, case, engine, status="failed",
+                                    message=f"KilledWorker: every worker that ran it died: {error}")
             except Exception as error:  # noqa: BLE001 - the row stays missing, for --resume
                 lost.append((futures[future], f"{type(error).__name__}: {error}"))
-            else:
+                row = None
+            if row is not None:
                 writer.write(row)
                 escapes += row["status"] == "escape"
                 failures += row["status"] in FAILURES

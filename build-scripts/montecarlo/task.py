@@ -75,13 +75,21 @@ def figures(case: draws.Case, scenario: definition.Scenario, run: engines.Run) -
     return out
 
 
+def draw_row(seed: int, index: int, case_id: str, engine: str, **figures) -> dict:
+    """The row's draw columns (and `figures`)."""
+    return {**draws.draw(seed, index).as_row(), "case": case_id, "engine": engine, **figures}
+
+
 def run_case(seed: int, index: int, case_id: str, fmus: dict[str, bytes], engine: str = DEFAULT_ENGINE,
              stop_time: float | None = None, testing: dict | None = None) -> dict:
     """Runs case `case_id` of draw `index`; returns its CSV row. `testing` (the tests' hooks):
     `kill_marker`: a file whose existence makes this task delete it and kill its own worker
-    process, once; `overrides`: {(index, case_id): {"component.variable": value}}."""
+    process, once; `crash`: the (index, case_id)s that kill their worker process every time;
+    `overrides`: {(index, case_id): {"component.variable": value}}."""
     testing = testing or {}
     marker = testing.get("kill_marker")
+    if (index, case_id) in testing.get("crash", ()):
+        os.kill(os.getpid(), signal.SIGKILL)
     if marker is not None:
         try:
             os.remove(marker)  # atomic: of two workers that see the marker, one removes it
@@ -91,7 +99,7 @@ def run_case(seed: int, index: int, case_id: str, fmus: dict[str, bytes], engine
             os.kill(os.getpid(), signal.SIGKILL)
     case = draws.BY_ID[case_id]
     d = draws.draw(seed, index)
-    row = {**d.as_row(), "case": case_id, "engine": engine}
+    row = draw_row(seed, index, case_id, engine)
     try:
         scenario = draws.scenario(case, d, stop_time, testing.get("overrides", {}).get((index, case_id)))
         row["stop_time"] = scenario.stop_time

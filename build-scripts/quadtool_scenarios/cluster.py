@@ -4,7 +4,7 @@ A LocalCluster by default (one single-threaded worker process per core), or a us
 given its scheduler address, to which the sweeps' Python code is uploaded with
 `Client.upload_file`; the workers need the project's Python requirements (requirements.txt:
 FMPy, libcosimpy, ecospy, numpy, lxml, dask[distributed]) installed. The FMU files travel as
-bytes (scattered once to every worker) and each worker process writes them into a directory
+bytes (`share`: sent to each worker once) and each worker process writes them into a directory
 of its own, so no FMU file or instance is shared between processes.
 """
 
@@ -41,6 +41,7 @@ def dask_client(scheduler: str | None = None, workers: int | None = None):
     """A Dask client: of a new LocalCluster (one single-threaded worker process per core, or
     `workers`), or of the cluster whose scheduler is at `scheduler` (e.g. tcp://host:8786), to
     which the sweeps' code is uploaded."""
+    import dask
     from distributed import Client, LocalCluster
 
     if scheduler:
@@ -49,9 +50,23 @@ def dask_client(scheduler: str | None = None, workers: int | None = None):
             yield client
         return
     n = workers or os.cpu_count() or 1
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+    # One task on a worker at a time (the default 1.1 queues a second one there): a worker that
+    # dies then takes down only the run it was running, and only that run counts the death.
+    with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}), \
+            LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                         silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
         yield client
+
+
+def _the(data):
+    return data
+
+
+def share(client, data):
+    """A future holding `data` for every task that needs it. Not a scattered one: a scattered
+    value is gone once every worker holding it has died, and with it every task that needs it;
+    this one is a task's result, which the scheduler computes again (from the data it keeps)."""
+    return client.submit(_the, data, pure=False)
 
 
 def read_fmus(fmu_dir: Path, names) -> dict[str, bytes]:

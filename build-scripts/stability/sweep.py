@@ -1,7 +1,7 @@
 """The sweep on Dask: a LocalCluster by default, a user's cluster given its scheduler address
 (`quadtool_scenarios.cluster`, which also ships the code to a user's workers).
 
-Every point is one `task.run_point` future; the FMU bytes are scattered once to every worker.
+Every point is one `task.run_point` future; the FMU bytes go to every worker once (`cluster.share`).
 """
 
 from __future__ import annotations
@@ -10,6 +10,8 @@ import csv
 import math
 import os
 from pathlib import Path
+
+from quadtool_scenarios import cluster
 
 from .grid import Point
 from .task import read_fmus, run_point
@@ -25,7 +27,7 @@ def run_sweep(client, points: list[Point], fmu_dir: Path, engine: str = "libcosi
     from distributed import as_completed
     from tqdm import tqdm
 
-    fmus = client.scatter(read_fmus(fmu_dir), broadcast=True)
+    fmus = cluster.share(client, read_fmus(fmu_dir))
     futures = [client.submit(run_point, p, fmus, engine, stop_time, late_window, pure=False,
                              key=f"stability-{p.id}-{engine}-{stop_time:g}-{os.getpid()}-{i}")
                for i, p in enumerate(points)]
