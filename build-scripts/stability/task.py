@@ -1,7 +1,7 @@
 """One task of the sweep: one co-simulation of the tracking scenario through the FMUs.
 
 A task is self-contained, so that it runs on any Dask worker, local or remote: it receives the
-FMU files as bytes (scattered once to every worker), writes them into a directory of its own
+FMU files as bytes (sent once to every worker), writes them into a directory of its own
 worker process (once per process: no FMU file or instance is shared between processes), builds
 the scenario's SSP for its point with the scenario runner (`quadtool_scenarios`), runs it in the
 engine and returns plain numbers.
