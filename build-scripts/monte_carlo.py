@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from montecarlo import report, sweep, task  # noqa: E402
+from montecarlo import draws, report, sweep, task  # noqa: E402
 from quadtool_scenarios import cluster  # noqa: E402
 
 SUMMARY_SECTION = "## Monte Carlo over the paper's uncertainty"
@@ -38,13 +38,14 @@ def parse(argv=None) -> argparse.Namespace:
                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split("\n\n", 1)[1])
     p.add_argument("--runs", type=int, default=1000, help="number of draws (1000); each runs every case")
     p.add_argument("--seed", type=int, default=0, help="the sweep's seed (0); draw i comes from (seed, i)")
-    p.add_argument("--out", type=Path, default=ROOT / "out", help="output directory (out/)")
+    p.add_argument("--out", type=Path, default=ROOT / "out", metavar="DIR", help="output directory (out/)")
     what = p.add_mutually_exclusive_group()
     what.add_argument("--only", type=int, metavar="I", help="run draw I alone (its rows as in a full sweep)")
     what.add_argument("--resume", action="store_true", help="run only the (draw, case) rows missing from DIR/monte_carlo.csv")
     p.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:8786); default: a LocalCluster")
     p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
-    p.add_argument("--engine", choices=tuple(task.ENGINES), default=task.DEFAULT_ENGINE)
+    p.add_argument("--engine", choices=tuple(task.ENGINES), default=task.DEFAULT_ENGINE,
+                   help=f"co-simulation engine ({task.DEFAULT_ENGINE})")
     p.add_argument("--fmu-dir", type=Path, default=ROOT / "dist", help="where the built FMUs are (dist/)")
     p.add_argument("--summary", type=Path, help="also put the table into this Markdown file (the main job's out/summary.md)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -73,7 +74,7 @@ def only(args) -> int:
     fmus = cluster.read_fmus(args.fmu_dir, task.FMUS)
     path = args.out / f"monte_carlo_draw_{args.only}.csv"
     with sweep.RowWriter(path, fresh=True) as writer:
-        for case in report.draws.CASES:
+        for case in draws.CASES:
             row = task.run_case(args.seed, args.only, case.id, fmus, args.engine, args.stop_time, args.testing)
             writer.write(row)
             print(f"draw {args.only} {case.id}: {row['status']}" + (f": {row['message']}" if row["message"] else ""))
