@@ -83,7 +83,7 @@ def key(line: str) -> tuple[int, str]:
 def swept(tmp_path_factory):
     """A sweep in which one worker kills itself at the start of a task (once), one run is given
     an FMU error and one run kills every worker that runs it. A task may see one worker die
-    under it twice (allowed-failures 2, to keep the test short: Dask's default is 3)."""
+    under it (allowed-failures 1, to keep the test short: Dask's default is 3)."""
     import dask
     import distributed  # noqa: F401 - its config defaults must be in before dask.config.set
 
@@ -93,7 +93,7 @@ def swept(tmp_path_factory):
     marker = out / "kill-a-worker"
     marker.touch()
     testing = {"kill_marker": str(marker), "overrides": {FAULT: {"plant.m": -1.0}}, "crash": [CRASH]}
-    with dask.config.set({"distributed.scheduler.allowed-failures": 2}):
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
         assert monte_carlo.main(args(out, "--testing", repr(testing))) == 0
     assert not marker.exists()  # a task found it: its worker process was killed
     return out, {"overrides": testing["overrides"]}

@@ -113,8 +113,12 @@ def run_sweep(client, seed: int, todo: list[tuple[int, str]], fmu_dir: Path, wri
 
     fmus = cluster.share(client, cluster.read_fmus(fmu_dir, task.FMUS))
     token = uuid.uuid4().hex[:8]
-    futures = {client.submit(task.run_case, seed, i, case, fmus, engine, stop_time, testing, pure=False,
-                             key=f"montecarlo-{seed}-{i}-{case}-{token}"): (i, case) for i, case in todo}
+    # One graph for all (a `map`, not a `submit` each): the scheduler sees the whole group at once,
+    # queues it and hands each worker one run at a time from the first run on.
+    submitted = client.map(task.run_case, [seed] * len(todo), [i for i, _ in todo], [c for _, c in todo],
+                           key=[f"montecarlo-{seed}-{i}-{case}-{token}" for i, case in todo], pure=False,
+                           fmus=fmus, engine=engine, stop_time=stop_time, testing=testing)
+    futures = dict(zip(submitted, todo))
     lost, escapes, failures = [], 0, 0
     with tqdm(total=len(todo), unit="run", desc=f"Monte Carlo ({engine})", disable=not progress,
               dynamic_ncols=True) as bar:
