@@ -1,23 +1,20 @@
-"""The sweep on Dask: a LocalCluster by default, a user's cluster given its scheduler address.
+"""The sweep on Dask: a LocalCluster by default, a user's cluster given its scheduler address
+(`quadtool_scenarios.cluster`, which also ships the code to a user's workers).
 
-Every point is one `task.run_point` future; the FMU bytes are scattered once to every worker.
-With a user's scheduler the Python code of the sweep (this package and `quadtool_scenarios`) is
-shipped to the workers with `Client.upload_file`; the workers need the project's Python
-requirements (requirements.txt: FMPy, libcosimpy, numpy, lxml, dask[distributed]) installed, and
-for the default engine the `ssp_master` module (the wheel build-scripts/python-env.sh builds
-into target/wheels/: `pip install` it on each worker).
+Every point is one `task.run_point` future; the FMU bytes go to every worker once (`cluster.share`).
+A user's workers need the project's Python requirements (requirements.txt) installed, and for
+the default engine the `ssp_master` module (the wheel build-scripts/python-env.sh builds into
+target/wheels/: `pip install` it on each worker).
 """
 
 from __future__ import annotations
 
 import csv
-import logging
 import math
 import os
-import tempfile
-import zipfile
-from contextlib import contextmanager
 from pathlib import Path
+
+from quadtool_scenarios import cluster
 
 from .grid import Point
 from .task import read_fmus, run_point
@@ -26,38 +23,6 @@ COLUMNS = ("law", "k", "b", "c", "d3", "status", "flipped", "escape_time", "last
            "late_max_error", "late_swing", "late_max_relative_speed", "least_thrust", "late_least_thrust",
            "final_up", "engine", "stop_time", "late_window", "wall_time")
 
-PACKAGES = ("stability", "quadtool_scenarios")
-"""Shipped to a user's workers (they live beside each other in build-scripts/)."""
-
-
-def code_archive(directory: Path) -> Path:
-    """A zip of `PACKAGES` (their .py files) for `Client.upload_file`."""
-    root = Path(__file__).resolve().parent.parent
-    path = directory / "quadtool_stability_code.zip"
-    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
-        for package in PACKAGES:
-            for source in sorted((root / package).rglob("*.py")):
-                z.write(source, source.relative_to(root).as_posix())
-    return path
-
-
-@contextmanager
-def dask_client(scheduler: str | None = None, workers: int | None = None):
-    """A Dask client: of a new LocalCluster (one single-threaded worker process per core, or
-    `workers`), or of the cluster whose scheduler is at `scheduler` (e.g. tcp://host:8786), to
-    which the sweep's code is uploaded."""
-    from distributed import Client, LocalCluster
-
-    if scheduler:
-        with Client(scheduler) as client, tempfile.TemporaryDirectory() as tmp:
-            client.upload_file(str(code_archive(Path(tmp))))
-            yield client
-        return
-    n = workers or os.cpu_count() or 1
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
-        yield client
-
 
 def run_sweep(client, points: list[Point], fmu_dir: Path, engine: str = "ssp-master",
               stop_time: float = 60.0, late_window: float = 20.0, progress: bool = True) -> list[dict]:
@@ -65,7 +30,7 @@ def run_sweep(client, points: list[Point], fmu_dir: Path, engine: str = "ssp-mas
     from distributed import as_completed
     from tqdm import tqdm
 
-    fmus = client.scatter(read_fmus(fmu_dir), broadcast=True)
+    fmus = cluster.share(client, read_fmus(fmu_dir))
     futures = [client.submit(run_point, p, fmus, engine, stop_time, late_window, pure=False,
                              key=f"stability-{p.id}-{engine}-{stop_time:g}-{os.getpid()}-{i}")
                for i, p in enumerate(points)]
