@@ -18,7 +18,7 @@ from fmpy.validation import validate_fmu
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "build-scripts"))
 
-from fmi2_harness import DISCARD, ERROR, FMI2_CS_FUNCTIONS, OK, WARNING, ExtractedFmu, Instance  # noqa: E402
+from fmi2_harness import DISCARD, ERROR, FMI2_FUNCTIONS, OK, WARNING, ExtractedFmu, Instance  # noqa: E402
 from fmi3_harness import FMI3_FUNCTIONS, ExtractedFmu3, Instance3  # noqa: E402
 from quadtool_scenarios.definition import FMU_IDS, STEP_SIZE, scenario  # noqa: E402
 
@@ -52,6 +52,9 @@ def instances():
 
 
 def base_name(scalar: str) -> str:
+    """The FMI 3.0 name of an FMI 2.0 element: `R[2,3]` -> `R`, `der(x[1])` -> `der(x)`."""
+    if scalar.startswith("der(") and scalar.endswith(")"):
+        return f"der({base_name(scalar[4:-1])})"
     return scalar.split("[", 1)[0]
 
 
@@ -126,7 +129,9 @@ def test_fmi3_dependencies_are_the_union_of_the_fmi2_element_dependencies(fmus, 
     expected: dict[str, set[str]] = {}
     for unknown in fmi2.md.outputs:
         deps = expected.setdefault(base_name(unknown.variable.name), set())
-        deps.update(base_name(d.name) for d in unknown.dependencies or [])
+        # FMI 3.0 Co-Simulation knows only inputs as knowns of an output; the FMI 2.0
+        # description also lists the plant's Model Exchange states (x, v, q, w).
+        deps.update(base_name(d.name) for d in unknown.dependencies or [] if d.causality == "input")
     actual = {u.variable.name: {d.name for d in u.dependencies or []} for u in fmi3.md.outputs}
     assert actual == expected
 
@@ -139,7 +144,7 @@ def test_the_shared_objects_export_exactly_the_fmi2_and_fmi3_functions(fmus):
         listing = subprocess.run([nm, "-D", "--defined-only", str(library)], check=True,
                                  capture_output=True, text=True).stdout
         symbols = {line.split()[-1]: line.split()[-2] for line in listing.splitlines() if len(line.split()) >= 2}
-        expected = FMI2_CS_FUNCTIONS | FMI3_FUNCTIONS
+        expected = FMI2_FUNCTIONS | FMI3_FUNCTIONS
         assert set(symbols) == expected, (
             f"{name}: extra {sorted(set(symbols) - expected)}, missing {sorted(expected - set(symbols))}"
         )
