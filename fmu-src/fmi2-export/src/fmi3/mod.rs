@@ -159,53 +159,9 @@ macro_rules! export_fmi3 {
                 }
             }
 
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-                instance_name: FmiString,
-                _instantiation_token: FmiString,
-                _resource_path: FmiString,
-                _visible: Boolean,
-                logging_on: Boolean,
-                instance_environment: InstanceEnvironment,
-                log_message: LogMessageCallback,
-            ) -> Instance {
-                // SAFETY: the importer's name, checked inside; the rest is not read.
-                unsafe {
-                    x::instantiate_other::<M>(
-                        "fmi3InstantiateModelExchange",
-                        "Model Exchange",
-                        instance_name,
-                        logging_on,
-                        instance_environment,
-                        log_message,
-                    )
-                }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-                instance_name: FmiString,
-                _instantiation_token: FmiString,
-                _resource_path: FmiString,
-                _visible: Boolean,
-                logging_on: Boolean,
-                instance_environment: InstanceEnvironment,
-                log_message: LogMessageCallback,
-                _clock_update: ClockUpdateCallback,
-                _lock_preemption: PreemptionCallback,
-                _unlock_preemption: PreemptionCallback,
-            ) -> Instance {
-                // SAFETY: the importer's name, checked inside; the rest is not read.
-                unsafe {
-                    x::instantiate_other::<M>(
-                        "fmi3InstantiateScheduledExecution",
-                        "Scheduled Execution",
-                        instance_name,
-                        logging_on,
-                        instance_environment,
-                        log_message,
-                    )
-                }
+            $crate::refused_fmi3_instantiations! {
+                fmi3InstantiateModelExchange => "Model Exchange"();
+                fmi3InstantiateScheduledExecution => "Scheduled Execution"(clock_update: ClockUpdateCallback, lock_preemption: PreemptionCallback, unlock_preemption: PreemptionCallback);
             }
 
             #[unsafe(no_mangle)]
@@ -318,6 +274,39 @@ macro_rules! forward_fmi3_functions {
         pub unsafe extern "C" fn $c_name(instance: Instance, $($argument: $type),*) -> Status {
             // SAFETY: the importer's arguments, checked inside.
             unsafe { x::$function::<M>(&FMU, instance, $($argument),*) }
+        }
+    )*};
+}
+
+/// For [`export_fmi3!`]: the instantiation functions of interface types the FMU does not
+/// implement, each refused with a log line that names the interface type; after the
+/// arguments all three share come those of the interface type, not read.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! refused_fmi3_instantiations {
+    ($($c_name:ident => $interface_type:literal($($argument:ident: $type:ty),*);)*) => {$(
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $c_name(
+            instance_name: FmiString,
+            _instantiation_token: FmiString,
+            _resource_path: FmiString,
+            _visible: Boolean,
+            logging_on: Boolean,
+            instance_environment: InstanceEnvironment,
+            log_message: LogMessageCallback,
+            $(_: $type),*
+        ) -> Instance {
+            // SAFETY: the importer's name, checked inside; the rest is not read.
+            unsafe {
+                x::instantiate_other::<M>(
+                    stringify!($c_name),
+                    $interface_type,
+                    instance_name,
+                    logging_on,
+                    instance_environment,
+                    log_message,
+                )
+            }
         }
     )*};
 }

@@ -20,6 +20,11 @@ impl Mask {
         Mask(bits)
     }
 
+    /// This set and `phase`.
+    const fn and(self, phase: Phase) -> Mask {
+        Mask(self.0 | 1 << phase as u8)
+    }
+
     pub fn contains(self, phase: Phase) -> bool {
         self.0 & (1 << phase as u8) != 0
     }
@@ -43,16 +48,7 @@ use Phase::{
     StepComplete, StepFailed, Terminated,
 };
 
-pub const SET_DEBUG_LOGGING: Mask = Mask::of(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    ErrorPhase,
-    EventMode,
-    ContinuousTimeMode,
-]);
+pub const SET_DEBUG_LOGGING: Mask = GET_VALUES.and(Instantiated);
 pub const FREE_INSTANCE: Mask = SET_DEBUG_LOGGING;
 pub const SETUP_EXPERIMENT: Mask = Mask::of(&[Instantiated]);
 pub const ENTER_INITIALIZATION_MODE: Mask = Mask::of(&[Instantiated]);
@@ -91,19 +87,10 @@ pub const ENTER_CONTINUOUS_TIME_MODE: Mask = Mask::of(&[EventMode]);
 pub const COMPLETED_INTEGRATOR_STEP: Mask = Mask::of(&[ContinuousTimeMode]);
 pub const SET_TIME: Mask = Mask::of(&[EventMode, ContinuousTimeMode]);
 pub const SET_CONTINUOUS_STATES: Mask = Mask::of(&[ContinuousTimeMode]);
-pub const GET_DERIVATIVES: Mask = Mask::of(&[
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    ErrorPhase,
-]);
+/// The Model Exchange states from which the model's state can be read.
+const MODEL_EXCHANGE_READABLE: Mask =
+    Mask::of(&[EventMode, ContinuousTimeMode, Terminated, ErrorPhase]);
+pub const GET_DERIVATIVES: Mask = MODEL_EXCHANGE_READABLE.and(InitializationMode);
 pub const GET_EVENT_INDICATORS: Mask = GET_DERIVATIVES;
 pub const GET_CONTINUOUS_STATES: Mask = GET_DERIVATIVES;
-pub const GET_NOMINALS: Mask = Mask::of(&[
-    Instantiated,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    ErrorPhase,
-]);
+pub const GET_NOMINALS: Mask = MODEL_EXCHANGE_READABLE.and(Instantiated);
