@@ -311,6 +311,40 @@ fn state_allows<M: Model>(instance: &mut Instance<M>, function: &str, mask: Mask
     instance.call(function, mask, |_| Ok(Status::Ok))
 }
 
+/// What every fmi3Get* and fmi3Set* checks first, in this order: the state, the value
+/// references, the values (sliced by the caller) and the table entries the references name.
+#[allow(clippy::too_many_arguments)]
+fn checked_elements<M: Model, V>(
+    fmu: &StaticFmu<M>,
+    instance: &mut Instance<M>,
+    function: &'static str,
+    writing: bool,
+    expected: BaseType,
+    vr: Result<&[ValueReference], ()>,
+    nvr: usize,
+    values: Result<V, ()>,
+    n_values: usize,
+) -> Result<(Vec<Option<u32>>, V), Status> {
+    let mask = if writing {
+        masks::SET_VALUES
+    } else {
+        masks::GET_VALUES
+    };
+    if state_allows(instance, function, mask) != Status::Ok {
+        return Err(Status::Error);
+    }
+    let Ok(vr) = vr else {
+        return Err(null_argument(instance, function, "valueReferences", nvr));
+    };
+    let Ok(values) = values else {
+        return Err(null_argument(instance, function, "values", n_values));
+    };
+    match expand::<M>(&fmu.fmi3, function, vr, expected, n_values, writing) {
+        Ok(elements) => Ok((elements, values)),
+        Err(message) => Err(refuse(instance, function, &message)),
+    }
+}
+
 /// Reads values of one type: the shared instance reads the table entries, `time` is added.
 ///
 /// # Safety
@@ -332,18 +366,19 @@ unsafe fn get_values<M: Model, T: Copy + Default, U>(
     // SAFETY: forwarded contract.
     unsafe {
         with_instance(fmu, c, function, |instance| {
-            if state_allows(instance, function, masks::GET_VALUES) != Status::Ok {
-                return Status::Error;
-            }
-            let Ok(vr) = slice(vr, nvr) else {
-                return null_argument(instance, function, "valueReferences", nvr);
-            };
-            let Ok(values) = slice_mut(values, n_values) else {
-                return null_argument(instance, function, "values", n_values);
-            };
-            let elements = match expand::<M>(&fmu.fmi3, function, vr, expected, n_values, false) {
-                Ok(elements) => elements,
-                Err(message) => return refuse(instance, function, &message),
+            let (elements, values) = match checked_elements(
+                fmu,
+                instance,
+                function,
+                false,
+                expected,
+                slice(vr, nvr),
+                nvr,
+                slice_mut(values, n_values),
+                n_values,
+            ) {
+                Ok(checked) => checked,
+                Err(status) => return status,
             };
             let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
             let mut read_values = vec![T::default(); table_vrs.len()];
@@ -383,18 +418,19 @@ unsafe fn set_values<M: Model, T: Copy, U: Copy>(
     // SAFETY: forwarded contract.
     unsafe {
         with_instance(fmu, c, function, |instance| {
-            if state_allows(instance, function, masks::SET_VALUES) != Status::Ok {
-                return Status::Error;
-            }
-            let Ok(vr) = slice(vr, nvr) else {
-                return null_argument(instance, function, "valueReferences", nvr);
-            };
-            let Ok(values) = slice(values, n_values) else {
-                return null_argument(instance, function, "values", n_values);
-            };
-            let elements = match expand::<M>(&fmu.fmi3, function, vr, expected, n_values, true) {
-                Ok(elements) => elements,
-                Err(message) => return refuse(instance, function, &message),
+            let (elements, values) = match checked_elements(
+                fmu,
+                instance,
+                function,
+                true,
+                expected,
+                slice(vr, nvr),
+                nvr,
+                slice(values, n_values),
+                n_values,
+            ) {
+                Ok(checked) => checked,
+                Err(status) => return status,
             };
             let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
             let mut converted = Vec::with_capacity(values.len());
@@ -409,181 +445,66 @@ unsafe fn set_values<M: Model, T: Copy, U: Copy>(
     }
 }
 
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_float64<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    vr: *const ValueReference,
-    nvr: usize,
-    values: *mut Float64,
-    n_values: usize,
-) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        get_values(
-            fmu,
-            c,
-            "fmi3GetFloat64",
-            BaseType::Real,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |time| time,
-            |i, vr, v| i.get_real(vr, v),
-            |v: f64| v,
-        )
-    }
+/// The typed fmi3Get* and fmi3Set*: each [`get_values`] or [`set_values`] for one type,
+/// with how `time` is read (getters) and how a value is converted.
+macro_rules! typed_values {
+    ($($function:ident: $via:ident($c_name:literal, $base_type:expr, $pointer:ty, $($how:expr),+ $(,)?);)*) => {$(
+        /// # Safety
+        /// Arguments as an importer passes them.
+        pub unsafe fn $function<M: Model>(
+            fmu: &StaticFmu<M>,
+            c: C,
+            vr: *const ValueReference,
+            nvr: usize,
+            values: $pointer,
+            n_values: usize,
+        ) -> CStatus {
+            // SAFETY: forwarded contract.
+            unsafe { $via(fmu, c, $c_name, $base_type, vr, nvr, values, n_values, $($how),+) }
+        }
+    )*};
 }
 
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_int32<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    vr: *const ValueReference,
-    nvr: usize,
-    values: *mut Int32,
-    n_values: usize,
-) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        get_values(
-            fmu,
-            c,
-            "fmi3GetInt32",
-            BaseType::Integer,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |_| unreachable!("time is refused for Int32"),
-            |i, vr, v| i.get_integer(vr, v),
-            |v: i32| v,
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn get_boolean<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    vr: *const ValueReference,
-    nvr: usize,
-    values: *mut Boolean,
-    n_values: usize,
-) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        get_values(
-            fmu,
-            c,
-            "fmi3GetBoolean",
-            BaseType::Boolean,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |_| unreachable!("time is refused for Boolean"),
-            |i, vr, v| i.get_boolean(vr, v),
-            |v: crate::ffi::Boolean| {
-                if v == crate::ffi::FMI2_FALSE {
-                    FMI3_FALSE
-                } else {
-                    FMI3_TRUE
-                }
-            },
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn set_float64<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    vr: *const ValueReference,
-    nvr: usize,
-    values: *const Float64,
-    n_values: usize,
-) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        set_values(
-            fmu,
-            c,
-            "fmi3SetFloat64",
-            BaseType::Real,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |_, v: f64| Ok(v),
-            |i, vr, v| i.set_real(vr, v),
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn set_int32<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    vr: *const ValueReference,
-    nvr: usize,
-    values: *const Int32,
-    n_values: usize,
-) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        set_values(
-            fmu,
-            c,
-            "fmi3SetInt32",
-            BaseType::Integer,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |_, v: i32| Ok(v),
-            |i, vr, v| i.set_integer(vr, v),
-        )
-    }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn set_boolean<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    vr: *const ValueReference,
-    nvr: usize,
-    values: *const Boolean,
-    n_values: usize,
-) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        set_values(
-            fmu,
-            c,
-            "fmi3SetBoolean",
-            BaseType::Boolean,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |i, v: Boolean| match v {
-                FMI3_TRUE => Ok(crate::ffi::FMI2_TRUE),
-                FMI3_FALSE => Ok(crate::ffi::FMI2_FALSE),
-                other => Err(format!(
-                    "values[{i}] = {other} is neither fmi3True (1) nor fmi3False (0)"
-                )),
-            },
-            |i, vr, v| i.set_boolean(vr, v),
-        )
-    }
+typed_values! {
+    get_float64: get_values("fmi3GetFloat64", BaseType::Real, *mut Float64,
+        |time| time,
+        |i, vr, v| i.get_real(vr, v),
+        |v: f64| v,
+    );
+    get_int32: get_values("fmi3GetInt32", BaseType::Integer, *mut Int32,
+        |_| unreachable!("time is refused for Int32"),
+        |i, vr, v| i.get_integer(vr, v),
+        |v: i32| v,
+    );
+    get_boolean: get_values("fmi3GetBoolean", BaseType::Boolean, *mut Boolean,
+        |_| unreachable!("time is refused for Boolean"),
+        |i, vr, v| i.get_boolean(vr, v),
+        |v: crate::ffi::Boolean| {
+            if v == crate::ffi::FMI2_FALSE {
+                FMI3_FALSE
+            } else {
+                FMI3_TRUE
+            }
+        },
+    );
+    set_float64: set_values("fmi3SetFloat64", BaseType::Real, *const Float64,
+        |_, v: f64| Ok(v),
+        |i, vr, v| i.set_real(vr, v),
+    );
+    set_int32: set_values("fmi3SetInt32", BaseType::Integer, *const Int32,
+        |_, v: i32| Ok(v),
+        |i, vr, v| i.set_integer(vr, v),
+    );
+    set_boolean: set_values("fmi3SetBoolean", BaseType::Boolean, *const Boolean,
+        |i, v: Boolean| match v {
+            FMI3_TRUE => Ok(crate::ffi::FMI2_TRUE),
+            FMI3_FALSE => Ok(crate::ffi::FMI2_FALSE),
+            other => Err(format!(
+                "values[{i}] = {other} is neither fmi3True (1) nor fmi3False (0)"
+            )),
+        },
+        |i, vr, v| i.set_boolean(vr, v),
+    );
 }
 
 /// # Safety
