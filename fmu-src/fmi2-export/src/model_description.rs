@@ -184,6 +184,24 @@ fn write_variable<M>(
     xml.push_str("/>\n    </ScalarVariable>\n");
 }
 
+/// One list of `<ModelStructure>`; an empty one is left out.
+fn write_unknowns<M: Model>(
+    xml: &mut String,
+    table: &VariableTable<M>,
+    list: &str,
+    indices: &[usize],
+    with_dependencies: bool,
+) {
+    if indices.is_empty() {
+        return;
+    }
+    let _ = writeln!(xml, "    <{list}>");
+    for &index in indices {
+        write_unknown(xml, table, index, with_dependencies);
+    }
+    let _ = writeln!(xml, "    </{list}>");
+}
+
 fn write_unknown<M: Model>(
     xml: &mut String,
     table: &VariableTable<M>,
@@ -331,20 +349,9 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
     let outputs: Vec<usize> = (0..table.len())
         .filter(|&i| table.variables()[i].causality == Causality::Output)
         .collect();
-    if !outputs.is_empty() {
-        xml.push_str("    <Outputs>\n");
-        for &index in &outputs {
-            write_unknown(&mut xml, table, index, true);
-        }
-        xml.push_str("    </Outputs>\n");
-    }
-    if !pairs.is_empty() {
-        xml.push_str("    <Derivatives>\n");
-        for &(_, derivative) in &pairs {
-            write_unknown(&mut xml, table, derivative, true);
-        }
-        xml.push_str("    </Derivatives>\n");
-    }
+    write_unknowns(&mut xml, table, "Outputs", &outputs, true);
+    let derivatives: Vec<usize> = pairs.iter().map(|&(_, derivative)| derivative).collect();
+    write_unknowns(&mut xml, table, "Derivatives", &derivatives, true);
     // FMI 2.0, 2.2.8: outputs with initial calculated (approx is never declared),
     // calculated parameters, and under Model Exchange the state derivatives and the states
     // with initial calculated.
@@ -358,13 +365,7 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
                 || (is_state::<M>(v) && v.initial != Some(Initial::Exact))
         })
         .collect();
-    if !initial_unknowns.is_empty() {
-        xml.push_str("    <InitialUnknowns>\n");
-        for &index in &initial_unknowns {
-            write_unknown(&mut xml, table, index, false);
-        }
-        xml.push_str("    </InitialUnknowns>\n");
-    }
+    write_unknowns(&mut xml, table, "InitialUnknowns", &initial_unknowns, false);
     xml.push_str("  </ModelStructure>\n");
     xml.push_str("</fmiModelDescription>\n");
 
