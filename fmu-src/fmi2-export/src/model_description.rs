@@ -143,6 +143,23 @@ fn is_state<M: Model>(variable: &Variable<M>) -> bool {
     variable.causality != Causality::Input && is_known::<M>(variable)
 }
 
+/// The `unit`, `displayUnit`, `min` and `max` attributes, in this order, where declared;
+/// the same in the FMI 2.0 and FMI 3.0 modelDescription.
+pub(crate) fn write_unit_and_range<M>(xml: &mut String, variable: &Variable<M>) {
+    if let Some(unit) = variable.unit {
+        let _ = write!(xml, " unit=\"{}\"", escape(unit));
+    }
+    if let Some(display_unit) = variable.display_unit {
+        let _ = write!(xml, " displayUnit=\"{}\"", escape(display_unit));
+    }
+    if let Some(min) = variable.min {
+        let _ = write!(xml, " min=\"{}\"", format_real(min));
+    }
+    if let Some(max) = variable.max {
+        let _ = write!(xml, " max=\"{}\"", format_real(max));
+    }
+}
+
 fn write_variable<M>(
     xml: &mut String,
     vr: usize,
@@ -166,18 +183,7 @@ fn write_variable<M>(
     if let Some(state) = derivative_of {
         let _ = write!(xml, " derivative=\"{}\"", state + 1);
     }
-    if let Some(unit) = variable.unit {
-        let _ = write!(xml, " unit=\"{}\"", escape(unit));
-    }
-    if let Some(display_unit) = variable.display_unit {
-        let _ = write!(xml, " displayUnit=\"{}\"", escape(display_unit));
-    }
-    if let Some(min) = variable.min {
-        let _ = write!(xml, " min=\"{}\"", format_real(min));
-    }
-    if let Some(max) = variable.max {
-        let _ = write!(xml, " max=\"{}\"", format_real(max));
-    }
+    write_unit_and_range(xml, variable);
     if variable.has_start() {
         let _ = write!(xml, " start=\"{}\"", variable.start_text(defaults));
     }

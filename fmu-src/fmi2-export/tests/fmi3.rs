@@ -305,13 +305,7 @@ fn the_instantiation_token_event_mode_and_the_other_front_end_are_checked() {
     assert!(logged(&lines, "instantiationToken"));
     // An FMI 2.0 instance passed to an FMI 3.0 function is refused, and the reverse.
     let fmi2_lines = common::Lines::default();
-    let callbacks = fmi2_export::ffi::CallbackFunctions {
-        logger: common::recorder(),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: &fmi2_lines as *const common::Lines as *mut c_void,
-    };
+    let callbacks = common::callbacks(&fmi2_lines);
     let guid = std::ffi::CString::new(FMU.description.guid.clone()).unwrap();
     // SAFETY: valid arguments; the FMI 2.0 instance is freed by its own front end.
     unsafe {

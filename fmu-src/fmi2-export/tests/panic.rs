@@ -4,10 +4,8 @@
 //! (`fmu-src/test-fixtures/panicking-fmu`), here driven in process through the layer's
 //! generic exports.
 
-use std::ffi::c_void;
-
 use Panicking::Panicking;
-use fmi2_export::ffi::{CallbackFunctions, FMI2_CO_SIMULATION, Status};
+use fmi2_export::ffi::{FMI2_CO_SIMULATION, Status};
 use fmi2_export::{exports, exports::StaticFmu};
 
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
@@ -42,14 +40,7 @@ unsafe fn initialize_and_step(c: fmi2_export::ffi::Component) {
 #[test]
 fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
     let lines = common::Lines::default();
-    let logger = common::recorder();
-    let callbacks = CallbackFunctions {
-        logger,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: &lines as *const common::Lines as *mut c_void,
-    };
+    let callbacks = common::callbacks(&lines);
     let guid = std::ffi::CString::new(FMU.description.guid.clone()).unwrap();
     // SAFETY: valid strings and callbacks that outlive the instance.
     unsafe {

@@ -9,9 +9,9 @@ use super::{ArrayVariable, Interface, TIME_VALUE_REFERENCE};
 use crate::model::Model;
 use crate::model_description::{
     GENERATION_TOOL, GUID_PLACEHOLDER, escape, fingerprint, log_categories_and_experiment,
-    unit_definitions,
+    unit_definitions, write_unit_and_range,
 };
-use crate::variables::{BaseType, Causality, Initial, Shape, VariableTable, format_real};
+use crate::variables::{BaseType, Causality, Initial, Shape, VariableTable};
 
 /// The FMI 3.0 element name of a base type.
 pub(crate) fn type_name(base_type: BaseType) -> &'static str {
@@ -42,18 +42,7 @@ fn write_variable<M>(
     if let Some(initial) = first.initial {
         let _ = write!(xml, " initial=\"{}\"", initial.name());
     }
-    if let Some(unit) = first.unit {
-        let _ = write!(xml, " unit=\"{}\"", escape(unit));
-    }
-    if let Some(display_unit) = first.display_unit {
-        let _ = write!(xml, " displayUnit=\"{}\"", escape(display_unit));
-    }
-    if let Some(min) = first.min {
-        let _ = write!(xml, " min=\"{}\"", format_real(min));
-    }
-    if let Some(max) = first.max {
-        let _ = write!(xml, " max=\"{}\"", format_real(max));
-    }
+    write_unit_and_range(xml, first);
     if first.has_start() {
         let starts: Vec<String> = table.variables()[array.first..array.first + array.count]
             .iter()

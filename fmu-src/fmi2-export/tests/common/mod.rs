@@ -1,9 +1,9 @@
 //! A logger callback for the tests that check what the layer logs.
 
-use std::ffi::{CStr, c_char};
+use std::ffi::{CStr, c_char, c_void};
 use std::sync::Mutex;
 
-use fmi2_export::ffi::{CallbackLogger, ComponentEnvironment, Status};
+use fmi2_export::ffi::{CallbackFunctions, CallbackLogger, ComponentEnvironment, Status};
 
 /// What the logger received: (status, category, message).
 pub type Lines = Mutex<Vec<(Status, String, String)>>;
@@ -48,6 +48,18 @@ pub fn recorder() -> CallbackLogger {
             ),
         >(record as *const ())
     })
+}
+
+/// FMI 2.0 callbacks that record into `lines`, which must outlive the instance.
+#[allow(dead_code)] // not every test binary instantiates through FMI 2.0
+pub fn callbacks(lines: &Lines) -> CallbackFunctions {
+    CallbackFunctions {
+        logger: recorder(),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: lines as *const Lines as *mut c_void,
+    }
 }
 
 /// The last line logged.
