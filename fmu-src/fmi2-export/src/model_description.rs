@@ -304,20 +304,32 @@ pub(crate) fn log_categories_and_experiment<M: Model>(
     xml
 }
 
+/// The XML declaration and the `<fmiModelDescription` attributes both FMI versions
+/// share, up to `variableNamingConvention`; `token` names the instantiation token's
+/// attribute (`guid` in FMI 2.0, `instantiationToken` in FMI 3.0).
+pub(crate) fn write_root_start<M: Model>(xml: &mut String, fmi_version: &str, token: &str) {
+    let info = M::INFO;
+    let _ = write!(
+        xml,
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+<fmiModelDescription\n  fmiVersion=\"{fmi_version}\"\n  modelName=\"{id}\"\n  {token}=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
+generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"",
+        escape(info.description),
+        env!("CARGO_PKG_VERSION"),
+        id = info.model_identifier,
+    );
+}
+
 /// Writes the modelDescription of `M` from its variable table.
 pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription {
     let info = M::INFO;
     let defaults = M::new();
     let mut xml = String::with_capacity(64 * 1024);
-    let _ = write!(
+    write_root_start::<M>(&mut xml, "2.0", "guid");
+    let _ = writeln!(
         xml,
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-<fmiModelDescription\n  fmiVersion=\"2.0\"\n  modelName=\"{id}\"\n  guid=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
-generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"{}\">\n",
-        escape(info.description),
-        env!("CARGO_PKG_VERSION"),
+        "\n  numberOfEventIndicators=\"{}\">",
         M::MODEL_EXCHANGE.map_or(0, |me| me.event_indicator_count),
-        id = info.model_identifier,
     );
     let provides_directional_derivative = M::DIRECTIONAL_DERIVATIVE.is_some();
     if M::MODEL_EXCHANGE.is_some() {

@@ -8,8 +8,8 @@ use super::vocabulary::translate;
 use super::{ArrayVariable, Interface, TIME_VALUE_REFERENCE};
 use crate::model::Model;
 use crate::model_description::{
-    GENERATION_TOOL, GUID_PLACEHOLDER, escape, fingerprint, log_categories_and_experiment,
-    unit_definitions, write_unit_and_range,
+    GUID_PLACEHOLDER, escape, fingerprint, log_categories_and_experiment, unit_definitions,
+    write_root_start, write_unit_and_range,
 };
 use crate::variables::{BaseType, Causality, Initial, Shape, VariableTable};
 
@@ -98,15 +98,8 @@ pub fn model_description<M: Model>(
     let info = M::INFO;
     let defaults = M::new();
     let mut xml = String::with_capacity(32 * 1024);
-    let _ = write!(
-        xml,
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-<fmiModelDescription\n  fmiVersion=\"3.0\"\n  modelName=\"{id}\"\n  instantiationToken=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
-generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\">\n",
-        escape(info.description),
-        env!("CARGO_PKG_VERSION"),
-        id = info.model_identifier,
-    );
+    write_root_start::<M>(&mut xml, "3.0", "instantiationToken");
+    xml.push_str(">\n");
     let _ = write!(
         xml,
         "  <CoSimulation\n    modelIdentifier=\"{}\"\n    canBeInstantiatedOnlyOncePerProcess=\"false\"\n    \
