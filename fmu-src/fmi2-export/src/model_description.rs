@@ -143,6 +143,23 @@ fn is_state<M: Model>(variable: &Variable<M>) -> bool {
     variable.causality != Causality::Input && is_known::<M>(variable)
 }
 
+/// The `unit`, `displayUnit`, `min` and `max` attributes, in this order, where declared;
+/// the same in the FMI 2.0 and FMI 3.0 modelDescription.
+pub(crate) fn write_unit_and_range<M>(xml: &mut String, variable: &Variable<M>) {
+    if let Some(unit) = variable.unit {
+        let _ = write!(xml, " unit=\"{}\"", escape(unit));
+    }
+    if let Some(display_unit) = variable.display_unit {
+        let _ = write!(xml, " displayUnit=\"{}\"", escape(display_unit));
+    }
+    if let Some(min) = variable.min {
+        let _ = write!(xml, " min=\"{}\"", format_real(min));
+    }
+    if let Some(max) = variable.max {
+        let _ = write!(xml, " max=\"{}\"", format_real(max));
+    }
+}
+
 fn write_variable<M>(
     xml: &mut String,
     vr: usize,
@@ -166,22 +183,29 @@ fn write_variable<M>(
     if let Some(state) = derivative_of {
         let _ = write!(xml, " derivative=\"{}\"", state + 1);
     }
-    if let Some(unit) = variable.unit {
-        let _ = write!(xml, " unit=\"{}\"", escape(unit));
-    }
-    if let Some(display_unit) = variable.display_unit {
-        let _ = write!(xml, " displayUnit=\"{}\"", escape(display_unit));
-    }
-    if let Some(min) = variable.min {
-        let _ = write!(xml, " min=\"{}\"", format_real(min));
-    }
-    if let Some(max) = variable.max {
-        let _ = write!(xml, " max=\"{}\"", format_real(max));
-    }
+    write_unit_and_range(xml, variable);
     if variable.has_start() {
         let _ = write!(xml, " start=\"{}\"", variable.start_text(defaults));
     }
     xml.push_str("/>\n    </ScalarVariable>\n");
+}
+
+/// One list of `<ModelStructure>`; an empty one is left out.
+fn write_unknowns<M: Model>(
+    xml: &mut String,
+    table: &VariableTable<M>,
+    list: &str,
+    indices: &[usize],
+    with_dependencies: bool,
+) {
+    if indices.is_empty() {
+        return;
+    }
+    let _ = writeln!(xml, "    <{list}>");
+    for &index in indices {
+        write_unknown(xml, table, index, with_dependencies);
+    }
+    let _ = writeln!(xml, "    </{list}>");
 }
 
 fn write_unknown<M: Model>(
@@ -280,20 +304,32 @@ pub(crate) fn log_categories_and_experiment<M: Model>(
     xml
 }
 
+/// The XML declaration and the `<fmiModelDescription` attributes both FMI versions
+/// share, up to `variableNamingConvention`; `token` names the instantiation token's
+/// attribute (`guid` in FMI 2.0, `instantiationToken` in FMI 3.0).
+pub(crate) fn write_root_start<M: Model>(xml: &mut String, fmi_version: &str, token: &str) {
+    let info = M::INFO;
+    let _ = write!(
+        xml,
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+<fmiModelDescription\n  fmiVersion=\"{fmi_version}\"\n  modelName=\"{id}\"\n  {token}=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
+generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"",
+        escape(info.description),
+        env!("CARGO_PKG_VERSION"),
+        id = info.model_identifier,
+    );
+}
+
 /// Writes the modelDescription of `M` from its variable table.
 pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription {
     let info = M::INFO;
     let defaults = M::new();
     let mut xml = String::with_capacity(64 * 1024);
-    let _ = write!(
+    write_root_start::<M>(&mut xml, "2.0", "guid");
+    let _ = writeln!(
         xml,
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-<fmiModelDescription\n  fmiVersion=\"2.0\"\n  modelName=\"{id}\"\n  guid=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
-generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"{}\">\n",
-        escape(info.description),
-        env!("CARGO_PKG_VERSION"),
+        "\n  numberOfEventIndicators=\"{}\">",
         M::MODEL_EXCHANGE.map_or(0, |me| me.event_indicator_count),
-        id = info.model_identifier,
     );
     let provides_directional_derivative = M::DIRECTIONAL_DERIVATIVE.is_some();
     if M::MODEL_EXCHANGE.is_some() {
@@ -331,20 +367,9 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
     let outputs: Vec<usize> = (0..table.len())
         .filter(|&i| table.variables()[i].causality == Causality::Output)
         .collect();
-    if !outputs.is_empty() {
-        xml.push_str("    <Outputs>\n");
-        for &index in &outputs {
-            write_unknown(&mut xml, table, index, true);
-        }
-        xml.push_str("    </Outputs>\n");
-    }
-    if !pairs.is_empty() {
-        xml.push_str("    <Derivatives>\n");
-        for &(_, derivative) in &pairs {
-            write_unknown(&mut xml, table, derivative, true);
-        }
-        xml.push_str("    </Derivatives>\n");
-    }
+    write_unknowns(&mut xml, table, "Outputs", &outputs, true);
+    let derivatives: Vec<usize> = pairs.iter().map(|&(_, derivative)| derivative).collect();
+    write_unknowns(&mut xml, table, "Derivatives", &derivatives, true);
     // FMI 2.0, 2.2.8: outputs with initial calculated (approx is never declared),
     // calculated parameters, and under Model Exchange the state derivatives and the states
     // with initial calculated.
@@ -358,13 +383,7 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
                 || (is_state::<M>(v) && v.initial != Some(Initial::Exact))
         })
         .collect();
-    if !initial_unknowns.is_empty() {
-        xml.push_str("    <InitialUnknowns>\n");
-        for &index in &initial_unknowns {
-            write_unknown(&mut xml, table, index, false);
-        }
-        xml.push_str("    </InitialUnknowns>\n");
-    }
+    write_unknowns(&mut xml, table, "InitialUnknowns", &initial_unknowns, false);
     xml.push_str("  </ModelStructure>\n");
     xml.push_str("</fmiModelDescription>\n");
 

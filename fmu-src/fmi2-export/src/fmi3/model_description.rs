@@ -8,10 +8,10 @@ use super::vocabulary::translate;
 use super::{ArrayVariable, Interface, TIME_VALUE_REFERENCE};
 use crate::model::Model;
 use crate::model_description::{
-    GENERATION_TOOL, GUID_PLACEHOLDER, escape, fingerprint, log_categories_and_experiment,
-    unit_definitions,
+    GUID_PLACEHOLDER, escape, fingerprint, log_categories_and_experiment, unit_definitions,
+    write_root_start, write_unit_and_range,
 };
-use crate::variables::{BaseType, Causality, Initial, Shape, VariableTable, format_real};
+use crate::variables::{BaseType, Causality, Initial, Shape, VariableTable};
 
 /// The FMI 3.0 element name of a base type.
 pub(crate) fn type_name(base_type: BaseType) -> &'static str {
@@ -42,18 +42,7 @@ fn write_variable<M>(
     if let Some(initial) = first.initial {
         let _ = write!(xml, " initial=\"{}\"", initial.name());
     }
-    if let Some(unit) = first.unit {
-        let _ = write!(xml, " unit=\"{}\"", escape(unit));
-    }
-    if let Some(display_unit) = first.display_unit {
-        let _ = write!(xml, " displayUnit=\"{}\"", escape(display_unit));
-    }
-    if let Some(min) = first.min {
-        let _ = write!(xml, " min=\"{}\"", format_real(min));
-    }
-    if let Some(max) = first.max {
-        let _ = write!(xml, " max=\"{}\"", format_real(max));
-    }
+    write_unit_and_range(xml, first);
     if first.has_start() {
         let starts: Vec<String> = table.variables()[array.first..array.first + array.count]
             .iter()
@@ -109,15 +98,8 @@ pub fn model_description<M: Model>(
     let info = M::INFO;
     let defaults = M::new();
     let mut xml = String::with_capacity(32 * 1024);
-    let _ = write!(
-        xml,
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-<fmiModelDescription\n  fmiVersion=\"3.0\"\n  modelName=\"{id}\"\n  instantiationToken=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
-generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\">\n",
-        escape(info.description),
-        env!("CARGO_PKG_VERSION"),
-        id = info.model_identifier,
-    );
+    write_root_start::<M>(&mut xml, "3.0", "instantiationToken");
+    xml.push_str(">\n");
     let _ = write!(
         xml,
         "  <CoSimulation\n    modelIdentifier=\"{}\"\n    canBeInstantiatedOnlyOncePerProcess=\"false\"\n    \
