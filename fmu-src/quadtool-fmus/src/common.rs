@@ -92,6 +92,22 @@ pub fn parameter<M>(
         .set_real(set)
 }
 
+/// An Integer parameter coding one of the choices `1..=count` of an enum of the core
+/// (`RotationAxis`, `TrajectoryShape`), converted into it when the parameters are validated.
+pub fn choice<M>(
+    name: &'static str,
+    description: &'static str,
+    count: i32,
+    get: fn(&M) -> i32,
+    set: fn(&mut M, i32),
+) -> Declaration<M> {
+    Declaration::integer(name, description, get)
+        .parameter()
+        .min(1.0)
+        .max(f64::from(count))
+        .set_integer(set)
+}
+
 /// A signal that one FMU writes and others read: declared from here by each of them.
 pub struct Signal {
     pub name: &'static str,

@@ -13,7 +13,21 @@ use serde::{Deserialize, Serialize};
 
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, DEGREES, Elements, PLANT_VEHICLE, ROTATION,
-    TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR, calculated, parameter, refusal,
+    Signal, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR, calculated, parameter, refusal,
+};
+
+/// The plant's thrust and torque inputs, from the controller or the rotor mixer.
+const THRUST: Signal = Signal {
+    name: "lambda",
+    shape: Shape::Scalar,
+    description: "Thrust, along -D of {B}",
+    unit: Some("N"),
+};
+const TORQUE: Signal = Signal {
+    name: "tau",
+    shape: VECTOR,
+    description: "Control torque, in {B}",
+    unit: Some("N.m"),
 };
 
 /// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
@@ -126,18 +140,8 @@ impl Model for QuadrotorTool {
                 unit "s", min plant::MIN_INTERNAL_STEP;
         );
         table
-            .add(
-                Declaration::real("lambda", Shape::Scalar, "Thrust, along -D of {B}", |s: &Self, _| s.inputs.thrust)
-                    .input()
-                    .unit("N")
-                    .set_real(|s, _, v| s.inputs.thrust = v),
-            )
-            .add(
-                Declaration::real("tau", VECTOR, "Control torque, in {B}", |s: &Self, i| s.inputs.torque[i])
-                    .input()
-                    .unit("N.m")
-                    .set_real(|s, i, v| s.inputs.torque[i] = v),
-            )
+            .add(input!(THRUST, Self, inputs.thrust))
+            .add(input!(TORQUE, Self, inputs.torque))
             .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
             .add(input!(CONTACT_TORQUE, Self, inputs.contact_torque))
             .add(

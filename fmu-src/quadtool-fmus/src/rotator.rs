@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, CONTROLLER_VEHICLE, DEGREES, ROTATION, VECTOR,
-    calculated, refusal,
+    calculated, choice, refusal,
 };
 
 /// The elements of `R` that the measured angle reads: `R[3,2]`, `R[3,3]` about N,
@@ -69,18 +69,13 @@ impl Model for ToolRotator {
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
-        table
-            .add(
-                Declaration::integer(
-                    "axis",
-                    "Rotation axis: 1 = N-axis (screwdriver, (17)-(19)), 2 = E-axis (vertical jack, (20))",
-                    |s: &Self| s.axis,
-                )
-                .parameter()
-                .min(1.0)
-                .max(2.0)
-                .set_integer(|s, v| s.axis = v),
-            );
+        table.add(choice(
+            "axis",
+            "Rotation axis: 1 = N-axis (screwdriver, (17)-(19)), 2 = E-axis (vertical jack, (20))",
+            2,
+            |s: &Self| s.axis,
+            |s, v| s.axis = v,
+        ));
         parameters!(table, Self;
             theta_max => parameters.theta_max,
                 "Amplitude of the desired angle theta_d = theta_max sin(omega t) (18), in (0, pi/2)",

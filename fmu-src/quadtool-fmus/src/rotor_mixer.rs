@@ -7,7 +7,7 @@ use nalgebra::{Vector3, Vector4};
 use quadtool_core::rotor_mixer::{Allocation, GiveUp, MixerParameters};
 use serde::{Deserialize, Serialize};
 
-use crate::common::{VECTOR, calculated, refusal};
+use crate::common::{Signal, VECTOR, calculated, refusal};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RotorMixer {
@@ -33,6 +33,20 @@ impl RotorMixer {
             .allocate(self.thrust_command, &self.torque_command)
     }
 }
+
+/// The controller's commands, the mixer's inputs.
+const THRUST_COMMAND: Signal = Signal {
+    name: "lambda_d",
+    shape: Shape::Scalar,
+    description: "Commanded thrust, along -D of {B}",
+    unit: Some("N"),
+};
+const TORQUE_COMMAND: Signal = Signal {
+    name: "tau_d",
+    shape: VECTOR,
+    description: "Commanded torque, in {B}",
+    unit: Some("N.m"),
+};
 
 /// What the roll and pitch torque the rotors deliver depends on with `T_m = 0`: the
 /// fraction kept of them (the give-up order's second stage) depends on the thrust too.
@@ -82,18 +96,8 @@ impl Model for RotorMixer {
                 unit "s", min 0.0;
         );
         table
-            .add(
-                Declaration::real("lambda_d", Shape::Scalar, "Commanded thrust, along -D of {B}", |s: &Self, _| s.thrust_command)
-                    .input()
-                    .unit("N")
-                    .set_real(|s, _, v| s.thrust_command = v),
-            )
-            .add(
-                Declaration::real("tau_d", VECTOR, "Commanded torque, in {B}", |s: &Self, i| s.torque_command[i])
-                    .input()
-                    .unit("N.m")
-                    .set_real(|s, i, v| s.torque_command[i] = v),
-            )
+            .add(input!(THRUST_COMMAND, Self, thrust_command))
+            .add(input!(TORQUE_COMMAND, Self, torque_command))
             // With T_m > 0 the outputs follow the rotor state only; with T_m = 0 they are the
             // allocation of the inputs: declared so, as ModelStructure holds for every
             // parameter value. The give-up order never trades thrust for torque, nor roll and

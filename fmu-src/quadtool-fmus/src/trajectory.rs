@@ -1,11 +1,12 @@
 //! `ToolTipTrajectory`: the desired tool-tip path (Fig. 5's saddle, hold, approach).
 
-use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
+use fmi2_export::{Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
 use quadtool_core::trajectory::{self, Reference, TrajectoryParameters, TrajectoryShape};
 use serde::{Deserialize, Serialize};
 
 use crate::common::{
-    REFERENCE_ACCELERATION, REFERENCE_POSITION, REFERENCE_VELOCITY, VECTOR, calculated, refusal,
+    REFERENCE_ACCELERATION, REFERENCE_POSITION, REFERENCE_VELOCITY, VECTOR, calculated, choice,
+    refusal,
 };
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -40,18 +41,13 @@ impl Model for ToolTipTrajectory {
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
-        table
-            .add(
-                Declaration::integer(
-                    "shape",
-                    "1 = saddle (Fig. 5), 2 = hold at center, 3 = minimum-jerk approach from center to target",
-                    |s: &Self| s.shape,
-                )
-                .parameter()
-                .min(1.0)
-                .max(3.0)
-                .set_integer(|s, v| s.shape = v),
-            );
+        table.add(choice(
+            "shape",
+            "1 = saddle (Fig. 5), 2 = hold at center, 3 = minimum-jerk approach from center to target",
+            3,
+            |s: &Self| s.shape,
+            |s, v| s.shape = v,
+        ));
         parameters!(table, Self;
             center[VECTOR] => parameters.center, "Centre of the saddle; hold point; start of the approach, in {O}",
                 unit "m";
