@@ -189,6 +189,14 @@ macro_rules! input {
     };
 }
 
+/// Declares the inputs of `$model` in order, one per line: `SIGNAL => field.path,` (each
+/// an [`input!`]).
+macro_rules! inputs {
+    ($table:expr, $model:ty; $($signal:expr => $($field:ident).+,)+) => {{
+        $($table.add(input!($signal, $model, $($field).+));)+
+    }};
+}
+
 pub const PLANT_VEHICLE: [&str; 4] = [
     "Mass of the vehicle with its tool",
     "Rotational inertia J about the centre of mass, in {B}; symmetric positive definite",

@@ -139,11 +139,13 @@ impl Model for QuadrotorTool {
                 "Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this",
                 unit "s", min plant::MIN_INTERNAL_STEP;
         );
+        inputs!(table, Self;
+            THRUST => inputs.thrust,
+            TORQUE => inputs.torque,
+            CONTACT_FORCE => inputs.contact_force,
+            CONTACT_TORQUE => inputs.contact_torque,
+        );
         table
-            .add(input!(THRUST, Self, inputs.thrust))
-            .add(input!(TORQUE, Self, inputs.torque))
-            .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
-            .add(input!(CONTACT_TORQUE, Self, inputs.contact_torque))
             .add(
                 Declaration::real("x", VECTOR, "Centre-of-mass position, in {O} (NED)", |s: &Self, i| s.state.position[i])
                     .state_output()

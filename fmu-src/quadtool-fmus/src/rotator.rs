@@ -91,11 +91,13 @@ impl Model for ToolRotator {
                 "The sensors read force_sensor_gain * f_e and * tau_e (1 = exact); the reaction tau_c (4) is \
                  compensated from the readings";
         );
+        inputs!(table, Self;
+            ROTATION => inputs.rotation,
+            ANGULAR_VELOCITY => inputs.angular_velocity,
+            CONTACT_FORCE => inputs.contact_force,
+            CONTACT_TORQUE => inputs.contact_torque,
+        );
         table
-            .add(input!(ROTATION, Self, inputs.rotation))
-            .add(input!(ANGULAR_VELOCITY, Self, inputs.angular_velocity))
-            .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
-            .add(input!(CONTACT_TORQUE, Self, inputs.contact_torque))
             .add(
                 Declaration::real(
                     "lambda",

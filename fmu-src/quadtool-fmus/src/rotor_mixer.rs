@@ -95,9 +95,11 @@ impl Model for RotorMixer {
                 "Motor time constant T_m of the first-order lag f(t+h) = f_c + (f(t) - f_c) exp(-h/T_m); 0: the rotors follow at once",
                 unit "s", min 0.0;
         );
+        inputs!(table, Self;
+            THRUST_COMMAND => thrust_command,
+            TORQUE_COMMAND => torque_command,
+        );
         table
-            .add(input!(THRUST_COMMAND, Self, thrust_command))
-            .add(input!(TORQUE_COMMAND, Self, torque_command))
             // With T_m > 0 the outputs follow the rotor state only; with T_m = 0 they are the
             // allocation of the inputs: declared so, as ModelStructure holds for every
             // parameter value. The give-up order never trades thrust for torque, nor roll and

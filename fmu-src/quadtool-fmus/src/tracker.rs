@@ -57,15 +57,17 @@ impl Model for ToolTipTracker {
                  centre of mass's swing about the tool tip; 0 = the paper's law",
                 unit "1/s";
         );
+        inputs!(table, Self;
+            TOOL_TIP_POSITION => inputs.tool_tip_position,
+            TOOL_TIP_VELOCITY => inputs.tool_tip_velocity,
+            ROTATION => inputs.rotation,
+            ANGULAR_VELOCITY => inputs.angular_velocity,
+            REFERENCE_POSITION => inputs.reference_position,
+            REFERENCE_VELOCITY => inputs.reference_velocity,
+            REFERENCE_ACCELERATION => inputs.reference_acceleration,
+            CONTACT_FORCE => inputs.contact_force,
+        );
         table
-            .add(input!(TOOL_TIP_POSITION, Self, inputs.tool_tip_position))
-            .add(input!(TOOL_TIP_VELOCITY, Self, inputs.tool_tip_velocity))
-            .add(input!(ROTATION, Self, inputs.rotation))
-            .add(input!(ANGULAR_VELOCITY, Self, inputs.angular_velocity))
-            .add(input!(REFERENCE_POSITION, Self, inputs.reference_position))
-            .add(input!(REFERENCE_VELOCITY, Self, inputs.reference_velocity))
-            .add(input!(REFERENCE_ACCELERATION, Self, inputs.reference_acceleration))
-            .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
             .add(
                 Declaration::real("lambda", Shape::Scalar, "Thrust command, from (8)", |s: &Self, _| s.outputs.thrust)
                     .output(Dependencies::AllInputs)

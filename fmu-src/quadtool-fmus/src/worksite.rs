@@ -65,11 +65,13 @@ impl Model for Worksite {
             B_rot => parameters.rotational_damping, "Rotational friction of the tool in the work site",
                 unit "N.m.s", min 0.0;
         );
+        inputs!(table, Self;
+            TOOL_TIP_POSITION => inputs.tool_tip_position,
+            TOOL_TIP_VELOCITY => inputs.tool_tip_velocity,
+            ROTATION => inputs.rotation,
+            ANGULAR_VELOCITY => inputs.angular_velocity,
+        );
         table
-            .add(input!(TOOL_TIP_POSITION, Self, inputs.tool_tip_position))
-            .add(input!(TOOL_TIP_VELOCITY, Self, inputs.tool_tip_velocity))
-            .add(input!(ROTATION, Self, inputs.rotation))
-            .add(input!(ANGULAR_VELOCITY, Self, inputs.angular_velocity))
             .add(
                 CONTACT_FORCE
                     .declaration(|s: &Self, i| s.contact.force[i])
