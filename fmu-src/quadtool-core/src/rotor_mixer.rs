@@ -360,18 +360,34 @@ mod tests {
         assert!(on_limit, "{allocation:?}");
     }
 
+    /// The allocation of `(thrust, torque)`, which must give up the fraction `kept_of` reads
+    /// (strictly between 0 and 1) with some rotor on a limit and the thrust delivered:
+    /// that fraction and the torque delivered.
+    fn partly_given_up(
+        p: &MixerParameters,
+        thrust: f64,
+        torque: &Vector3<f64>,
+        kept_of: fn(GiveUp) -> Option<f64>,
+    ) -> (f64, Vector3<f64>) {
+        let allocation = p.allocate(thrust, torque);
+        let Some(kept) = kept_of(allocation.give_up) else {
+            panic!("{allocation:?}");
+        };
+        assert!(kept > 0.0 && kept < 1.0);
+        assert_on_limit(p, &allocation);
+        let (lambda, tau) = p.delivered(&allocation.rotor_thrust);
+        assert!((lambda - thrust).abs() <= 1e-14);
+        (kept, tau)
+    }
+
     #[test]
     fn yaw_is_given_up_first() {
         let p = MixerParameters::default();
         let (thrust, torque) = (9.81, Vector3::new(0.3, -0.2, 0.2));
-        let allocation = p.allocate(thrust, &torque);
-        let GiveUp::Yaw { kept } = allocation.give_up else {
-            panic!("{allocation:?}");
-        };
-        assert!(kept > 0.0 && kept < 1.0);
-        assert_on_limit(&p, &allocation);
-        let (lambda, tau) = p.delivered(&allocation.rotor_thrust);
-        assert!((lambda - thrust).abs() <= 1e-14);
+        let (kept, tau) = partly_given_up(&p, thrust, &torque, |give_up| match give_up {
+            GiveUp::Yaw { kept } => Some(kept),
+            _ => None,
+        });
         assert!((tau.xy() - torque.xy()).amax() <= 1e-14);
         assert!((tau[2] - kept * torque[2]).abs() <= 1e-14);
         // The largest fraction: a little more yaw leaves the limits.
@@ -383,14 +399,10 @@ mod tests {
     fn roll_and_pitch_are_scaled_together_with_no_yaw_left() {
         let p = MixerParameters::default();
         let (thrust, torque) = (9.81, Vector3::new(3.0, -2.0, 0.05));
-        let allocation = p.allocate(thrust, &torque);
-        let GiveUp::RollPitch { kept } = allocation.give_up else {
-            panic!("{allocation:?}");
-        };
-        assert!(kept > 0.0 && kept < 1.0);
-        assert_on_limit(&p, &allocation);
-        let (lambda, tau) = p.delivered(&allocation.rotor_thrust);
-        assert!((lambda - thrust).abs() <= 1e-14);
+        let (kept, tau) = partly_given_up(&p, thrust, &torque, |give_up| match give_up {
+            GiveUp::RollPitch { kept } => Some(kept),
+            _ => None,
+        });
         assert!((tau.xy() - kept * torque.xy()).amax() <= 1e-14);
         assert!(tau[2].abs() <= 1e-15);
         // Hover thrust 2.45 N per rotor, 0 N below: the direction of (τ1, τ2) is kept.
