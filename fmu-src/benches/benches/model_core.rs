@@ -11,23 +11,13 @@ use quadtool_bench::floor;
 use quadtool_core::plant::{self, Dynamics, PlantInputs, PlantParameters, PlantState};
 use quadtool_core::rotator::{self, RotatorInputs, RotatorParameters};
 use quadtool_core::so3;
+use quadtool_core::test_support;
 use quadtool_core::tracker::{self, TrackerInputs, TrackerParameters};
 use quadtool_core::trajectory::{self, TrajectoryParameters};
 
 /// A tumbling, driven plant: every term of (1), (2), (4) is non-zero.
 fn driven_plant() -> (PlantParameters, PlantState, PlantInputs) {
-    let state = PlantState {
-        position: Vector3::new(0.1, -0.2, -1.0),
-        velocity: Vector3::new(0.3, 0.1, -0.2),
-        attitude: so3::attitude_from_euler_zyx(0.2, -0.1, 0.5),
-        angular_velocity: Vector3::new(1.0, -0.5, 0.8),
-    };
-    let inputs = PlantInputs {
-        thrust: 12.0,
-        torque: Vector3::new(0.05, -0.03, 0.02),
-        contact_force: Vector3::new(1.0, -2.0, 0.5),
-        contact_torque: Vector3::new(0.02, 0.01, -0.03),
-    };
+    let (state, inputs) = test_support::driven_motion();
     (PlantParameters::default(), state, inputs)
 }
 

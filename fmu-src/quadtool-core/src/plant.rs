@@ -410,18 +410,7 @@ mod tests {
             ),
             ..PlantParameters::default()
         };
-        let s = PlantState {
-            position: Vector3::new(0.1, -0.2, -1.0),
-            velocity: Vector3::new(0.3, 0.1, -0.2),
-            attitude: crate::so3::attitude_from_euler_zyx(0.2, -0.1, 0.5),
-            angular_velocity: Vector3::new(1.0, -0.5, 0.8),
-        };
-        let u = PlantInputs {
-            thrust: 12.0,
-            torque: Vector3::new(0.05, -0.03, 0.02),
-            contact_force: Vector3::new(1.0, -2.0, 0.5),
-            contact_torque: Vector3::new(0.02, 0.01, -0.03),
-        };
+        let (s, u) = crate::test_support::driven_motion();
         (p, s, u)
     }
 

@@ -2,7 +2,26 @@
 
 use nalgebra::{SMatrix, UnitQuaternion, Vector3};
 
-use crate::plant::PlantState;
+use crate::plant::{PlantInputs, PlantState};
+use crate::so3;
+
+/// A tumbling start and inputs under which every term of (1), (2), (4) is non-zero: thrust
+/// off gravity, torque, contact force and torque (the plant's tests and benches).
+pub fn driven_motion() -> (PlantState, PlantInputs) {
+    let state = PlantState {
+        position: Vector3::new(0.1, -0.2, -1.0),
+        velocity: Vector3::new(0.3, 0.1, -0.2),
+        attitude: so3::attitude_from_euler_zyx(0.2, -0.1, 0.5),
+        angular_velocity: Vector3::new(1.0, -0.5, 0.8),
+    };
+    let inputs = PlantInputs {
+        thrust: 12.0,
+        torque: Vector3::new(0.05, -0.03, 0.02),
+        contact_force: Vector3::new(1.0, -2.0, 0.5),
+        contact_torque: Vector3::new(0.02, 0.01, -0.03),
+    };
+    (state, inputs)
+}
 
 /// splitmix64: tiny, fast, and the same sequence on every machine.
 pub struct Rng(u64);
