@@ -13,7 +13,21 @@ use serde::{Deserialize, Serialize};
 
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, DEGREES, Elements, PLANT_VEHICLE, ROTATION,
-    TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR, calculated, parameter, refusal,
+    Signal, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR, calculated, parameter, refusal,
+};
+
+/// The plant's thrust and torque inputs, from the controller or the rotor mixer.
+const THRUST: Signal = Signal {
+    name: "lambda",
+    shape: Shape::Scalar,
+    description: "Thrust, along -D of {B}",
+    unit: Some("N"),
+};
+const TORQUE: Signal = Signal {
+    name: "tau",
+    shape: VECTOR,
+    description: "Control torque, in {B}",
+    unit: Some("N.m"),
 };
 
 /// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
@@ -125,21 +139,13 @@ impl Model for QuadrotorTool {
                 "Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this",
                 unit "s", min plant::MIN_INTERNAL_STEP;
         );
+        inputs!(table, Self;
+            THRUST => inputs.thrust,
+            TORQUE => inputs.torque,
+            CONTACT_FORCE => inputs.contact_force,
+            CONTACT_TORQUE => inputs.contact_torque,
+        );
         table
-            .add(
-                Declaration::real("lambda", Shape::Scalar, "Thrust, along -D of {B}", |s: &Self, _| s.inputs.thrust)
-                    .input()
-                    .unit("N")
-                    .set_real(|s, _, v| s.inputs.thrust = v),
-            )
-            .add(
-                Declaration::real("tau", VECTOR, "Control torque, in {B}", |s: &Self, i| s.inputs.torque[i])
-                    .input()
-                    .unit("N.m")
-                    .set_real(|s, i, v| s.inputs.torque[i] = v),
-            )
-            .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
-            .add(input!(CONTACT_TORQUE, Self, inputs.contact_torque))
             .add(
                 Declaration::real("x", VECTOR, "Centre-of-mass position, in {O} (NED)", |s: &Self, i| s.state.position[i])
                     .state_output()

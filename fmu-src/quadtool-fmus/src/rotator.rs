@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, CONTROLLER_VEHICLE, DEGREES, ROTATION, VECTOR,
-    calculated, refusal,
+    calculated, choice, refusal,
 };
 
 /// The elements of `R` that the measured angle reads: `R[3,2]`, `R[3,3]` about N,
@@ -69,18 +69,13 @@ impl Model for ToolRotator {
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
-        table
-            .add(
-                Declaration::integer(
-                    "axis",
-                    "Rotation axis: 1 = N-axis (screwdriver, (17)-(19)), 2 = E-axis (vertical jack, (20))",
-                    |s: &Self| s.axis,
-                )
-                .parameter()
-                .min(1.0)
-                .max(2.0)
-                .set_integer(|s, v| s.axis = v),
-            );
+        table.add(choice(
+            "axis",
+            "Rotation axis: 1 = N-axis (screwdriver, (17)-(19)), 2 = E-axis (vertical jack, (20))",
+            2,
+            |s: &Self| s.axis,
+            |s, v| s.axis = v,
+        ));
         parameters!(table, Self;
             theta_max => parameters.theta_max,
                 "Amplitude of the desired angle theta_d = theta_max sin(omega t) (18), in (0, pi/2)",
@@ -96,11 +91,13 @@ impl Model for ToolRotator {
                 "The sensors read force_sensor_gain * f_e and * tau_e (1 = exact); the reaction tau_c (4) is \
                  compensated from the readings";
         );
+        inputs!(table, Self;
+            ROTATION => inputs.rotation,
+            ANGULAR_VELOCITY => inputs.angular_velocity,
+            CONTACT_FORCE => inputs.contact_force,
+            CONTACT_TORQUE => inputs.contact_torque,
+        );
         table
-            .add(input!(ROTATION, Self, inputs.rotation))
-            .add(input!(ANGULAR_VELOCITY, Self, inputs.angular_velocity))
-            .add(input!(CONTACT_FORCE, Self, inputs.contact_force))
-            .add(input!(CONTACT_TORQUE, Self, inputs.contact_torque))
             .add(
                 Declaration::real(
                     "lambda",

@@ -7,7 +7,7 @@ use nalgebra::{Vector3, Vector4};
 use quadtool_core::rotor_mixer::{Allocation, GiveUp, MixerParameters};
 use serde::{Deserialize, Serialize};
 
-use crate::common::{VECTOR, calculated, refusal};
+use crate::common::{Signal, VECTOR, calculated, refusal};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RotorMixer {
@@ -33,6 +33,20 @@ impl RotorMixer {
             .allocate(self.thrust_command, &self.torque_command)
     }
 }
+
+/// The controller's commands, the mixer's inputs.
+const THRUST_COMMAND: Signal = Signal {
+    name: "lambda_d",
+    shape: Shape::Scalar,
+    description: "Commanded thrust, along -D of {B}",
+    unit: Some("N"),
+};
+const TORQUE_COMMAND: Signal = Signal {
+    name: "tau_d",
+    shape: VECTOR,
+    description: "Commanded torque, in {B}",
+    unit: Some("N.m"),
+};
 
 /// What the roll and pitch torque the rotors deliver depends on with `T_m = 0`: the
 /// fraction kept of them (the give-up order's second stage) depends on the thrust too.
@@ -81,19 +95,11 @@ impl Model for RotorMixer {
                 "Motor time constant T_m of the first-order lag f(t+h) = f_c + (f(t) - f_c) exp(-h/T_m); 0: the rotors follow at once",
                 unit "s", min 0.0;
         );
+        inputs!(table, Self;
+            THRUST_COMMAND => thrust_command,
+            TORQUE_COMMAND => torque_command,
+        );
         table
-            .add(
-                Declaration::real("lambda_d", Shape::Scalar, "Commanded thrust, along -D of {B}", |s: &Self, _| s.thrust_command)
-                    .input()
-                    .unit("N")
-                    .set_real(|s, _, v| s.thrust_command = v),
-            )
-            .add(
-                Declaration::real("tau_d", VECTOR, "Commanded torque, in {B}", |s: &Self, i| s.torque_command[i])
-                    .input()
-                    .unit("N.m")
-                    .set_real(|s, i, v| s.torque_command[i] = v),
-            )
             // With T_m > 0 the outputs follow the rotor state only; with T_m = 0 they are the
             // allocation of the inputs: declared so, as ModelStructure holds for every
             // parameter value. The give-up order never trades thrust for torque, nor roll and
