@@ -201,8 +201,9 @@ class MissingFmu:
 
 
 @dataclass
-class ExtractedFmu:
-    """A built FMU, extracted once per test session."""
+class ExtractedArchive:
+    """An FMU archive extracted into a directory, with its model description read (FMI 2.0
+    and 3.0 alike); `variables` maps each variable's name to it."""
 
     name: str
     path: Path
@@ -211,15 +212,26 @@ class ExtractedFmu:
     variables: dict = field(default_factory=dict)
 
     @classmethod
+    def from_archive(cls, name: str, path: Path, into: Path):
+        unzipdir = extract(str(path), unzipdir=str(into))
+        md = read_model_description(unzipdir)
+        return cls(name, path, str(unzipdir), md, {v.name: v for v in md.modelVariables})
+
+    def zip_names(self) -> list[str]:
+        with zipfile.ZipFile(self.path) as archive:
+            return archive.namelist()
+
+
+@dataclass
+class ExtractedFmu(ExtractedArchive):
+    """A built FMU, extracted once per test session."""
+
+    @classmethod
     def load(cls, name: str, into: Path) -> "ExtractedFmu | MissingFmu":
         path = DIST / f"{name}.fmu"
         if not path.is_file():
             return MissingFmu(name, path)
-        unzipdir = extract(str(path), unzipdir=str(into))
-        md = read_model_description(unzipdir)
-        fmu = cls(name, path, str(unzipdir), md)
-        fmu.variables = {v.name: v for v in md.modelVariables}
-        return fmu
+        return cls.from_archive(name, path, into)
 
     @property
     def guid(self) -> str:
@@ -249,10 +261,6 @@ class ExtractedFmu:
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=instance_name,
         )
-
-    def zip_names(self) -> list[str]:
-        with zipfile.ZipFile(self.path) as archive:
-            return archive.namelist()
 
 
 class Instance:

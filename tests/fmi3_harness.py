@@ -11,17 +11,15 @@ from __future__ import annotations
 
 import ctypes
 import os
-import zipfile
 from ctypes import byref, c_bool, c_double, c_int32, c_size_t, c_uint, c_uint8, c_void_p
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
 import pytest
-from fmpy import extract, read_model_description
 from fmpy.fmi3 import FMU3Slave, fmi3IntermediateUpdateCallback, fmi3LogMessageCallback
 
-from fmi2_harness import BUILD_HINT, DIST, OK, STATUS_NAMES
+from fmi2_harness import BUILD_HINT, DIST, OK, STATUS_NAMES, ExtractedArchive
 
 DIST3 = Path(os.environ.get("QUADTOOL_FMU3_DIR", DIST / "fmi3"))
 
@@ -66,21 +64,13 @@ class LogRecord3:
 
 
 @dataclass
-class ExtractedFmu3:
-    name: str
-    path: Path
-    unzipdir: str
-    md: object
-    variables: dict = field(default_factory=dict)
-
+class ExtractedFmu3(ExtractedArchive):
     @classmethod
     def load(cls, name: str, into: Path) -> "ExtractedFmu3":
         path = DIST3 / f"{name}.fmu"
         if not path.is_file():
             pytest.fail(f"{path} is missing: {BUILD_HINT}", pytrace=False)
-        unzipdir = extract(str(path), unzipdir=str(into))
-        md = read_model_description(unzipdir)
-        return cls(name, path, str(unzipdir), md, {v.name: v for v in md.modelVariables})
+        return cls.from_archive(name, path, into)
 
     @property
     def library(self) -> Path:
@@ -92,10 +82,6 @@ class ExtractedFmu3:
         for dimension in self.variables[name].dimensions:
             n *= int(dimension.start)
         return n
-
-    def zip_names(self) -> list[str]:
-        with zipfile.ZipFile(self.path) as archive:
-            return archive.namelist()
 
 
 class Instance3:
@@ -189,25 +175,28 @@ class Instance3:
         n = len(values) if n_values is None else n_values
         return self.call("fmi3SetFloat64", self.vrs(names), len(names), array, n)
 
-    def get_int32(self, names: Sequence[str]) -> tuple[int, list[int]]:
+    def _get(self, function: str, ctype, names: Sequence[str]) -> tuple[int, list]:
+        """fmi3Get<Type> of every value of `names` into a `ctype` array: the status and values."""
         n = self.count(names)
-        values = (c_int32 * n)()
-        return self.call("fmi3GetInt32", self.vrs(names), len(names), values, n), list(values)
+        values = (ctype * n)()
+        return self.call(function, self.vrs(names), len(names), values, n), list(values)
+
+    def _set(self, function: str, names: Sequence[str], array, n_values: int) -> int:
+        return self.call(function, self.vrs(names), len(names), array, n_values)
+
+    def get_int32(self, names: Sequence[str]) -> tuple[int, list[int]]:
+        return self._get("fmi3GetInt32", c_int32, names)
 
     def set_int32(self, names: Sequence[str], values: Sequence[int]) -> int:
-        array = (c_int32 * len(values))(*values)
-        return self.call("fmi3SetInt32", self.vrs(names), len(names), array, len(values))
+        return self._set("fmi3SetInt32", names, (c_int32 * len(values))(*values), len(values))
 
     def get_boolean(self, names: Sequence[str]) -> tuple[int, list[bool]]:
-        n = self.count(names)
-        values = (c_bool * n)()
-        return self.call("fmi3GetBoolean", self.vrs(names), len(names), values, n), list(values)
+        return self._get("fmi3GetBoolean", c_bool, names)
 
     def set_boolean_bytes(self, names: Sequence[str], values: Sequence[int]) -> int:
         """fmi3SetBoolean with raw bytes (a C bool other than 0 or 1 must be refused)."""
         array = (c_uint8 * len(values))(*values)
-        return self.call("fmi3SetBoolean", self.vrs(names), len(names),
-                         ctypes.cast(array, ctypes.POINTER(c_bool)), len(values))
+        return self._set("fmi3SetBoolean", names, ctypes.cast(array, ctypes.POINTER(c_bool)), len(values))
 
     # -- stepping -------------------------------------------------------------------------
 
