@@ -8,9 +8,14 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "build-scripts"))
 
 from fmi2_harness import PLANT, ExtractedFmu, Instance, built_fmu_names  # noqa: E402
+from quadtool_scenarios import definition  # noqa: E402
+
+SCENARIO_DIST = ROOT / "dist"
 
 
 class FmuCache:
@@ -63,3 +68,19 @@ def new_instance():
     yield make
     for instance in reversed(made):
         instance.free()
+
+
+@pytest.fixture(scope="session")
+def scenario_fmus() -> Path:
+    """dist/, holding every FMU the scenarios use; if one is not built, the test fails with the
+    command to run."""
+    missing = [f for f in definition.FMU_IDS if not (SCENARIO_DIST / f"{f}.fmu").exists()]
+    if missing:
+        pytest.fail(f"FMUs not built ({', '.join(missing)}): run ./build-scripts/build-fmus.sh")
+    return SCENARIO_DIST
+
+
+@pytest.fixture(scope="module")
+def ssp_dir(scenario_fmus, tmp_path_factory) -> Path:
+    """A module's directory for the SSPs it writes over the built scenario FMUs."""
+    return tmp_path_factory.mktemp("ssp")

@@ -40,18 +40,6 @@ HORIZON = 0.3  # s: 300 steps are plenty to see any difference in the exchange o
 STEPS = int(round(HORIZON / 1e-3))
 
 
-def _require_fmus():
-    missing = [f for f in definition.FMU_IDS if not (DIST / f"{f}.fmu").exists()]
-    if missing:
-        pytest.fail(f"FMUs not built ({', '.join(missing)}): run ./build-scripts/build-fmus.sh")
-
-
-@pytest.fixture(scope="module")
-def ssp_dir(tmp_path_factory):
-    _require_fmus()
-    return tmp_path_factory.mktemp("ssp")
-
-
 def write(ssp_dir: Path, scenario_id: str, step_size: float | None = None) -> Path:
     scenario = definition.scenario(scenario_id)
     if step_size is not None:

@@ -26,14 +26,6 @@ DIST = ROOT / "dist"
 pytest.importorskip("ssp_master", reason="the ssp_master module is built by ./build-scripts/python-env.sh")
 
 
-@pytest.fixture(scope="module")
-def ssp_dir(tmp_path_factory):
-    missing = [f for f in definition.FMU_IDS if not (DIST / f"{f}.fmu").exists()]
-    if missing:
-        pytest.fail(f"FMUs not built ({', '.join(missing)}): run ./build-scripts/build-fmus.sh")
-    return tmp_path_factory.mktemp("ssp")
-
-
 def tracking_with_damping(c: float):
     """The tracking scenario with the tracker's swing damping c (the damped law at c > 0)."""
     base = definition.scenario("tracking")

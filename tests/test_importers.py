@@ -68,10 +68,7 @@ HORIZON = 2.0
 
 
 @pytest.fixture(scope="module")
-def packed(tmp_path_factory):
-    missing = [f for f in definition.FMU_IDS if not (DIST / f"{f}.fmu").exists()]
-    if missing:
-        pytest.fail(f"FMUs not built ({', '.join(missing)}): run ./build-scripts/build-fmus.sh")
+def packed(scenario_fmus, tmp_path_factory):
     directory = tmp_path_factory.mktemp("container")
     path = ssp.write_ssp(definition.scenario("tracking"), DIST, directory / "ssp")
     return path, container.pack(path, directory / "packed")

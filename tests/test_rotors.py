@@ -31,14 +31,6 @@ HORIZON = 2.0  # s: past the start transient, where the commands move fastest
 IDEAL = {"f_min": -1e3, "f_max": 1e3, "motor_time_constant": 0.0}
 
 
-@pytest.fixture(scope="module")
-def ssp_dir(tmp_path_factory):
-    missing = [f for f in definition.FMU_IDS if not (DIST / f"{f}.fmu").exists()]
-    if missing:
-        pytest.fail(f"FMUs not built ({', '.join(missing)}): run ./build-scripts/build-fmus.sh")
-    return tmp_path_factory.mktemp("ssp")
-
-
 def run(ssp_dir: Path, scenario: definition.Scenario, h: float) -> engines.Run:
     scenario = dataclasses.replace(scenario, id=f"{scenario.id}_h{h:g}", step_size=h)
     result = engines.run_libcosim(ssp.write_ssp(scenario, DIST, ssp_dir), HORIZON)

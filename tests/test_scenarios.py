@@ -30,10 +30,7 @@ RUNNING = [s.id for s in definition.SCENARIOS if s.expected != "refused"]
 
 
 @pytest.fixture(scope="module")
-def ssps():
-    missing = [f for f in definition.FMU_IDS if not (DIST / f"{f}.fmu").exists()]
-    if missing:
-        pytest.fail(f"FMUs not built ({', '.join(missing)}): run ./build-scripts/build-fmus.sh")
+def ssps(scenario_fmus):
     return ssp.write_all(definition.SCENARIOS, DIST, SSP_DIR)
 
 
