@@ -45,6 +45,29 @@ DIST = Path(os.environ.get("QUADTOOL_FMU_DIR", REPO / "dist"))
 BUILD_HINT = "run ./build-scripts/build-fmus.sh to build it"
 
 PLANT = "QuadrotorTool"
+# The plant's vector variables, by name.
+VEC = (1, 2, 3)
+X = [f"x[{i}]" for i in VEC]
+V = [f"v[{i}]" for i in VEC]
+W = [f"w[{i}]" for i in VEC]
+Y = [f"y[{i}]" for i in VEC]
+Y_DOT = [f"y_dot[{i}]" for i in VEC]
+R = [f"R[{i},{j}]" for i in VEC for j in VEC]
+# A motion of the plant that exercises every term of (1), (2), (4): thrust off gravity, body
+# torque, contact force and torque, a tumbling start and an inertia with products of inertia.
+DRIVEN_START = {
+    "J[1,2]": 0.001, "J[2,1]": 0.001, "J[1,3]": -0.002, "J[3,1]": -0.002,
+    "J[2,2]": 0.03, "J[3,3]": 0.05,
+    "roll_start": 0.2, "pitch_start": -0.1, "yaw_start": 0.5,
+    "v[1]": 0.3, "v[2]": 0.1, "v[3]": -0.2,
+    "w[1]": 1.0, "w[2]": -0.5, "w[3]": 0.8,
+}
+DRIVEN_INPUTS = {
+    "lambda": 12.0,
+    "tau[1]": 0.05, "tau[2]": -0.03, "tau[3]": 0.02,
+    "f_e[1]": 1.0, "f_e[2]": -2.0, "f_e[3]": 0.5,
+    "tau_e[1]": 0.02, "tau_e[2]": 0.01, "tau_e[3]": -0.03,
+}
 
 # fmi2Status
 OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)

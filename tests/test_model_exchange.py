@@ -12,18 +12,11 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model
 
-from fmi2_harness import DISCARD, LAST_SUCCESSFUL_TIME, OK
+from fmi2_harness import DISCARD, DRIVEN_INPUTS, DRIVEN_START, LAST_SUCCESSFUL_TIME, OK, VEC, Y_DOT, R, V, W, X, Y
 
 G = 9.81
 MASS = 1.0
-VEC = (1, 2, 3)
-X = [f"x[{i}]" for i in VEC]
-V = [f"v[{i}]" for i in VEC]
-W = [f"w[{i}]" for i in VEC]
 Q = [f"q[{i}]" for i in (1, 2, 3, 4)]
-Y = [f"y[{i}]" for i in VEC]
-Y_DOT = [f"y_dot[{i}]" for i in VEC]
-R = [f"R[{i},{j}]" for i in VEC for j in VEC]
 STATES = X + V + Q + W
 DERIVATIVES = [f"der({s})" for s in STATES]
 INPUTS = ["lambda"] + [f"{n}[{i}]" for n in ("tau", "f_e", "tau_e") for i in VEC]
@@ -31,19 +24,7 @@ REAL_OUTPUTS = X + V + W + R + Y + Y_DOT + ["roll", "pitch", "yaw"]
 
 TOLERANCE = 1e-10  # CVode's relative tolerance in every ME run here
 
-# Every term of (1), (2), (4): thrust off gravity, torque, contact force and torque, a
-# tumbling start, an inertia with products of inertia.
-DRIVEN = {
-    "J[1,2]": 0.001, "J[2,1]": 0.001, "J[1,3]": -0.002, "J[3,1]": -0.002,
-    "J[2,2]": 0.03, "J[3,3]": 0.05,
-    "roll_start": 0.2, "pitch_start": -0.1, "yaw_start": 0.5,
-    "v[1]": 0.3, "v[2]": 0.1, "v[3]": -0.2,
-    "w[1]": 1.0, "w[2]": -0.5, "w[3]": 0.8,
-    "lambda": 12.0,
-    "tau[1]": 0.05, "tau[2]": -0.03, "tau[3]": 0.02,
-    "f_e[1]": 1.0, "f_e[2]": -2.0, "f_e[3]": 0.5,
-    "tau_e[1]": 0.02, "tau_e[2]": 0.01, "tau_e[3]": -0.03,
-}
+DRIVEN = {**DRIVEN_START, **DRIVEN_INPUTS}  # every term of (1), (2), (4), from the start
 
 
 def me_run(plant, start_values, stop_time, output=None, **options):

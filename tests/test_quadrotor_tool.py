@@ -18,13 +18,22 @@ from fmpy.validation import validate_fmu
 
 from fmi2_harness import (
     DISCARD,
+    DRIVEN_INPUTS,
+    DRIVEN_START,
     ERROR,
     FMI2_FUNCTIONS,
     LAST_SUCCESSFUL_TIME,
     OK,
     REPO,
     TERMINATED,
+    VEC,
+    Y_DOT,
     Instance,
+    R,
+    V,
+    W,
+    X,
+    Y,
 )
 from fmi3_harness import FMI3_FUNCTIONS
 
@@ -34,31 +43,8 @@ INERTIA = np.diag([0.02, 0.02, 0.04])
 TOOL_OFFSET = np.array([0.3, 0.0, -0.2])
 H = 1e-3  # the design's communication step
 
-VEC = (1, 2, 3)
-X = [f"x[{i}]" for i in VEC]
-V = [f"v[{i}]" for i in VEC]
-W = [f"w[{i}]" for i in VEC]
-Y = [f"y[{i}]" for i in VEC]
-Y_DOT = [f"y_dot[{i}]" for i in VEC]
-R = [f"R[{i},{j}]" for i in VEC for j in VEC]
 STATE = X + V + W + R
 REAL_OUTPUTS = STATE + Y + Y_DOT + ["roll", "pitch", "yaw"]
-
-# A motion that exercises every term of (1), (2), (4): thrust off gravity, body torque,
-# contact force and torque, a tumbling start and an inertia with products of inertia.
-DRIVEN_START = {
-    "J[1,2]": 0.001, "J[2,1]": 0.001, "J[1,3]": -0.002, "J[3,1]": -0.002,
-    "J[2,2]": 0.03, "J[3,3]": 0.05,
-    "roll_start": 0.2, "pitch_start": -0.1, "yaw_start": 0.5,
-    "v[1]": 0.3, "v[2]": 0.1, "v[3]": -0.2,
-    "w[1]": 1.0, "w[2]": -0.5, "w[3]": 0.8,
-}
-DRIVEN_INPUTS = {
-    "lambda": 12.0,
-    "tau[1]": 0.05, "tau[2]": -0.03, "tau[3]": 0.02,
-    "f_e[1]": 1.0, "f_e[2]": -2.0, "f_e[3]": 0.5,
-    "tau_e[1]": 0.02, "tau_e[2]": 0.01, "tau_e[3]": -0.03,
-}
 
 
 def rotation_zyx(roll: float, pitch: float, yaw: float) -> np.ndarray:
@@ -520,11 +506,17 @@ def _trace_bytes(trace) -> bytes:
     return np.array(trace, dtype=np.float64).tobytes()
 
 
-def test_get_and_set_fmu_state_reproduce_the_run_bit_for_bit(plant, new_instance):
+def driven_state_after_50_steps(new_instance, plant):
+    """A driven instance run 50 steps, its time then and its FMU state saved there."""
     instance = driven_instance(new_instance, plant)
     t, _ = instance.run(0.0, H, 50)
     status, saved = instance.get_state()
     assert status == OK
+    return instance, t, saved
+
+
+def test_get_and_set_fmu_state_reproduce_the_run_bit_for_bit(plant, new_instance):
+    instance, t, saved = driven_state_after_50_steps(new_instance, plant)
     at_save = instance.real(REAL_OUTPUTS)
     end, first = instance.run(t, H, 200, REAL_OUTPUTS)
     assert instance.set_state(saved) == OK
@@ -539,10 +531,7 @@ def test_get_and_set_fmu_state_reproduce_the_run_bit_for_bit(plant, new_instance
 
 
 def test_serialized_state_round_trips_bit_for_bit_also_into_a_new_instance(plant, new_instance):
-    instance = driven_instance(new_instance, plant)
-    t, _ = instance.run(0.0, H, 50)
-    status, saved = instance.get_state()
-    assert status == OK
+    instance, t, saved = driven_state_after_50_steps(new_instance, plant)
     data = instance.serialize(saved)
     assert data.startswith(b"QTFMUST\0")
     _, reference = instance.run(t, H, 200, REAL_OUTPUTS)
