@@ -33,6 +33,25 @@ def _components(ax, t, values, name, unit, labels=None):
     ax.legend(loc="upper right", fontsize=7, ncol=values.shape[1])
 
 
+def _control_action(fig, cell, t, run, controller, mark_negative_thrust=False):
+    """Panel 2: the controller's thrust lambda over its torque tau, sharing the time axis;
+    with `mark_negative_thrust`, a red zero line when lambda goes below 0."""
+    middle = cell.subgridspec(2, 1, hspace=0.08)
+    a1 = fig.add_subplot(middle[0])
+    lam = run[f"{controller}.lambda"]
+    a1.plot(t, lam, color="k", lw=1.0, label=r"$\lambda$")
+    if mark_negative_thrust and lam.min() < 0:
+        a1.axhline(0, color="r", lw=0.8, ls="--")
+    a1.set_ylabel(r"$\lambda$ [N]")
+    a1.grid(True, alpha=0.3)
+    a1.legend(loc="upper right", fontsize=7)
+    a1.set_title(r"2) control action $\lambda$, $\tau$", fontsize=10)
+    a2 = fig.add_subplot(middle[1], sharex=a1)
+    _components(a2, t, run.vector(f"{controller}.tau"), r"$\tau$", "N m")
+    a2.set_xlabel("t [s]")
+    plt.setp(a1.get_xticklabels(), visible=False)
+
+
 def _three_d(ax, curves, title):
     for points, style, label in curves:
         ax.plot(points[:, 0], points[:, 1], points[:, 2], style, lw=1.0, label=label)
@@ -53,17 +72,7 @@ def fig5_tracking(run: Run, path: Path) -> Path:
     ax = fig.add_subplot(grid[0], projection="3d")
     _three_d(ax, [(yd, "--", "$y_d$"), (y, "-", "$y$")], "1) trajectory of $y_d$ and $y$")
     ax.plot(*y[0], "ko", ms=4)
-    middle = grid[1].subgridspec(2, 1, hspace=0.08)
-    a1 = fig.add_subplot(middle[0])
-    a1.plot(t, run["tracker.lambda"], color="k", lw=1.0, label=r"$\lambda$")
-    a1.set_ylabel(r"$\lambda$ [N]")
-    a1.grid(True, alpha=0.3)
-    a1.legend(loc="upper right", fontsize=7)
-    a1.set_title(r"2) control action $\lambda$, $\tau$", fontsize=10)
-    a2 = fig.add_subplot(middle[1], sharex=a1)
-    _components(a2, t, run.vector("tracker.tau"), r"$\tau$", "N m")
-    a2.set_xlabel("t [s]")
-    plt.setp(a1.get_xticklabels(), visible=False)
+    _control_action(fig, grid[1], t, run, "tracker")
     right = grid[2].subgridspec(2, 1, hspace=0.08)
     b1 = fig.add_subplot(right[0])
     _components(b1, t, y - yd, "$e$", "m")
@@ -131,20 +140,7 @@ def fig_rotation(runs: list[tuple[str, Run]], axis: int, number: int, title: str
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=7)
         ax.set_title(f"{label}: 1) centre of mass $x$", fontsize=10)
-        middle = rows[row, 1].subgridspec(2, 1, hspace=0.08)
-        a1 = fig.add_subplot(middle[0])
-        lam = run["rotator.lambda"]
-        a1.plot(t, lam, "k", lw=1.0, label=r"$\lambda$")
-        if lam.min() < 0:
-            a1.axhline(0, color="r", lw=0.8, ls="--")
-        a1.set_ylabel(r"$\lambda$ [N]")
-        a1.grid(True, alpha=0.3)
-        a1.legend(loc="upper right", fontsize=7)
-        a1.set_title(r"2) control action $\lambda$, $\tau$", fontsize=10)
-        a2 = fig.add_subplot(middle[1], sharex=a1)
-        _components(a2, t, run.vector("rotator.tau"), r"$\tau$", "N m")
-        a2.set_xlabel("t [s]")
-        plt.setp(a1.get_xticklabels(), visible=False)
+        _control_action(fig, rows[row, 1], t, run, "rotator", mark_negative_thrust=True)
         c = fig.add_subplot(rows[row, 2])
         f = run.vector("worksite.f_e")
         c.plot(t, f[:, 0], color=COLOURS[0], lw=1.0, label="$f_1 = f_{e1}$")
