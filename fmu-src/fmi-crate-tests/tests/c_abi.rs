@@ -91,20 +91,25 @@ const _: () = {
     same_type::<ffi::Byte, header::fmi2Byte>();
 };
 
-/// Proves each listed export against its header type and lists the names proven.
+/// Proves each listed export of `$functions` against its type in `$header` and lists the
+/// names proven, in the header's order, as `$proven`.
 macro_rules! exports_match_header {
-    ($($function:ident: $header_type:ident($($argument:tt),*);)*) => {
+    (
+        $header:ident, $functions:ident, $proven:ident;
+        $($function:ident: $header_type:ident($($argument:tt),*);)*
+    ) => {
         $(
-            const _: () = same_abi::<_, header::$header_type>(&Some(
-                fmi2_functions::$function as unsafe extern "C" fn($($argument),*) -> _,
+            const _: () = same_abi::<_, $header::$header_type>(&Some(
+                $functions::$function as unsafe extern "C" fn($($argument),*) -> _,
             ));
         )*
         /// The exports whose signatures are proven above, in the header's order.
-        const PROVEN_EXPORTS: &[&str] = &[$(stringify!($function)),*];
+        const $proven: &[&str] = &[$(stringify!($function)),*];
     };
 }
 
 exports_match_header! {
+    header, fmi2_functions, PROVEN_EXPORTS;
     fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE();
     fmi2GetVersion: fmi2GetVersionTYPE();
     fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE(_, _, _, _);
@@ -324,20 +329,8 @@ const _: () = {
     assert!(header3::fmi3Status_fmi3Error as ffi3::Status == ffi::Status::Error as ffi3::Status);
 };
 
-/// Proves each listed fmi3 export against its header type and lists the names proven.
-macro_rules! fmi3_exports_match_header {
-    ($($function:ident: $header_type:ident($($argument:tt),*);)*) => {
-        $(
-            const _: () = same_abi::<_, header3::$header_type>(&Some(
-                fmi3_functions::$function as unsafe extern "C" fn($($argument),*) -> _,
-            ));
-        )*
-        /// The fmi3 exports whose signatures are proven above, in the header's order.
-        const PROVEN_FMI3_EXPORTS: &[&str] = &[$(stringify!($function)),*];
-    };
-}
-
-fmi3_exports_match_header! {
+exports_match_header! {
+    header3, fmi3_functions, PROVEN_FMI3_EXPORTS;
     fmi3GetVersion: fmi3GetVersionTYPE();
     fmi3SetDebugLogging: fmi3SetDebugLoggingTYPE(_, _, _, _);
     fmi3InstantiateModelExchange: fmi3InstantiateModelExchangeTYPE(_, _, _, _, _, _, _);

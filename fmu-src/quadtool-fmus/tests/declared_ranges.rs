@@ -61,15 +61,22 @@ fn bounded_parameters_are_refused_outside_their_range<M: Model>() -> usize {
     checked
 }
 
+/// [`bounded_parameters_are_refused_outside_their_range`] of each model type, in order.
+macro_rules! checked_per_model {
+    ($($model:ty),*) => {
+        [$(bounded_parameters_are_refused_outside_their_range::<$model>()),*]
+    };
+}
+
 #[test]
 fn every_declared_range_is_the_models_own() {
-    let counts = [
-        bounded_parameters_are_refused_outside_their_range::<QuadrotorTool>(),
-        bounded_parameters_are_refused_outside_their_range::<ToolTipTracker>(),
-        bounded_parameters_are_refused_outside_their_range::<ToolRotator>(),
-        bounded_parameters_are_refused_outside_their_range::<ToolTipTrajectory>(),
-        bounded_parameters_are_refused_outside_their_range::<Worksite>(),
-        bounded_parameters_are_refused_outside_their_range::<RotorMixer>(),
+    let counts = checked_per_model![
+        QuadrotorTool,
+        ToolTipTracker,
+        ToolRotator,
+        ToolTipTrajectory,
+        Worksite,
+        RotorMixer
     ];
     // m, g, max_angular_rate, max_internal_step | m, g, k, b, alpha, beta | axis, theta_max,
     // omega_ratio, m, g, alpha, beta | shape, radius | K, B, B_rot | arm_length,
