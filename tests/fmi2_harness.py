@@ -25,7 +25,7 @@ import zipfile
 from ctypes import byref, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import ClassVar, Iterable, Sequence
 
 import pytest
 from fmpy import extract, read_model_description
@@ -225,8 +225,11 @@ class MissingFmu:
 
 @dataclass
 class ExtractedArchive:
-    """An FMU archive extracted into a directory, with its model description read (FMI 2.0
-    and 3.0 alike); `variables` maps each variable's name to it."""
+    """A built FMU extracted into a directory, with its model description read (FMI 2.0 and 3.0
+    alike); `variables` maps each variable's name to it. A subclass names the directory the FMUs
+    are built into and what a missing one gives."""
+
+    DIRECTORY: ClassVar[Path]
 
     name: str
     path: Path
@@ -235,10 +238,17 @@ class ExtractedArchive:
     variables: dict = field(default_factory=dict)
 
     @classmethod
-    def from_archive(cls, name: str, path: Path, into: Path):
+    def load(cls, name: str, into: Path):
+        path = cls.DIRECTORY / f"{name}.fmu"
+        if not path.is_file():
+            return cls.missing(name, path)
         unzipdir = extract(str(path), unzipdir=str(into))
         md = read_model_description(unzipdir)
         return cls(name, path, str(unzipdir), md, {v.name: v for v in md.modelVariables})
+
+    @classmethod
+    def missing(cls, name: str, path: Path):
+        raise NotImplementedError
 
     def zip_names(self) -> list[str]:
         with zipfile.ZipFile(self.path) as archive:
@@ -247,14 +257,13 @@ class ExtractedArchive:
 
 @dataclass
 class ExtractedFmu(ExtractedArchive):
-    """A built FMU, extracted once per test session."""
+    """A built FMU, extracted once per test session; a missing one fails the test that uses it."""
+
+    DIRECTORY: ClassVar[Path] = DIST
 
     @classmethod
-    def load(cls, name: str, into: Path) -> "ExtractedFmu | MissingFmu":
-        path = DIST / f"{name}.fmu"
-        if not path.is_file():
-            return MissingFmu(name, path)
-        return cls.from_archive(name, path, into)
+    def missing(cls, name: str, path: Path) -> MissingFmu:
+        return MissingFmu(name, path)
 
     @property
     def guid(self) -> str:

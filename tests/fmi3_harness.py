@@ -14,7 +14,7 @@ import os
 from ctypes import byref, c_bool, c_double, c_int32, c_size_t, c_uint, c_uint8, c_void_p
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import ClassVar, Sequence
 
 import pytest
 from fmpy.fmi3 import FMU3Slave, fmi3IntermediateUpdateCallback, fmi3LogMessageCallback
@@ -65,12 +65,13 @@ class LogRecord3:
 
 @dataclass
 class ExtractedFmu3(ExtractedArchive):
+    """A built FMI 3.0 FMU; a missing one fails the test at once."""
+
+    DIRECTORY: ClassVar[Path] = DIST3
+
     @classmethod
-    def load(cls, name: str, into: Path) -> "ExtractedFmu3":
-        path = DIST3 / f"{name}.fmu"
-        if not path.is_file():
-            pytest.fail(f"{path} is missing: {BUILD_HINT}", pytrace=False)
-        return cls.from_archive(name, path, into)
+    def missing(cls, name: str, path: Path):
+        pytest.fail(f"{path} is missing: {BUILD_HINT}", pytrace=False)
 
     @property
     def library(self) -> Path:
