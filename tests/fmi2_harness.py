@@ -25,7 +25,7 @@ import zipfile
 from ctypes import byref, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import ClassVar, Iterable, Sequence
 
 import pytest
 from fmpy import extract, read_model_description
@@ -45,6 +45,29 @@ DIST = Path(os.environ.get("QUADTOOL_FMU_DIR", REPO / "dist"))
 BUILD_HINT = "run ./build-scripts/build-fmus.sh to build it"
 
 PLANT = "QuadrotorTool"
+# The plant's vector variables, by name.
+VEC = (1, 2, 3)
+X = [f"x[{i}]" for i in VEC]
+V = [f"v[{i}]" for i in VEC]
+W = [f"w[{i}]" for i in VEC]
+Y = [f"y[{i}]" for i in VEC]
+Y_DOT = [f"y_dot[{i}]" for i in VEC]
+R = [f"R[{i},{j}]" for i in VEC for j in VEC]
+# A motion of the plant that exercises every term of (1), (2), (4): thrust off gravity, body
+# torque, contact force and torque, a tumbling start and an inertia with products of inertia.
+DRIVEN_START = {
+    "J[1,2]": 0.001, "J[2,1]": 0.001, "J[1,3]": -0.002, "J[3,1]": -0.002,
+    "J[2,2]": 0.03, "J[3,3]": 0.05,
+    "roll_start": 0.2, "pitch_start": -0.1, "yaw_start": 0.5,
+    "v[1]": 0.3, "v[2]": 0.1, "v[3]": -0.2,
+    "w[1]": 1.0, "w[2]": -0.5, "w[3]": 0.8,
+}
+DRIVEN_INPUTS = {
+    "lambda": 12.0,
+    "tau[1]": 0.05, "tau[2]": -0.03, "tau[3]": 0.02,
+    "f_e[1]": 1.0, "f_e[2]": -2.0, "f_e[3]": 0.5,
+    "tau_e[1]": 0.02, "tau_e[2]": 0.01, "tau_e[3]": -0.03,
+}
 
 # fmi2Status
 OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
@@ -201,8 +224,12 @@ class MissingFmu:
 
 
 @dataclass
-class ExtractedFmu:
-    """A built FMU, extracted once per test session."""
+class ExtractedArchive:
+    """A built FMU extracted into a directory, with its model description read (FMI 2.0 and 3.0
+    alike); `variables` maps each variable's name to it. A subclass names the directory the FMUs
+    are built into and what a missing one gives."""
+
+    DIRECTORY: ClassVar[Path]
 
     name: str
     path: Path
@@ -211,15 +238,32 @@ class ExtractedFmu:
     variables: dict = field(default_factory=dict)
 
     @classmethod
-    def load(cls, name: str, into: Path) -> "ExtractedFmu | MissingFmu":
-        path = DIST / f"{name}.fmu"
+    def load(cls, name: str, into: Path):
+        path = cls.DIRECTORY / f"{name}.fmu"
         if not path.is_file():
-            return MissingFmu(name, path)
+            return cls.missing(name, path)
         unzipdir = extract(str(path), unzipdir=str(into))
         md = read_model_description(unzipdir)
-        fmu = cls(name, path, str(unzipdir), md)
-        fmu.variables = {v.name: v for v in md.modelVariables}
-        return fmu
+        return cls(name, path, str(unzipdir), md, {v.name: v for v in md.modelVariables})
+
+    @classmethod
+    def missing(cls, name: str, path: Path):
+        raise NotImplementedError
+
+    def zip_names(self) -> list[str]:
+        with zipfile.ZipFile(self.path) as archive:
+            return archive.namelist()
+
+
+@dataclass
+class ExtractedFmu(ExtractedArchive):
+    """A built FMU, extracted once per test session; a missing one fails the test that uses it."""
+
+    DIRECTORY: ClassVar[Path] = DIST
+
+    @classmethod
+    def missing(cls, name: str, path: Path) -> MissingFmu:
+        return MissingFmu(name, path)
 
     @property
     def guid(self) -> str:
@@ -249,10 +293,6 @@ class ExtractedFmu:
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=instance_name,
         )
-
-    def zip_names(self) -> list[str]:
-        with zipfile.ZipFile(self.path) as archive:
-            return archive.namelist()
 
 
 class Instance:
