@@ -13,7 +13,7 @@
 //! `target/bench/fmus/`, never into `dist/`.
 
 use fmi2_export::variables::{Access, Causality, Initial, Variability, Variable};
-use fmi2_export::{Declaration, Model, ModelInfo, Shape, StepOutcome, VariableTable};
+use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;
 use quadtool_fmus::tracker::ToolTipTracker;
@@ -34,19 +34,6 @@ pub unsafe trait Fixture: Model {
 /// table is built once per loaded binary, so this leaks a few kilobytes once.
 fn leak(text: &str) -> &'static str {
     Box::leak(text.to_owned().into_boxed_str())
-}
-
-/// `"J[2,3]"` -> `("J", Some((2, Some(3))))`, `"m"` -> `("m", None)`.
-fn split_name(name: &str) -> (&str, Option<(usize, Option<usize>)>) {
-    let Some(open) = name.find('[') else {
-        return (name, None);
-    };
-    let indices = name[open + 1..].trim_end_matches(']');
-    let mut parts = indices
-        .split(',')
-        .map(|p| p.parse::<usize>().expect("1-based index"));
-    let first = parts.next().expect("an index");
-    (&name[..open], Some((first, parts.next())))
 }
 
 /// Re-types an accessor of the real model as one of the fixture.
@@ -103,25 +90,49 @@ fn same_access<A, B>(a: &Access<A>, b: &Access<B>) -> bool {
     }
 }
 
-/// One declaration of the real table: a run of scalar variables from the same array.
-fn declaration<W: Fixture>(run: &[Variable<W::Real>]) -> Declaration<W> {
-    let first = &run[0];
-    let (base, index) = split_name(&first.name);
-    let shape = match index {
-        None => Shape::Scalar,
-        Some((_, None)) => Shape::Vector(run.len()),
-        Some((_, Some(_))) => {
-            let (rows, cols) = run
+/// `dependencies` without the continuous states: a fixture is Co-Simulation only, where the
+/// real plant's outputs also name its Model Exchange states.
+fn on_inputs(dependencies: Dependencies, inputs: &[&str]) -> Dependencies {
+    match dependencies {
+        Dependencies::Inputs(list) => {
+            let kept: Vec<_> = list
                 .iter()
-                .map(|v| match split_name(&v.name).1 {
-                    Some((r, Some(c))) => (r, c),
-                    _ => unreachable!("a matrix run"),
+                .copied()
+                .filter(|input| {
+                    inputs.contains(&input.declared_name().split('[').next().unwrap_or_default())
                 })
-                .fold((0, 0), |(r, c), (i, j)| (r.max(i), c.max(j)));
-            Shape::Matrix(rows, cols)
+                .collect();
+            if kept.is_empty() {
+                Dependencies::None
+            } else {
+                Dependencies::Inputs(Box::leak(kept.into_boxed_slice()))
+            }
         }
-    };
-    let (name, description) = (leak(base), leak(&first.description));
+        Dependencies::PerElement(elements) => {
+            let kept: Vec<_> = elements.iter().map(|d| on_inputs(*d, inputs)).collect();
+            Dependencies::PerElement(Box::leak(kept.into_boxed_slice()))
+        }
+        other => other,
+    }
+}
+
+/// What the fixture declares for `variable`: its dependencies on inputs; the builder's
+/// default for the plant's Model Exchange states and derivatives (plain locals of a
+/// Co-Simulation-only fixture).
+fn fixture_dependencies<M>(variable: &Variable<M>, inputs: &[&str]) -> Dependencies {
+    if variable.causality == Causality::Local {
+        Dependencies::AllInputs
+    } else {
+        on_inputs(variable.dependencies, inputs)
+    }
+}
+
+/// One declaration of the real table: a run of scalar variables from the same array.
+fn declaration<W: Fixture>(run: &[Variable<W::Real>], inputs: &[&str]) -> Declaration<W> {
+    let first = &run[0];
+    // The declaration's own name and shape, as the real table recorded them.
+    let shape = first.shape;
+    let (name, description) = (first.declared_name, leak(&first.description));
     let mut d = match mirror_access::<W>(first.access) {
         Access::Real { get, set } => {
             let d = Declaration::real(name, shape, description, get);
@@ -151,11 +162,16 @@ fn declaration<W: Fixture>(run: &[Variable<W::Real>]) -> Declaration<W> {
         (Causality::Input, _, _) => d.input(),
         (Causality::Output, _, Some(Initial::Exact)) => d.state_output(),
         (Causality::Output, _, Some(Initial::Calculated)) => d.output(first.dependencies),
+        // The plant's Model Exchange states and derivatives.
+        (Causality::Local, _, _) => d,
         other => panic!(
             "{}: the fixture cannot mirror a variable of {other:?}",
             first.name
         ),
     };
+    if first.causality != Causality::Local {
+        d = d.dependencies(fixture_dependencies(first, inputs));
+    }
     if let Some(unit) = first.unit {
         d = d.unit(unit);
     }
@@ -176,19 +192,22 @@ pub fn mirror<W: Fixture>(table: &mut VariableTable<W>) {
     let mut real = VariableTable::<W::Real>::default();
     W::Real::declare_variables(&mut real);
     let variables = real.variables();
+    let inputs: Vec<&str> = variables
+        .iter()
+        .filter(|v| v.causality == Causality::Input)
+        .map(|v| v.declared_name)
+        .collect();
     let mut start = 0;
     while start < variables.len() {
-        let base = split_name(&variables[start].name).0;
         let mut end = start + 1;
         while end < variables.len()
-            && split_name(&variables[end].name).0 == base
-            && variables[end].name.contains('[')
+            && variables[end].declared_name == variables[start].declared_name
             && variables[end].element == end - start
             && same_access(&variables[end].access, &variables[start].access)
         {
             end += 1;
         }
-        table.add(declaration::<W>(&variables[start..end]));
+        table.add(declaration::<W>(&variables[start..end], &inputs));
         start = end;
     }
     // The copy must be the table itself: same order, names and attributes.
@@ -204,7 +223,7 @@ pub fn mirror<W: Fixture>(table: &mut VariableTable<W>) {
                 && copy.display_unit == original.display_unit
                 && copy.min == original.min
                 && copy.max == original.max
-                && copy.dependencies == original.dependencies
+                && copy.dependencies == fixture_dependencies(original, &inputs)
                 && copy.element == original.element
                 && same_access(&copy.access, &original.access),
             "{}: the fixture's copy of {} differs from the real table",
@@ -297,11 +316,34 @@ fixtures! {
 mod tests {
     use super::*;
 
-    /// `<ModelVariables>` through `</ModelStructure>`: the interface without the identity.
-    fn interface(xml: &str) -> &str {
-        let start = xml.find("<ModelVariables>").expect("ModelVariables");
-        let end = xml.find("</ModelStructure>").expect("ModelStructure");
-        &xml[start..end]
+    /// The Co-Simulation interface without the identity: `<ModelVariables>` (without the
+    /// `derivative` attributes) and `<Outputs>`. The fixtures are Co-Simulation only, so the
+    /// plant's Model Exchange markup (`derivative=`, `<Derivatives>`, the states and
+    /// derivatives among the `<InitialUnknowns>`) is the one part they do not carry.
+    fn interface(xml: &str) -> String {
+        let section = |open: &str, close: &str| {
+            let start = xml.find(open).unwrap_or_else(|| panic!("{open}"));
+            let end = xml.find(close).unwrap_or_else(|| panic!("{close}"));
+            xml[start..end].to_owned()
+        };
+        let variables: String = section("<ModelVariables>", "</ModelVariables>")
+            .lines()
+            .map(|line| match line.find(" derivative=\"") {
+                Some(at) => {
+                    let rest = &line[at + " derivative=\"".len()..];
+                    let close = rest.find('"').expect("a quoted value");
+                    format!("{}{}\n", &line[..at], &rest[close + 1..])
+                }
+                None => format!("{line}\n"),
+            })
+            .collect();
+        // Outputs: the real plant's also name its Model Exchange states; compare the inputs.
+        let outputs = section("<Outputs>", "</Outputs>");
+        variables
+            + &outputs
+                .lines()
+                .filter(|l| !l.contains("dependencies="))
+                .collect::<String>()
     }
 
     fn same_interface<F: Fixture>() {
@@ -355,12 +397,5 @@ mod tests {
                 );
             }
         }
-    }
-
-    #[test]
-    fn names_split() {
-        assert_eq!(split_name("m"), ("m", None));
-        assert_eq!(split_name("x[3]"), ("x", Some((3, None))));
-        assert_eq!(split_name("J[2,3]"), ("J", Some((2, Some(3)))));
     }
 }
