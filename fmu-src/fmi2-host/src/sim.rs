@@ -111,9 +111,10 @@ impl SeededInputs {
         };
         for v in &inputs {
             let (base, amplitude) = match v.name.as_str() {
-                // Hover thrust of the default 1 kg plant plus a little.
-                "lambda" => (9.81, 0.5),
-                n if n.starts_with("tau[") => (0.0, 0.01),
+                // Hover thrust of the default 1 kg plant plus a little (the plant's command,
+                // and the RotorMixer's, which would otherwise sit at f_min = 0).
+                "lambda" | "lambda_d" => (9.81, 0.5),
+                n if n.starts_with("tau[") || n.starts_with("tau_d[") => (0.0, 0.01),
                 n if n.starts_with("tau_e[") => (0.0, 0.01),
                 n if n.starts_with("f_e[") => (0.0, 0.2),
                 _ => (v.start_real().unwrap_or(0.0), 0.3),
