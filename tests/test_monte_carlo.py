@@ -106,7 +106,7 @@ def test_a_killed_worker_and_a_failed_run_lose_nothing(swept):
     assert sorted(key(line) for line in body[1:]) == sorted(sweep.keys(RUNS))  # each row exactly once
     rows = {(r["draw"], r["case"]): r for r in sweep.read_csv(out / "monte_carlo.csv")}
     fault = rows[FAULT]
-    assert fault["status"] == "refused" and "m = -1 must be a finite number > 0" in fault["message"]
+    assert fault["status"] == "refused" and "m (value reference 0) = -1 is below its minimum 0" in fault["message"]
     crash = rows[CRASH]
     assert crash["status"] == "failed" and crash["message"].startswith("KilledWorker")
     assert crash["m_hat"] == draws.draw(SEED, CRASH[0]).m_hat  # the row still says which draw it was
