@@ -1,7 +1,8 @@
 //! Section "floor": the compute floor of the plant (a plain RK4 step, and the model core's
 //! `plant::advance`) beside its `fmi2DoStep`, and beside one communication step of the plant
-//! as a master sees it (`fmi2DoStep` + `fmi2GetReal` of its exchanged outputs), in one run.
+//! as a master makes it (`fmi2DoStep` + `fmi2GetReal` of what it reads), in one run.
 
+use std::cell::Cell;
 use std::hint::black_box;
 
 use quadtool_bench::floor;
@@ -13,7 +14,7 @@ use std::sync::Arc;
 use fmi2_host::Fmu;
 
 use crate::fmus::{Raw, instantiate, signals, vrs};
-use crate::measure::{Rows, calibrate, ratio};
+use crate::measure::{Rows, calibrate, paired_ratio, time_interleaved};
 use crate::{Effort, H};
 
 const SECTION: &str = "floor";
@@ -56,48 +57,7 @@ pub fn section(plant: &Arc<Fmu>, effort: Effort, plant_step: Summary, rows: &mut
         "ns",
         plant_step,
     );
-    rows.target(
-        SECTION,
-        "QuadrotorTool fmi2DoStep / compute floor",
-        "x",
-        ratio(plant_step, floor_s),
-        "<= 1.5",
-        plant_step.median / floor_s.median <= 1.5,
-    );
-    // The plant's communication step as a master makes it, measured right after the floor:
-    // fmi2DoStep, then fmi2GetReal of what the scenarios read (y, y_dot, R, w).
-    let hovering = instantiate(
-        plant,
-        "plant",
-        &[("max_internal_step", 1e-3), ("lambda", 9.81)],
-    );
-    let raw = Raw::of(&hovering);
-    let outputs = vrs(plant, signals("QuadrotorTool").outputs);
-    let mut values = vec![0.0; outputs.len()];
-    let (mut t, mut bad) = (0.0, 0);
-    let step_and_read = time_per_call(effort.runs, n, || {
-        bad |= raw.step(t, H);
-        t += H;
-        bad |= raw.get(&outputs, &mut values);
-    });
-    assert_eq!(
-        bad, 0,
-        "QuadrotorTool fmi2DoStep + fmi2GetReal did not return fmi2OK"
-    );
-    let label = format!(
-        "QuadrotorTool fmi2DoStep + fmi2GetReal of {} outputs ({})",
-        outputs.len(),
-        signals("QuadrotorTool").outputs.join(", ")
-    );
-    rows.summary(SECTION, &label, "ns", step_and_read);
-    rows.target(
-        SECTION,
-        &format!("{label} / compute floor"),
-        "x",
-        ratio(step_and_read, floor_s),
-        "<= 1.5",
-        step_and_read.median / floor_s.median <= 1.5,
-    );
+    side_by_side(plant, effort, rows);
     rows.target(
         SECTION,
         "QuadrotorTool fmi2DoStep, 1 sub-step",
@@ -106,4 +66,104 @@ pub fn section(plant: &Arc<Fmu>, effort: Effort, plant_step: Summary, rows: &mut
         "< 1000 ns",
         plant_step.median < 1000.0,
     );
+}
+
+/// The plant's communication step as a master makes it, against the floor: `fmi2DoStep`
+/// alone, then with `fmi2GetReal` of `y` (what issue 13 asks of it), then of everything the
+/// scenarios read (`y`, `y_dot`, `R`, `w`), each run timing one batch of each of the four
+/// loops in turn, in the thread's CPU time (on a shared machine the batches of one run see
+/// the same load; the ratios are taken run by run).
+fn side_by_side(plant: &Arc<Fmu>, effort: Effort, rows: &mut Rows) {
+    let hovering = || {
+        instantiate(
+            plant,
+            "plant",
+            &[("max_internal_step", 1e-3), ("lambda", 9.81)],
+        )
+    };
+    let (step_only, read_y, read_all) = (hovering(), hovering(), hovering());
+    let y = vrs(plant, &["y"]);
+    let exchanged = signals("QuadrotorTool").outputs;
+    let all = vrs(plant, exchanged);
+    let (mut y_values, mut all_values) = (vec![0.0; y.len()], vec![0.0; all.len()]);
+    let f = floor::Plant::new(9.81, [0.0; 3], [0.0; 3], [0.0; 3]);
+    let mut state = floor::initial_state();
+    let mut compute_floor = || state = f.rk4_step(black_box(&state), H);
+    // Any status but fmi2OK, from any of the three loops.
+    let bad = Cell::new(0);
+    let (mut t_step, mut t_y, mut t_all) = (0.0, 0.0, 0.0);
+    let (raw_step, raw_y, raw_all) = (Raw::of(&step_only), Raw::of(&read_y), Raw::of(&read_all));
+    let mut step = || {
+        bad.set(bad.get() | raw_step.step(t_step, H));
+        t_step += H;
+    };
+    let mut step_and_read_y = || {
+        bad.set(bad.get() | raw_y.step(t_y, H));
+        t_y += H;
+        bad.set(bad.get() | raw_y.get(&y, &mut y_values));
+    };
+    let mut step_and_read_all = || {
+        bad.set(bad.get() | raw_all.step(t_all, H));
+        t_all += H;
+        bad.set(bad.get() | raw_all.get(&all, &mut all_values));
+    };
+    // Calibrated on the slowest loop, which also warms the three instances' caches alike.
+    let n = calibrate(effort.batch_seconds, &mut step_and_read_all);
+    let [floor_ns, step_ns, y_ns, all_ns] = time_interleaved(
+        effort.runs,
+        n,
+        [
+            &mut compute_floor,
+            &mut step,
+            &mut step_and_read_y,
+            &mut step_and_read_all,
+        ],
+    );
+    assert_eq!(
+        bad.get(),
+        0,
+        "QuadrotorTool fmi2DoStep + fmi2GetReal did not return fmi2OK"
+    );
+    black_box((state, y_values, all_values));
+    let cpu = "thread CPU time";
+    rows.summary(
+        SECTION,
+        &format!(
+            "compute floor: plain RK4 step ([f64; 13], same equations, no FMI), {cpu}, side by side with the three below"
+        ),
+        "ns",
+        Summary::of(&floor_ns),
+    );
+    let step_label = "QuadrotorTool fmi2DoStep, 1 sub-step";
+    let y_label = format!(
+        "QuadrotorTool fmi2DoStep + fmi2GetReal of {} outputs (y)",
+        y.len()
+    );
+    let all_label = format!(
+        "QuadrotorTool fmi2DoStep + fmi2GetReal of {} outputs ({})",
+        all.len(),
+        exchanged.join(", ")
+    );
+    for (label, ns) in [
+        (step_label, &step_ns),
+        (y_label.as_str(), &y_ns),
+        (all_label.as_str(), &all_ns),
+    ] {
+        rows.summary(SECTION, &format!("{label}, {cpu}"), "ns", Summary::of(ns));
+    }
+    for (label, ns) in [
+        (step_label, &step_ns),
+        (y_label.as_str(), &y_ns),
+        (all_label.as_str(), &all_ns),
+    ] {
+        let r = paired_ratio(ns, &floor_ns);
+        rows.target(
+            SECTION,
+            &format!("{label} / compute floor ({cpu}, paired by run)"),
+            "x",
+            r,
+            "<= 1.5",
+            r.median <= 1.5,
+        );
+    }
 }

@@ -96,3 +96,49 @@ pub fn calibrate(seconds: f64, mut body: impl FnMut()) -> usize {
         n *= 4;
     }
 }
+
+/// This thread's CPU time, s: on a shared machine it leaves out the time the thread waits
+/// preempted, which wall time counts.
+pub fn thread_cpu_seconds() -> f64 {
+    let mut now = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `now` is a valid, writable timespec for the call's duration, and
+    // CLOCK_THREAD_CPUTIME_ID is a clock every Linux supports.
+    let status = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut now) };
+    assert_eq!(status, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
+    now.tv_sec as f64 + now.tv_nsec as f64 * 1e-9
+}
+
+/// Loops timed side by side: each run times `iterations` calls of every body in turn (in
+/// the thread's CPU time), so that a change of the machine's load falls on all of them alike.
+/// After one warm-up run, `runs` runs; returns the nanoseconds per call of each body in each
+/// run, `[body][run]`.
+pub fn time_interleaved<const K: usize>(
+    runs: usize,
+    iterations: usize,
+    mut bodies: [&mut dyn FnMut(); K],
+) -> [Vec<f64>; K] {
+    let mut samples: [Vec<f64>; K] = std::array::from_fn(|_| Vec::with_capacity(runs));
+    for run in 0..=runs {
+        for (body, samples) in bodies.iter_mut().zip(samples.iter_mut()) {
+            let start = thread_cpu_seconds();
+            for _ in 0..iterations {
+                body();
+            }
+            let per_call = (thread_cpu_seconds() - start) * 1e9 / iterations as f64;
+            if run > 0 {
+                samples.push(per_call);
+            }
+        }
+    }
+    samples
+}
+
+/// The ratio `a / b` of runs measured side by side ([`time_interleaved`]): its median over
+/// the runs and their range.
+pub fn paired_ratio(a: &[f64], b: &[f64]) -> Summary {
+    let ratios: Vec<f64> = a.iter().zip(b).map(|(a, b)| a / b).collect();
+    Summary::of(&ratios)
+}

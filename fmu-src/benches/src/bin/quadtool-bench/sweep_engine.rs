@@ -11,25 +11,12 @@ use std::time::Instant;
 use quadtool_bench::floor;
 use quadtool_bench::stats::Summary;
 
-use crate::measure::{Rows, ratio};
+use crate::measure::{Rows, ratio, thread_cpu_seconds};
 use crate::{Effort, H};
 
 const SECTION: &str = "sweep";
 /// Simulated time of one run, s.
 const HORIZON: f64 = 20.0;
-
-/// This thread's CPU time, s.
-fn thread_cpu_seconds() -> f64 {
-    let mut now = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `now` is a valid, writable timespec for the call's duration, and
-    // CLOCK_THREAD_CPUTIME_ID is a clock every Linux supports.
-    let status = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut now) };
-    assert_eq!(status, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
-    now.tv_sec as f64 + now.tv_nsec as f64 * 1e-9
-}
 
 /// `ssp`: the tracking scenario's SSP file, written by build-scripts/bench.sh with the
 /// scenario runner; without it the section says so and measures nothing.
