@@ -200,6 +200,13 @@ impl<M> Variable<M> {
         }
     }
 
+    /// Whether the model computes this variable in `calculate_values`: all but the
+    /// parameters, the inputs and the states (the variables with `initial="exact"`).
+    pub fn is_computed(&self) -> bool {
+        !matches!(self.causality, Causality::Parameter | Causality::Input)
+            && self.initial != Some(Initial::Exact)
+    }
+
     /// Whether the modelDescription gives this variable a start value (FMI 2.0, 2.2.7).
     pub fn has_start(&self) -> bool {
         match self.causality {
@@ -422,16 +429,29 @@ impl<M> Declaration<M> {
     }
 }
 
+/// What `fmi2GetReal` needs of a Real variable, in 16 bytes: its loop reads these, four to
+/// a cache line, instead of the [`Variable`]s, which span several each.
+pub struct RealReader<M> {
+    pub get: fn(&M, usize) -> f64,
+    /// [`Variable::element`].
+    pub element: u32,
+    /// [`Variable::is_computed`].
+    pub computed: bool,
+}
+
 /// All variables of one model, indexed by value reference (the value reference of a
 /// variable is its position in the table).
 pub struct VariableTable<M> {
     variables: Vec<Variable<M>>,
+    /// By value reference as well: `Some` for the Real variables.
+    real_readers: Vec<Option<RealReader<M>>>,
 }
 
 impl<M> Default for VariableTable<M> {
     fn default() -> Self {
         VariableTable {
             variables: Vec::new(),
+            real_readers: Vec::new(),
         }
     }
 }
@@ -471,7 +491,7 @@ impl<M> VariableTable<M> {
                 self.variables.iter().all(|v| v.name != name),
                 "variable {name} declared twice"
             );
-            self.variables.push(Variable {
+            let variable = Variable {
                 name,
                 declared_name: declaration.name,
                 shape: declaration.shape,
@@ -486,13 +506,27 @@ impl<M> VariableTable<M> {
                 dependencies: declaration.dependencies,
                 element,
                 access: declaration.access,
+            };
+            self.real_readers.push(match variable.access {
+                Access::Real { get, .. } => Some(RealReader {
+                    get,
+                    element: u32::try_from(element).expect("fewer than 2^32 elements"),
+                    computed: variable.is_computed(),
+                }),
+                _ => None,
             });
+            self.variables.push(variable);
         }
         self
     }
 
     pub fn variables(&self) -> &[Variable<M>] {
         &self.variables
+    }
+
+    /// How each Real variable is read, by value reference (`None` for the others).
+    pub fn real_readers(&self) -> &[Option<RealReader<M>>] {
+        &self.real_readers
     }
 
     /// The variable with this value reference.

@@ -40,6 +40,18 @@ fn initialized() -> Instance<Decay> {
     i
 }
 
+/// An instance whose log lines go to `lines`.
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+fn logging_to(lines: &common::Lines) -> Instance<Decay> {
+    let logger = Logger::new(
+        common::recorder(),
+        lines as *const common::Lines as *mut std::ffi::c_void,
+        c"decay".into(),
+        false,
+    );
+    Instance::new(&FMU.table, &FMU.description.guid, logger)
+}
+
 fn real(i: &mut Instance<Decay>, vr: u32) -> f64 {
     let mut value = [f64::NAN];
     assert_eq!(i.get_real(&[vr], &mut value), Status::Ok);
@@ -191,13 +203,7 @@ fn a_refused_initialization_stays_in_initialization_mode_and_can_be_fixed() {
 #[test]
 fn after_a_refused_initialization_only_the_computed_variables_are_refused() {
     let lines = common::Lines::default();
-    let logger = Logger::new(
-        common::recorder(),
-        &lines as *const common::Lines as *mut std::ffi::c_void,
-        c"decay".into(),
-        false,
-    );
-    let mut i = Instance::new(&FMU.table, &FMU.description.guid, logger);
+    let mut i = logging_to(&lines);
     assert_eq!(i.set_real(&[P, U], &[-1.0, 0.5]), Status::Ok);
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Error);
@@ -235,6 +241,58 @@ fn after_a_refused_initialization_only_the_computed_variables_are_refused() {
     assert_eq!(real(&mut i, Y), 2.5);
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
     assert_eq!(real(&mut i, Y), 2.5);
+}
+
+/// The read path refuses in a fixed order whatever the order of the value references: a
+/// value reference of the wrong type or unknown first, before any calculation failure.
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+#[test]
+fn a_read_refuses_a_bad_value_reference_before_a_failed_calculation() {
+    let lines = common::Lines::default();
+    let mut i = logging_to(&lines);
+    assert_eq!(i.set_real(&[P], &[-1.0]), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Error);
+    let mut values = [f64::NAN; 3];
+    assert_eq!(i.get_real(&[Y, U, 99], &mut values), Status::Error);
+    assert_eq!(
+        common::last(&lines).2,
+        "fmi2GetReal: value reference 99 is unknown: Decay has value references 0 to 6"
+    );
+    assert_eq!(i.get_real(&[Y, MODE], &mut values[..2]), Status::Error);
+    assert_eq!(
+        common::last(&lines).2,
+        "fmi2GetReal: value reference 1 is mode of type Integer, not Real: use fmi2GetInteger/fmi2SetInteger"
+    );
+    assert_eq!(i.get_real(&[U, Y], &mut values[..2]), Status::Error);
+    assert!(common::last(&lines).2.contains("Not read: y;"));
+    assert_eq!(values[0], 0.0, "the input is read back");
+}
+
+/// A computed value that is not a finite number is refused with its name, after a bad
+/// value reference anywhere in the call.
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+#[test]
+fn a_read_refuses_a_value_that_is_not_finite_and_names_it() {
+    let lines = common::Lines::default();
+    let mut i = logging_to(&lines);
+    // y = 2 x[1] + u overflows.
+    assert_eq!(i.set_real(&[X1, U], &[1e308, 1.0]), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    let mut values = [f64::NAN; 3];
+    assert_eq!(i.get_real(&[U, Y, 99], &mut values), Status::Error);
+    assert!(
+        common::last(&lines)
+            .2
+            .contains("value reference 99 is unknown")
+    );
+    assert_eq!(i.get_real(&[U, Y], &mut values[..2]), Status::Error);
+    assert_eq!(
+        common::last(&lines).2,
+        "fmi2GetReal: y evaluated to inf; check the parameters and inputs that it depends on"
+    );
+    assert_eq!(i.set_real(&[X1], &[1.0]), Status::Ok);
+    assert_eq!(real(&mut i, Y), 3.0, "finite again: read");
 }
 
 #[test]

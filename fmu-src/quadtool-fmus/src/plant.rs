@@ -1,5 +1,7 @@
 //! `QuadrotorTool`: the plant, a rigid body on SE(3) carrying the tool, (1), (2), (4).
 
+use std::cell::OnceCell;
+
 use fmi2_export::{
     Declaration, Dependencies, DirectionalDerivative, Model, ModelExchange, ModelInfo, Shape,
     StepOutcome, VariableTable,
@@ -33,14 +35,16 @@ const TORQUE: Signal = Signal {
 /// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
 const MAX_SUB_STEPS: u64 = 10_000_000;
 
-/// What the plant reports besides its state, recomputed when the state changes. The Euler
-/// angles are not among them: each is computed from `rotation` when it is read (an atan2 each,
-/// most of what a step's read cost when they were computed on every read of any output).
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+/// What the plant reports besides its state, each group computed from the state at its
+/// first read after `calculate_values` emptied them (the export layer calls it before the
+/// first read after any change): a master reading `y` alone computes neither `R` nor
+/// `y_dot`. The Euler angles are computed from `rotation` when they are read. Not part of
+/// a serialized FMU state: they are recomputed from it.
+#[derive(Clone, Debug, Default)]
 struct Outputs {
-    rotation: Matrix3<f64>,
-    tool_tip_position: Vector3<f64>,
-    tool_tip_velocity: Vector3<f64>,
+    rotation: OnceCell<Matrix3<f64>>,
+    tool_tip_position: OnceCell<Vector3<f64>>,
+    tool_tip_velocity: OnceCell<Vector3<f64>>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -54,6 +58,7 @@ pub struct QuadrotorTool {
     attitude_coordinates: Quaternion<f64>,
     pub(crate) inputs: PlantInputs,
     pub(crate) diverged: bool,
+    #[serde(skip)]
     outputs: Outputs,
 }
 
@@ -72,6 +77,23 @@ impl QuadrotorTool {
 
     pub(crate) fn set_ode_state(&mut self, x: &OdeState) {
         (self.state, self.attitude_coordinates) = plant_ode::from_vector(x);
+    }
+
+    /// `R` (Sec. 3), computed at its first read after a change.
+    fn rotation(&self) -> &Matrix3<f64> {
+        self.outputs.rotation.get_or_init(|| self.state.rotation())
+    }
+
+    fn tool_tip_position(&self) -> &Vector3<f64> {
+        self.outputs
+            .tool_tip_position
+            .get_or_init(|| self.state.tool_tip_position(&self.parameters.tool_offset))
+    }
+
+    fn tool_tip_velocity(&self) -> &Vector3<f64> {
+        self.outputs
+            .tool_tip_velocity
+            .get_or_init(|| self.state.tool_tip_velocity(&self.parameters.tool_offset))
     }
 
     /// Their time derivatives.
@@ -169,33 +191,33 @@ impl Model for QuadrotorTool {
             )
             .add(
                 ROTATION
-                    .declaration(|s: &Self, i| s.outputs.rotation.at(i))
+                    .declaration(|s: &Self, i| s.rotation().at(i))
                     .output(ON_ATTITUDE),
             )
             .add(
                 TOOL_TIP_POSITION
-                    .declaration(|s: &Self, i| s.outputs.tool_tip_position[i])
+                    .declaration(|s: &Self, i| s.tool_tip_position()[i])
                     .output(Dependencies::Inputs(&[SameElement("x"), All("q")])),
             )
             .add(
                 TOOL_TIP_VELOCITY
-                    .declaration(|s: &Self, i| s.outputs.tool_tip_velocity[i])
+                    .declaration(|s: &Self, i| s.tool_tip_velocity()[i])
                     .output(Dependencies::Inputs(&[SameElement("v"), All("q"), All("w")])),
             )
             .add(
-                Declaration::real("roll", Shape::Scalar, "Roll angle (ZYX Euler) of R", |s: &Self, _| so3::roll_zyx(&s.outputs.rotation))
+                Declaration::real("roll", Shape::Scalar, "Roll angle (ZYX Euler) of R", |s: &Self, _| so3::roll_zyx(s.rotation()))
                     .output(ON_ATTITUDE)
                     .unit("rad")
                     .display_unit(DEGREES),
             )
             .add(
-                Declaration::real("pitch", Shape::Scalar, "Pitch angle (ZYX Euler) of R", |s: &Self, _| so3::pitch_zyx(&s.outputs.rotation))
+                Declaration::real("pitch", Shape::Scalar, "Pitch angle (ZYX Euler) of R", |s: &Self, _| so3::pitch_zyx(s.rotation()))
                     .output(ON_ATTITUDE)
                     .unit("rad")
                     .display_unit(DEGREES),
             )
             .add(
-                Declaration::real("yaw", Shape::Scalar, "Yaw angle (ZYX Euler) of R", |s: &Self, _| so3::yaw_zyx(&s.outputs.rotation))
+                Declaration::real("yaw", Shape::Scalar, "Yaw angle (ZYX Euler) of R", |s: &Self, _| so3::yaw_zyx(s.rotation()))
                     .output(ON_ATTITUDE)
                     .unit("rad")
                     .display_unit(DEGREES),
@@ -221,12 +243,7 @@ impl Model for QuadrotorTool {
     }
 
     fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
-        let d = &self.parameters.tool_offset;
-        self.outputs = Outputs {
-            rotation: self.state.rotation(),
-            tool_tip_position: self.state.tool_tip_position(d),
-            tool_tip_velocity: self.state.tool_tip_velocity(d),
-        };
+        self.outputs = Outputs::default();
         Ok(())
     }
 

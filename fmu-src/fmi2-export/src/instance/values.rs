@@ -5,13 +5,62 @@ use super::{Instance, Mask, Refusal, describe_real, masks};
 use crate::ffi::{self, Status};
 use crate::model::Model;
 use crate::state::Phase;
-use crate::variables::{Access, BaseType, Causality, Initial, Variable};
+use crate::variables::{Access, BaseType, Causality, Initial, RealReader, Variable};
 
-/// Whether the model computes `variable` in `calculate_values`: all but the parameters,
-/// the inputs and the states (the variables with `initial="exact"`).
-fn is_computed<M>(variable: &Variable<M>) -> bool {
-    !matches!(variable.causality, Causality::Parameter | Causality::Input)
-        && variable.initial != Some(Initial::Exact)
+/// What the read loop of [`Instance::get_values`] needs of a variable of one base type.
+trait Reader<M> {
+    type Value: Copy;
+    /// [`Variable::is_computed`].
+    fn is_computed(&self) -> bool;
+    /// The value; `Err` carries a Real that is not a finite number.
+    fn read(&self, model: &M) -> Result<Self::Value, f64>;
+}
+
+impl<M> Reader<M> for &RealReader<M> {
+    type Value = f64;
+    #[inline(always)]
+    fn is_computed(&self) -> bool {
+        self.computed
+    }
+    #[inline(always)]
+    fn read(&self, model: &M) -> Result<f64, f64> {
+        let value = (self.get)(model, self.element as usize);
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(value)
+        }
+    }
+}
+
+/// An Integer getter with [`Variable::is_computed`].
+struct IntegerReader<M>(fn(&M) -> i32, bool);
+
+impl<M> Reader<M> for IntegerReader<M> {
+    type Value = i32;
+    fn is_computed(&self) -> bool {
+        self.1
+    }
+    fn read(&self, model: &M) -> Result<i32, f64> {
+        Ok(self.0(model))
+    }
+}
+
+/// A Boolean getter with [`Variable::is_computed`]; reads `fmi2Boolean` (1 or 0).
+struct BooleanReader<M>(fn(&M) -> bool, bool);
+
+impl<M> Reader<M> for BooleanReader<M> {
+    type Value = ffi::Boolean;
+    fn is_computed(&self) -> bool {
+        self.1
+    }
+    fn read(&self, model: &M) -> Result<ffi::Boolean, f64> {
+        Ok(if self.0(model) {
+            ffi::FMI2_TRUE
+        } else {
+            ffi::FMI2_FALSE
+        })
+    }
 }
 
 /// Why a variable cannot be written now.
@@ -62,6 +111,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Brings the computed variables up to date; `Err` carries the model's reason.
+    #[inline(always)]
     pub(super) fn update_values(&mut self) -> Result<(), String> {
         if self.values_dirty {
             let time = self.time;
@@ -71,6 +121,20 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// The refusal of a read of a Real that evaluated to NaN or an infinity.
+    #[cold]
+    #[inline(never)]
+    fn not_finite(&self, value_reference: u32, value: f64) -> Refusal {
+        let name = self
+            .table
+            .get(value_reference)
+            .map_or("?", |v| v.name.as_str());
+        format!(
+            "{name} evaluated to {}; check the parameters and inputs that it depends on",
+            describe_real(value)
+        )
+    }
+
     /// The refusal of a read whose computed variables cannot be computed, naming them.
     #[cold]
     #[inline(never)]
@@ -78,7 +142,7 @@ impl<M: Model> Instance<M> {
         let names: Vec<&str> = value_references
             .iter()
             .filter_map(|&vr| self.table.get(vr))
-            .filter(|variable| is_computed(variable))
+            .filter(|variable| variable.is_computed())
             .map(|variable| variable.name.as_str())
             .collect();
         format!(
@@ -87,95 +151,125 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    /// Reads values of one base type into `values`; every value reference is checked first.
-    fn get_values<T: Copy>(
+    /// Reads values of one base type into `values`. `find` looks a value reference up:
+    /// `None` if it is unknown or of another type.
+    #[inline(always)]
+    fn get_values<R: Reader<M>>(
         &mut self,
         function: &str,
         expected: BaseType,
         value_references: &[u32],
-        values: &mut [T],
-        read: impl Fn(&M, &Variable<M>) -> Result<T, Refusal>,
+        values: &mut [R::Value],
+        find: impl Fn(u32) -> Option<R>,
     ) -> Status {
         self.trace(|| format!("{function}(vr={value_references:?})"));
         self.call(function, masks::GET_VALUES, |s| {
-            let mut computed_asked = false;
-            for &value_reference in value_references {
-                computed_asked |= is_computed(s.lookup(value_reference, expected)?);
-            }
-            // Only computed variables need the model's calculation, and only they are
-            // refused when it fails (a refused fmi2ExitInitializationMode leaves parameters
-            // that cannot be computed with, but can be read back).
-            let computed = if computed_asked {
-                s.update_values()
-            } else {
-                Ok(())
-            };
-            for (value_reference, value) in value_references.iter().zip(values.iter_mut()) {
-                let variable = s.lookup(*value_reference, expected)?;
-                if computed.is_ok() || !is_computed(variable) {
-                    *value = read(&s.model, variable)?;
+            // The common case in one pass: one lookup per value reference, the model's
+            // calculation at the first computed variable if the values are dirty. Anything
+            // else (a value reference refused, a calculation that fails, a value that is not
+            // a finite number) is left to the careful reading, which starts over (reading
+            // has no effect) and refuses in the order it documents.
+            for (&value_reference, value) in value_references.iter().zip(values.iter_mut()) {
+                let Some(reader) = find(value_reference) else {
+                    return s.get_values_carefully(expected, value_references, values, find);
+                };
+                if reader.is_computed() && s.update_values().is_err() {
+                    return s.get_values_carefully(expected, value_references, values, find);
+                }
+                match reader.read(&s.model) {
+                    Ok(v) => *value = v,
+                    Err(_) => {
+                        return s.get_values_carefully(expected, value_references, values, find);
+                    }
                 }
             }
-            computed.map_err(|reason| s.not_computed(value_references, &reason))?;
             Ok(Status::Ok)
         })
     }
 
+    /// [`Instance::get_values`] when something is refused: every value reference is checked
+    /// first (the first unknown one or one of another type is refused), then the model
+    /// calculates if a computed variable is asked for, then the values are read: the first
+    /// that is not a finite number is refused, and if the calculation failed, the computed
+    /// variables are refused (all named) after the others were read.
+    #[cold]
+    #[inline(never)]
+    fn get_values_carefully<R: Reader<M>>(
+        &mut self,
+        expected: BaseType,
+        value_references: &[u32],
+        values: &mut [R::Value],
+        find: impl Fn(u32) -> Option<R>,
+    ) -> Result<Status, Refusal> {
+        let mut computed_asked = false;
+        for &value_reference in value_references {
+            let reader = find(value_reference)
+                .ok_or_else(|| self.lookup_refusal(value_reference, expected))?;
+            computed_asked |= reader.is_computed();
+        }
+        // Only computed variables need the model's calculation, and only they are refused
+        // when it fails (a refused fmi2ExitInitializationMode leaves parameters that cannot
+        // be computed with, but can be read back).
+        let computed = if computed_asked {
+            self.update_values()
+        } else {
+            Ok(())
+        };
+        for (&value_reference, value) in value_references.iter().zip(values.iter_mut()) {
+            let reader = find(value_reference)
+                .ok_or_else(|| self.lookup_refusal(value_reference, expected))?;
+            if computed.is_ok() || !reader.is_computed() {
+                *value = reader
+                    .read(&self.model)
+                    .map_err(|v| self.not_finite(value_reference, v))?;
+            }
+        }
+        computed.map_err(|reason| self.not_computed(value_references, &reason))?;
+        Ok(Status::Ok)
+    }
+
     pub fn get_real(&mut self, value_references: &[u32], values: &mut [f64]) -> Status {
+        let readers = self.table.real_readers();
         self.get_values(
             "fmi2GetReal",
             BaseType::Real,
             value_references,
             values,
-            |model, variable| {
-                let Access::Real { get, .. } = variable.access else {
-                    unreachable!("type checked")
-                };
-                let value = get(model, variable.element);
-                if value.is_finite() {
-                    Ok(value)
-                } else {
-                    Err(format!(
-                        "{} evaluated to {}; check the parameters and inputs that it depends on",
-                        variable.name,
-                        describe_real(value)
-                    ))
-                }
-            },
+            move |value_reference| readers.get(value_reference as usize)?.as_ref(),
         )
     }
 
     pub fn get_integer(&mut self, value_references: &[u32], values: &mut [i32]) -> Status {
+        let variables = self.table.variables();
         self.get_values(
             "fmi2GetInteger",
             BaseType::Integer,
             value_references,
             values,
-            |model, variable| {
-                let Access::Integer { get, .. } = variable.access else {
-                    unreachable!("type checked")
-                };
-                Ok(get(model))
+            move |value_reference| {
+                let variable = variables.get(value_reference as usize)?;
+                match variable.access {
+                    Access::Integer { get, .. } => Some(IntegerReader(get, variable.is_computed())),
+                    _ => None,
+                }
             },
         )
     }
 
     /// Reads Booleans as `fmi2Boolean` (1 or 0).
     pub fn get_boolean(&mut self, value_references: &[u32], values: &mut [ffi::Boolean]) -> Status {
+        let variables = self.table.variables();
         self.get_values(
             "fmi2GetBoolean",
             BaseType::Boolean,
             value_references,
             values,
-            |model, variable| {
-                let Access::Boolean { get, .. } = variable.access else {
-                    unreachable!("type checked")
-                };
-                Ok(if get(model) {
-                    ffi::FMI2_TRUE
-                } else {
-                    ffi::FMI2_FALSE
-                })
+            move |value_reference| {
+                let variable = variables.get(value_reference as usize)?;
+                match variable.access {
+                    Access::Boolean { get, .. } => Some(BooleanReader(get, variable.is_computed())),
+                    _ => None,
+                }
             },
         )
     }

@@ -143,9 +143,37 @@ fn alloc_check(steps: usize) -> Result<(), String> {
 
 /// A loop to run under a sampling profiler (`perf record -e cpu-clock`) for `seconds`.
 fn profile(kind: &str, seconds: f64) -> Result<(), String> {
-    let fmus = Fmus::load()?;
     let until = Instant::now() + std::time::Duration::from_secs_f64(seconds);
     let mut rounds = 0u64;
+    // The plant's own communication step (section "floor"), which needs no fixture.
+    if let Some(signal_list) = match kind {
+        "step-read-y" => Some(&["y"][..]),
+        "step-read18" => Some(signals("QuadrotorTool").outputs),
+        _ => None,
+    } {
+        let plant = fmi2_host::Fmu::load("QuadrotorTool")?;
+        let hovering = fmus::instantiate(
+            &plant,
+            "plant",
+            &[("max_internal_step", 1e-3), ("lambda", 9.81)],
+        );
+        let raw = Raw::of(&hovering);
+        let outputs = vrs(&plant, signal_list);
+        let mut values = vec![0.0; outputs.len()];
+        let (mut t, mut bad) = (0.0, 0);
+        while Instant::now() < until {
+            for _ in 0..10_000 {
+                bad |= raw.step(t, H);
+                t += H;
+                bad |= raw.get(&outputs, &mut values);
+            }
+            rounds += 10_000;
+        }
+        assert_eq!(bad, 0);
+        println!("profile {kind}: {rounds} rounds");
+        return Ok(());
+    }
+    let fmus = Fmus::load()?;
     match kind {
         "scenario" | "scenario-fixtures" => {
             let set = fmus.tracking_set(kind == "scenario-fixtures");
@@ -187,7 +215,7 @@ fn profile(kind: &str, seconds: f64) -> Result<(), String> {
         }
         other => {
             return Err(format!(
-                "unknown profile loop {other}: scenario, scenario-fixtures, overhead, get18, set27"
+                "unknown profile loop {other}: scenario, scenario-fixtures, overhead, get18, set27, step-read-y, step-read18"
             ));
         }
     }
