@@ -164,6 +164,18 @@ def targets(rows: list[dict]) -> list[str]:
                     f"{20.0 / floor_wall['median']:,.0f}x real time: the importer alone is below the target."
                     + (f" Profile of the ctypes loop: Python, ctypes and libffi take {share['median']:.0f} % of the samples."
                        if share else ""))
+        if r["section"] == "floor" and "fmi2GetReal" in r["what"]:
+            side = "thread CPU time"
+            step = find(rows, "floor", f"QuadrotorTool fmi2DoStep, 1 sub-step, {side}")
+            read = find(rows, "floor", r["what"].split(" / ")[0] + f", {side}")
+            floor_cpu = find(rows, "floor", f"compute floor: plain RK4 step ([f64; 13], same equations, no FMI), {side}")
+            core = find(rows, "floor", "model core: plant::advance")
+            if step and read and floor_cpu and core:
+                lines.append(
+                    f"  - Why: fmi2DoStep alone is {step['median'] / floor_cpu['median']:.2f} x the floor (the model "
+                    f"core's plant::advance, which it runs, is {number(core['median'], 'ns')}); the read after it adds "
+                    f"{number(read['median'] - step['median'], 'ns')} ({(read['median'] - step['median']) / floor_cpu['median']:.2f} "
+                    f"x the floor): one getter call per value, R, y and y_dot computed at their first read.")
         if r["section"] in ("threads", "horizon"):
             lines.append("  - Why: see the load average in the header: this figure needs both cores and a steady "
                          "machine, and anything else running takes them; the FMUs share no mutable state between "
@@ -207,6 +219,11 @@ METHOD = """
   model identifier `NoWork<Id>`, with `exit_initialization_mode`, `calculate_values` and
   `do_step` doing nothing: what the FMI export layer costs by itself. Packaged into
   `target/bench/fmus/`, never into `dist/`.
+- Section "floor": the compute floor, `fmi2DoStep` alone, and `fmi2DoStep` followed by
+  `fmi2GetReal` of `y` (issue 13's figure) and of `y`, `y_dot`, `R`, `w` (what the scenarios
+  read), each run timing one batch of each of the four loops in turn, in the thread's CPU time;
+  their ratios to the floor are taken run by run ("paired by run": the median of the runs'
+  ratios and their range), so that a change of load falls on both sides of a ratio.
 - Compute floor (`fmu-src/benches/src/floor.rs`): the plant's RK4 step written plainly on
   `[f64; 13]` arrays, the same equations, no FMI, checked against the model core in a test.
 - FMPy (`build-scripts/bench/fmpy_bench.py`): the tracking scenario three ways: FMPy's
