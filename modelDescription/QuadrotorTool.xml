@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorTool"
-  guid="{dc24582f-4394-daea-1922-c56d224dc24f}"
+  guid="{ca62859c-47e7-65ed-eb23-6220394a8952}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -371,6 +371,10 @@
     <!-- 74 -->
     <ScalarVariable name="der(w[3])" valueReference="73" description="Time derivative of w, (2) with (4)" causality="local" variability="continuous">
       <Real derivative="38" unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- 75 -->
+    <ScalarVariable name="escape_indicator" valueReference="74" description="Event indicator of the escape (Prop. 2), max_angular_rate - |w|: where it reaches 0 the simulation ends" causality="local" variability="continuous">
+      <Real unit="rad/s"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -69,11 +69,14 @@ def test_fmi3_archive_holds_the_binary_the_fmi2_archive_holds(fmus, name):
     for required in ("modelDescription.xml", f"binaries/x86_64-linux/{name}.so", "documentation/index.html"):
         assert required in names, f"{required} missing from {fmi3.path}: {names}"
     assert fmi3.md.fmiVersion == "3.0"
-    assert fmi3.md.coSimulation.modelIdentifier == name and fmi3.md.modelExchange is None
+    assert fmi3.md.coSimulation.modelIdentifier == name
+    # Model Exchange in FMI 3.0 exactly where FMI 2.0 offers it (the plant).
+    assert (fmi3.md.modelExchange is None) == (fmi2.md.modelExchange is None)
     assert fmi3.library.read_bytes() == fmi2.library.read_bytes(), "one binary serves both FMI versions"
     with zipfile.ZipFile(fmi3.path) as archive:
         page = archive.read("documentation/index.html").decode("utf-8")
-    assert "FMI 3.0 Co-Simulation" in page and "FMI 2.0 Co-Simulation" in page, page[:500]
+    interfaces = "Co-Simulation and Model Exchange" if fmi2.md.modelExchange else "Co-Simulation"
+    assert f"FMI 3.0 {interfaces}" in page and f"FMI 2.0 {interfaces}" in page, page[:500]
     assert fmi3.md.guid in page, "the page names the instantiation token"
 
 
@@ -126,14 +129,16 @@ def test_every_fmi2_declaration_is_one_fmi3_variable_with_the_same_attributes(fm
 @pytest.mark.parametrize("name", FMU_IDS)
 def test_fmi3_dependencies_are_the_union_of_the_fmi2_element_dependencies(fmus, name):
     fmi2, fmi3 = fmus[name]
-    expected: dict[str, set[str]] = {}
-    for unknown in fmi2.md.outputs:
-        deps = expected.setdefault(base_name(unknown.variable.name), set())
-        # FMI 3.0 Co-Simulation knows only inputs as knowns of an output; the FMI 2.0
-        # description also lists the plant's Model Exchange states (x, v, q, w).
-        deps.update(base_name(d.name) for d in unknown.dependencies or [] if d.causality == "input")
-    actual = {u.variable.name: {d.name for d in u.dependencies or []} for u in fmi3.md.outputs}
-    assert actual == expected
+    # Outputs, and the plant's state derivatives: their knowns are the inputs and, for Model
+    # Exchange, the continuous states (x, v, q, w), in FMI 3.0 as in FMI 2.0.
+    for fmi2_unknowns, fmi3_unknowns in ((fmi2.md.outputs, fmi3.md.outputs),
+                                         (fmi2.md.derivatives, fmi3.md.derivatives)):
+        expected: dict[str, set[str]] = {}
+        for unknown in fmi2_unknowns:
+            deps = expected.setdefault(base_name(unknown.variable.name), set())
+            deps.update(base_name(d.name) for d in unknown.dependencies or [])
+        actual = {u.variable.name: {d.name for d in u.dependencies or []} for u in fmi3_unknowns}
+        assert actual == expected
 
 
 def test_the_shared_objects_export_exactly_the_fmi2_and_fmi3_functions(fmus):

@@ -2,17 +2,27 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="QuadrotorTool"
-  instantiationToken="{57b4fe01-28a5-323e-eac5-218f998b2e77}"
+  instantiationToken="{2637d0e8-ad1e-349f-41ca-19d92e86faf8}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured">
+  <ModelExchange
+    modelIdentifier="QuadrotorTool"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canGetAndSetFMUState="true"
+    canSerializeFMUState="true"
+    providesDirectionalDerivatives="true"
+    providesAdjointDerivatives="false"
+    providesPerElementDependencies="false"
+    needsCompletedIntegratorStep="false"
+    providesEvaluateDiscreteStates="false"/>
   <CoSimulation
     modelIdentifier="QuadrotorTool"
     canBeInstantiatedOnlyOncePerProcess="false"
     canGetAndSetFMUState="true"
     canSerializeFMUState="true"
-    providesDirectionalDerivatives="false"
+    providesDirectionalDerivatives="true"
     providesAdjointDerivatives="false"
     providesPerElementDependencies="false"
     canHandleVariableCommunicationStepSize="true"
@@ -122,30 +132,35 @@
     <Float64 name="q" valueReference="24" description="Attitude quaternion (scalar first) as integrated; R is the rotation of q/|q|" causality="local" variability="continuous">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="der(x)" valueReference="25" description="Time derivative of x" causality="local" variability="continuous" unit="m/s">
+    <Float64 name="der(x)" valueReference="25" description="Time derivative of x" causality="local" variability="continuous" derivative="14" unit="m/s">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="der(v)" valueReference="26" description="Time derivative of v, (1)" causality="local" variability="continuous" unit="m/s2">
+    <Float64 name="der(v)" valueReference="26" description="Time derivative of v, (1)" causality="local" variability="continuous" derivative="15" unit="m/s2">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="der(q)" valueReference="27" description="Time derivative of q: ½ q ⊗ (0, w)" causality="local" variability="continuous" unit="1/s">
+    <Float64 name="der(q)" valueReference="27" description="Time derivative of q: ½ q ⊗ (0, w)" causality="local" variability="continuous" derivative="24" unit="1/s">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="der(w)" valueReference="28" description="Time derivative of w, (2) with (4)" causality="local" variability="continuous" unit="rad/s2">
+    <Float64 name="der(w)" valueReference="28" description="Time derivative of w, (2) with (4)" causality="local" variability="continuous" derivative="16" unit="rad/s2">
       <Dimension start="3"/>
     </Float64>
+    <Float64 name="escape_indicator" valueReference="29" description="Event indicator of the escape (Prop. 2), max_angular_rate - |w|: where it reaches 0 the simulation ends" causality="local" variability="continuous" unit="rad/s"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="14" dependencies=""/>
-    <Output valueReference="15" dependencies=""/>
-    <Output valueReference="16" dependencies=""/>
-    <Output valueReference="17" dependencies=""/>
-    <Output valueReference="18" dependencies=""/>
-    <Output valueReference="19" dependencies=""/>
-    <Output valueReference="20" dependencies=""/>
-    <Output valueReference="21" dependencies=""/>
-    <Output valueReference="22" dependencies=""/>
+    <Output valueReference="14" dependencies="14" dependenciesKind="dependent"/>
+    <Output valueReference="15" dependencies="15" dependenciesKind="dependent"/>
+    <Output valueReference="16" dependencies="16" dependenciesKind="dependent"/>
+    <Output valueReference="17" dependencies="24" dependenciesKind="dependent"/>
+    <Output valueReference="18" dependencies="14 24" dependenciesKind="dependent dependent"/>
+    <Output valueReference="19" dependencies="15 16 24" dependenciesKind="dependent dependent dependent"/>
+    <Output valueReference="20" dependencies="24" dependenciesKind="dependent"/>
+    <Output valueReference="21" dependencies="24" dependenciesKind="dependent"/>
+    <Output valueReference="22" dependencies="24" dependenciesKind="dependent"/>
     <Output valueReference="23" dependencies=""/>
+    <ContinuousStateDerivative valueReference="25" dependencies="15" dependenciesKind="dependent"/>
+    <ContinuousStateDerivative valueReference="26" dependencies="10 12 24" dependenciesKind="dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="27" dependencies="16 24" dependenciesKind="dependent dependent"/>
+    <ContinuousStateDerivative valueReference="28" dependencies="11 12 13 16 24" dependenciesKind="dependent dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="17"/>
     <InitialUnknown valueReference="18"/>
     <InitialUnknown valueReference="19"/>
@@ -153,5 +168,11 @@
     <InitialUnknown valueReference="21"/>
     <InitialUnknown valueReference="22"/>
     <InitialUnknown valueReference="23"/>
+    <InitialUnknown valueReference="24"/>
+    <InitialUnknown valueReference="25"/>
+    <InitialUnknown valueReference="26"/>
+    <InitialUnknown valueReference="27"/>
+    <InitialUnknown valueReference="28"/>
+    <EventIndicator valueReference="29" dependencies="16" dependenciesKind="dependent"/>
   </ModelStructure>
 </fmiModelDescription>

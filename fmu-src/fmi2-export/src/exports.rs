@@ -37,6 +37,7 @@ pub use model_exchange::{
     get_derivatives, get_directional_derivative, get_event_indicators,
     get_nominals_of_continuous_states, new_discrete_states, set_continuous_states, set_time,
 };
+pub(crate) use model_exchange::{set_states_from, shared_model_exchange_functions, vector_into};
 pub use status::{
     Unsupported, get_boolean_status, get_integer_status, get_real_status, get_status,
     get_string_status, unsupported,

@@ -19,7 +19,9 @@ mod model_exchange;
 mod values;
 
 pub use masks::Mask;
-pub use model_exchange::{DiscreteStates, IntegratorStep, OdeVector, state_count};
+pub use model_exchange::{
+    DiscreteStates, IntegratorStep, OdeVector, event_indicator_count, state_count,
+};
 
 /// Marks memory as an instance of this export layer (ASCII "QTFMU-I2").
 pub const INSTANCE_MAGIC: u64 = 0x5154_464D_552D_4932;

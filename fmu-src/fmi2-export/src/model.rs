@@ -62,8 +62,9 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// Advances the model from `time` over `h > 0` with the inputs held.
     fn do_step(&mut self, time: f64, h: f64) -> StepOutcome;
 
-    /// Model Exchange, for the models that offer it (`<ModelExchange>` in the XML,
-    /// `fmi2ModelExchange` accepted by `fmi2Instantiate`); Co-Simulation only by default.
+    /// Model Exchange, for the models that offer it (`<ModelExchange>` in both XMLs,
+    /// `fmi2ModelExchange` accepted by `fmi2Instantiate`, `fmi3InstantiateModelExchange`
+    /// instantiating); Co-Simulation only by default.
     const MODEL_EXCHANGE: Option<ModelExchange<Self>> = None;
 
     /// Exact directional derivatives (`providesDirectionalDerivative`); none by default.
@@ -79,23 +80,25 @@ pub struct ContinuousState {
     pub derivative: &'static str,
 }
 
-/// How a model that offers Model Exchange exposes its ODE: the FMI 2.0 ME functions of the
-/// export layer call these. The state vector is the declared states' elements in the order
-/// of `states`.
+/// How a model that offers Model Exchange exposes its ODE: the FMI 2.0 and FMI 3.0 ME
+/// functions of the export layer call these. The state vector is the declared states'
+/// elements in the order of `states`.
 pub struct ModelExchange<M> {
     pub states: &'static [ContinuousState],
-    pub event_indicator_count: usize,
+    /// The declared name of the Real variable whose elements are the event indicators (FMI
+    /// 3.0 lists it in `<ModelStructure>` as `<EventIndicator>`).
+    pub event_indicators: &'static str,
     pub get_states: fn(&M, &mut [f64]),
     pub set_states: fn(&mut M, &[f64]),
     pub derivatives: fn(&M, &mut [f64]),
     pub nominals: fn(&M, &mut [f64]),
-    pub event_indicators: fn(&M, &mut [f64]),
-    /// At `fmi2NewDiscreteStates`: `Some(reason)` ends the simulation
-    /// (`terminateSimulation`), the model keeping its state.
+    /// At `fmi2NewDiscreteStates` (`fmi3UpdateDiscreteStates`): `Some(reason)` ends the
+    /// simulation (`terminateSimulation`), the model keeping its state.
     pub event_update: fn(&mut M) -> Option<String>,
 }
 
-/// `fmi2GetDirectionalDerivative` of a model that provides it: the sensitivities of the
+/// `fmi2GetDirectionalDerivative` (and `fmi3GetDirectionalDerivative`, its arrays expanded
+/// to their elements) of a model that provides it: the sensitivities of the
 /// `unknowns` (derivatives and outputs) along the `seed` of the `knowns` (states and
 /// inputs), by value reference. `Err` refuses the call with the reason.
 pub type DirectionalDerivative<M> = fn(

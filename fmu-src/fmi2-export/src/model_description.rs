@@ -124,7 +124,7 @@ pub fn state_derivative_pairs<M: Model>(table: &VariableTable<M>) -> Vec<(usize,
 }
 
 /// A known of `<ModelStructure>`: an input, or a continuous state of a Model Exchange model.
-fn is_known<M: Model>(variable: &Variable<M>) -> bool {
+pub(crate) fn is_known<M: Model>(variable: &Variable<M>) -> bool {
     variable.causality == Causality::Input
         || M::MODEL_EXCHANGE
             .iter()
@@ -132,11 +132,26 @@ fn is_known<M: Model>(variable: &Variable<M>) -> bool {
             .any(|s| s.state == variable.declared_name)
 }
 
-fn is_state_derivative<M: Model>(variable: &Variable<M>) -> bool {
+pub(crate) fn is_state_derivative<M: Model>(variable: &Variable<M>) -> bool {
     M::MODEL_EXCHANGE
         .iter()
         .flat_map(|me| me.states)
         .any(|s| s.derivative == variable.declared_name)
+}
+
+/// An element of the event indicators of a Model Exchange model.
+pub(crate) fn is_event_indicator<M: Model>(variable: &Variable<M>) -> bool {
+    M::MODEL_EXCHANGE.is_some_and(|me| me.event_indicators == variable.declared_name)
+}
+
+/// FMI 2.0, 2.2.8 and FMI 3.0, 2.4.8: outputs with initial calculated (approx is never
+/// declared), calculated parameters, and under Model Exchange the state derivatives and the
+/// states with initial calculated.
+pub(crate) fn is_initial_unknown<M: Model>(v: &Variable<M>) -> bool {
+    (v.causality == Causality::Output && v.initial == Some(Initial::Calculated))
+        || v.causality == Causality::CalculatedParameter
+        || is_state_derivative::<M>(v)
+        || (is_state::<M>(v) && v.initial != Some(Initial::Exact))
 }
 
 fn is_state<M: Model>(variable: &Variable<M>) -> bool {
@@ -329,7 +344,7 @@ pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription
     let _ = writeln!(
         xml,
         "\n  numberOfEventIndicators=\"{}\">",
-        M::MODEL_EXCHANGE.map_or(0, |me| me.event_indicator_count),
+        crate::instance::event_indicator_count(table),
     );
     let provides_directional_derivative = M::DIRECTIONAL_DERIVATIVE.is_some();
     if M::MODEL_EXCHANGE.is_some() {
@@ -370,18 +385,9 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
     write_unknowns(&mut xml, table, "Outputs", &outputs, true);
     let derivatives: Vec<usize> = pairs.iter().map(|&(_, derivative)| derivative).collect();
     write_unknowns(&mut xml, table, "Derivatives", &derivatives, true);
-    // FMI 2.0, 2.2.8: outputs with initial calculated (approx is never declared),
-    // calculated parameters, and under Model Exchange the state derivatives and the states
-    // with initial calculated.
     // Their dependencies are left out, meaning "may depend on every known".
     let initial_unknowns: Vec<usize> = (0..table.len())
-        .filter(|&i| {
-            let v = &table.variables()[i];
-            (v.causality == Causality::Output && v.initial == Some(Initial::Calculated))
-                || v.causality == Causality::CalculatedParameter
-                || is_state_derivative::<M>(v)
-                || (is_state::<M>(v) && v.initial != Some(Initial::Exact))
-        })
+        .filter(|&i| is_initial_unknown::<M>(&table.variables()[i]))
         .collect();
     write_unknowns(&mut xml, table, "InitialUnknowns", &initial_unknowns, false);
     xml.push_str("  </ModelStructure>\n");
@@ -395,6 +401,20 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
 /// Checks the table against FMI's rules that the builder cannot enforce by construction.
 pub fn check_table<M: Model>(table: &VariableTable<M>) -> Result<(), String> {
     let defaults = M::new();
+    if let Some(me) = M::MODEL_EXCHANGE {
+        let mut indicators = table
+            .variables()
+            .iter()
+            .filter(|v| is_event_indicator::<M>(v));
+        if indicators.clone().next().is_none()
+            || !indicators.all(|v| matches!(v.access, Access::Real { .. }))
+        {
+            return Err(format!(
+                "the event indicators {:?} must be a declared Real variable",
+                me.event_indicators
+            ));
+        }
+    }
     for variable in table.variables() {
         if let Some(display_unit) = variable.display_unit
             && variable
@@ -508,10 +528,11 @@ fn check_dependencies<M: Model>(
     }
     if output.causality != Causality::Output
         && !is_state_derivative::<M>(output)
+        && !is_event_indicator::<M>(output)
         && output.dependencies != Dependencies::AllInputs
     {
         return Err(format!(
-            "{}: only outputs and state derivatives declare dependencies",
+            "{}: only outputs, state derivatives and event indicators declare dependencies",
             output.name
         ));
     }

@@ -34,7 +34,7 @@ const STATES: &[ContinuousState] = &[
 
 pub const MODEL_EXCHANGE: ModelExchange<QuadrotorTool> = ModelExchange {
     states: STATES,
-    event_indicator_count: 1,
+    event_indicators: "escape_indicator",
     get_states: |m, out| out.copy_from_slice(&m.ode_state()),
     set_states: |m, x| m.set_ode_state(&to_array(x)),
     derivatives: |m, out| {
@@ -45,9 +45,6 @@ pub const MODEL_EXCHANGE: ModelExchange<QuadrotorTool> = ModelExchange {
         ))
     },
     nominals: |m, out| out.copy_from_slice(&plant_ode::nominals(&m.parameters)),
-    event_indicators: |m, out| {
-        out[0] = plant_ode::escape_indicator(&m.parameters, &m.ode_state());
-    },
     event_update: QuadrotorTool::escape_event,
 };
 
@@ -88,7 +85,7 @@ impl QuadrotorTool {
     }
 }
 
-/// The states' derivatives and `q`, after the variables of the Co-Simulation interface (so
+/// The states' derivatives, `q` and the escape's event indicator, after the variables of the Co-Simulation interface (so
 /// that no value reference moves). Their dependencies are those of (1), (2), (4) and
 /// `q̇ = ½ q ⊗ (0, w)` for every parameter value.
 pub fn declare_ode_variables(table: &mut VariableTable<QuadrotorTool>) {
@@ -155,6 +152,16 @@ pub fn declare_ode_variables(table: &mut VariableTable<QuadrotorTool>) {
                 All("tau_e"),
             ]))
             .unit("rad/s2"),
+        )
+        .add(
+            Declaration::real(
+                "escape_indicator",
+                Shape::Scalar,
+                "Event indicator of the escape (Prop. 2), max_angular_rate - |w|: where it reaches 0 the simulation ends",
+                |s: &QuadrotorTool, _| plant_ode::escape_indicator(&s.parameters, &s.ode_state()),
+            )
+            .dependencies(Dependencies::Inputs(&[All("w")]))
+            .unit("rad/s"),
         );
 }
 
@@ -188,8 +195,8 @@ pub fn directional_derivative(
                 Some(i) => dx[i] += value,
                 None => {
                     return Err(format!(
-                        "vKnown_ref {vr} is {full}: the knowns are the continuous states \
-                         (x, v, q, w) and the inputs (lambda, tau, f_e, tau_e)"
+                        "the known {full} is neither a continuous state (x, v, q, w) nor an \
+                         input (lambda, tau, f_e, tau_e)"
                     ));
                 }
             },
@@ -215,8 +222,8 @@ pub fn directional_derivative(
                 Some(i) => dx[i],
                 None => {
                     return Err(format!(
-                        "vUnknown_ref {vr} is {full}: the unknowns are the state derivatives \
-                         and the Real outputs (x, v, q, w, R, y, y_dot, roll, pitch, yaw)"
+                        "the unknown {full} is neither a state derivative nor a Real output \
+                         (x, v, q, w, R, y, y_dot, roll, pitch, yaw)"
                     ));
                 }
             },

@@ -1,4 +1,5 @@
-//! The C side of the FMI 2.0 Model Exchange functions and of `fmi2GetDirectionalDerivative`.
+//! The C side of the FMI 2.0 Model Exchange functions and of `fmi2GetDirectionalDerivative`;
+//! the argument checks of those that FMI 3.0 calls alike are shared with its front end.
 //! Every FMU exports them (one C API per binary); those of a model without Model Exchange
 //! refuse every call, as a Co-Simulation instance does.
 
@@ -8,7 +9,7 @@ use super::{
 use crate::ffi::{
     Boolean, Component, EventInfo, FMI2_FALSE, FMI2_TRUE, Real, Status, ValueReference,
 };
-use crate::instance::OdeVector;
+use crate::instance::{Instance, OdeVector};
 use crate::model::Model;
 
 use super::Unsupported;
@@ -60,91 +61,133 @@ pub unsafe fn new_discrete_states<M: Model>(
     }
 }
 
-/// # Safety
-/// Arguments as an importer passes them: the two flags NULL or writable.
-pub unsafe fn completed_integrator_step<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    _no_set_fmu_state_prior_to_current_point: Boolean,
-    enter_event_mode: *mut Boolean,
-    terminate_simulation: *mut Boolean,
-) -> Status {
-    const FUNCTION: &str = "fmi2CompletedIntegratorStep";
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, FUNCTION, |instance| {
-            if enter_event_mode.is_null() || terminate_simulation.is_null() {
-                return refuse(
-                    instance,
-                    FUNCTION,
-                    "enterEventMode or terminateSimulation is NULL",
-                );
-            }
-            answered(instance.completed_integrator_step(), |step| {
-                // SAFETY: both non-NULL, and writable by contract.
-                *enter_event_mode = boolean(step.enter_event_mode);
-                *terminate_simulation = boolean(step.terminate_simulation);
-            })
-        })
-    }
-}
-
-/// # Safety
-/// `c` as an importer passes it.
-pub unsafe fn set_time<M: Model>(fmu: &StaticFmu<M>, c: Component, time: Real) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe { with_instance(fmu, c, "fmi2SetTime", |i| i.set_time(time)) }
-}
-
-/// # Safety
-/// Arguments as an importer passes them: `nx` values behind `x`.
-pub unsafe fn set_continuous_states<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    x: *const Real,
-    nx: usize,
-) -> Status {
-    const FUNCTION: &str = "fmi2SetContinuousStates";
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, FUNCTION, |instance| {
-            let Ok(states) = slice(x, nx) else {
-                return null_argument(instance, FUNCTION, "x", nx);
-            };
-            instance.set_continuous_states(states)
-        })
-    }
-}
-
-/// The four functions that fill one vector of the ODE.
-macro_rules! vector_functions {
-    ($($name:ident($c_name:literal, $argument:literal) => $vector:ident;)*) => {$(
+/// The Model Exchange functions both front ends write alike: each a body over the instance,
+/// for the front end's `$with` (runs a body on its instance), component, status and
+/// Boolean types and C names. FMI 2.0 uses it here, FMI 3.0 in `fmi3::model_exchange`.
+macro_rules! shared_model_exchange_functions {
+    (
+        $with:ident, $component:ty, $status:ty, $boolean:ty;
+        $set_time:literal, $set_states:literal($x:literal), $completed:literal;
+        $($name:ident($c_name:literal, $argument:literal) => $vector:ident;)*
+    ) => {
         /// # Safety
-        /// Arguments as an importer passes them: `n` writable values behind `values`.
-        pub unsafe fn $name<M: Model>(
+        /// `c` as an importer passes it.
+        pub unsafe fn set_time<M: Model>(fmu: &StaticFmu<M>, c: $component, time: f64) -> $status {
+            // SAFETY: forwarded contract.
+            unsafe { $with(fmu, c, $set_time, |i| i.set_time(time)) }
+        }
+
+        /// # Safety
+        /// Arguments as an importer passes them: `n` values behind `x`.
+        pub unsafe fn set_continuous_states<M: Model>(
             fmu: &StaticFmu<M>,
-            c: Component,
-            values: *mut Real,
+            c: $component,
+            x: *const f64,
             n: usize,
-        ) -> Status {
+        ) -> $status {
             // SAFETY: forwarded contract.
             unsafe {
-                with_instance(fmu, c, $c_name, |instance| {
-                    let Ok(out) = slice_mut(values, n) else {
-                        return null_argument(instance, $c_name, $argument, n);
-                    };
-                    instance.get_vector(OdeVector::$vector, out)
+                $with(fmu, c, $set_states, |i| {
+                    $crate::exports::set_states_from(i, $set_states, $x, x, n)
                 })
             }
         }
-    )*};
-}
 
-vector_functions! {
+        /// # Safety
+        /// Arguments as an importer passes them: the two flags NULL or writable.
+        pub unsafe fn completed_integrator_step<M: Model>(
+            fmu: &StaticFmu<M>,
+            c: $component,
+            _no_set_fmu_state_prior_to_current_point: $boolean,
+            enter_event_mode: *mut $boolean,
+            terminate_simulation: *mut $boolean,
+        ) -> $status {
+            // SAFETY: forwarded contract.
+            unsafe {
+                $with(fmu, c, $completed, |instance| {
+                    if enter_event_mode.is_null() || terminate_simulation.is_null() {
+                        return $crate::exports::refuse(
+                            instance,
+                            $completed,
+                            "enterEventMode or terminateSimulation is NULL",
+                        );
+                    }
+                    $crate::exports::answered(instance.completed_integrator_step(), |step| {
+                        // SAFETY: both non-NULL, and writable by contract.
+                        *enter_event_mode = boolean(step.enter_event_mode);
+                        *terminate_simulation = boolean(step.terminate_simulation);
+                    })
+                })
+            }
+        }
+
+        $(
+            /// # Safety
+            /// Arguments as an importer passes them: `n` writable values behind `values`.
+            pub unsafe fn $name<M: Model>(
+                fmu: &StaticFmu<M>,
+                c: $component,
+                values: *mut f64,
+                n: usize,
+            ) -> $status {
+                use $crate::instance::OdeVector;
+                // SAFETY: forwarded contract.
+                unsafe {
+                    $with(fmu, c, $c_name, |i| {
+                        $crate::exports::vector_into(i, $c_name, $argument, OdeVector::$vector, values, n)
+                    })
+                }
+            }
+        )*
+    };
+}
+pub(crate) use shared_model_exchange_functions;
+
+shared_model_exchange_functions! {
+    with_instance, Component, Status, Boolean;
+    "fmi2SetTime", "fmi2SetContinuousStates"("x"), "fmi2CompletedIntegratorStep";
     get_continuous_states("fmi2GetContinuousStates", "x") => States;
     get_derivatives("fmi2GetDerivatives", "derivatives") => Derivatives;
     get_nominals_of_continuous_states("fmi2GetNominalsOfContinuousStates", "x_nominal") => Nominals;
     get_event_indicators("fmi2GetEventIndicators", "eventIndicators") => EventIndicators;
+}
+
+/// `fmi2SetContinuousStates` and `fmi3SetContinuousStates` on their instance; `argument`
+/// names `x` in the function's signature.
+///
+/// # Safety
+/// `nx` values behind `x`, or `x` NULL.
+pub(crate) unsafe fn set_states_from<M: Model>(
+    instance: &mut Instance<M>,
+    function: &str,
+    argument: &str,
+    x: *const Real,
+    nx: usize,
+) -> Status {
+    // SAFETY: forwarded contract.
+    let Ok(states) = (unsafe { slice(x, nx) }) else {
+        return null_argument(instance, function, argument, nx);
+    };
+    instance.set_continuous_states(states)
+}
+
+/// One of the four vectors of the ODE into `n` values behind `values`, for both front ends.
+///
+/// # Safety
+/// `n` writable values behind `values`, or `values` NULL.
+pub(crate) unsafe fn vector_into<M: Model>(
+    instance: &mut Instance<M>,
+    function: &str,
+    argument: &str,
+    vector: OdeVector,
+    values: *mut Real,
+    n: usize,
+) -> Status {
+    // SAFETY: forwarded contract.
+    let Ok(out) = (unsafe { slice_mut(values, n) }) else {
+        return null_argument(instance, function, argument, n);
+    };
+    instance.get_vector(vector, out)
 }
 
 /// # Safety

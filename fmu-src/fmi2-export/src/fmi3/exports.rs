@@ -9,6 +9,12 @@ use super::ffi::{
     Boolean, FMI3_FALSE, FMI3_TRUE, Float64, FmiString, FmuState, Instance as C,
     InstanceEnvironment, Int32, LogMessageCallback, Status as CStatus, ValueReference,
 };
+pub use super::model_exchange::{
+    completed_integrator_step, enter_continuous_time_mode, enter_event_mode,
+    get_continuous_state_derivatives, get_continuous_states, get_directional_derivative,
+    get_event_indicators, get_nominals_of_continuous_states, get_number_of_continuous_states,
+    get_number_of_event_indicators, set_continuous_states, set_time, update_discrete_states,
+};
 use super::{Interface, Resolved};
 use crate::exports::{
     self as x, FrontEnd, StaticFmu, catch_panic, install_panic_hook, null_argument, refuse, slice,
@@ -41,7 +47,7 @@ fn logger(
 
 /// # Safety
 /// Runs a function body on the FMI 3.0 instance behind `c`; `c` as an importer passes it.
-unsafe fn with_instance<M: Model>(
+pub(super) unsafe fn with_instance<M: Model>(
     fmu: &StaticFmu<M>,
     c: C,
     function: &'static str,
@@ -72,6 +78,85 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     environment: InstanceEnvironment,
     log_message: LogMessageCallback,
 ) -> C {
+    let refusal = if event_mode_used != FMI3_FALSE {
+        Some("eventModeUsed = true, but this FMU has no Event Mode (hasEventMode=\"false\"): instantiate it with eventModeUsed = false".to_owned())
+    } else if n_required_intermediate_variables != 0 {
+        Some(format!(
+            "{n_required_intermediate_variables} requiredIntermediateVariables, but this FMU provides no intermediate updates \
+             (providesIntermediateUpdate=\"false\"): pass none"
+        ))
+    } else {
+        None
+    };
+    const FUNCTION: &str = "fmi3InstantiateCoSimulation";
+    let callback = (environment, log_message);
+    // SAFETY: forwarded contract.
+    unsafe {
+        instantiate(
+            fmu,
+            FUNCTION,
+            (name, token),
+            (logging_on, callback),
+            refusal,
+            false,
+        )
+    }
+}
+
+/// # Safety
+/// Arguments as `fmi3InstantiateModelExchange` receives them from an importer.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_model_exchange<M: Model>(
+    fmu: &'static StaticFmu<M>,
+    name: FmiString,
+    token: FmiString,
+    _resource_path: FmiString,
+    _visible: Boolean,
+    logging_on: Boolean,
+    environment: InstanceEnvironment,
+    log_message: LogMessageCallback,
+) -> C {
+    const FUNCTION: &str = "fmi3InstantiateModelExchange";
+    if M::MODEL_EXCHANGE.is_none() {
+        // SAFETY: forwarded contract.
+        return unsafe {
+            instantiate_other::<M>(
+                FUNCTION,
+                "Model Exchange",
+                name,
+                logging_on,
+                environment,
+                log_message,
+            )
+        };
+    }
+    let callback = (environment, log_message);
+    // SAFETY: forwarded contract.
+    unsafe {
+        instantiate(
+            fmu,
+            FUNCTION,
+            (name, token),
+            (logging_on, callback),
+            None,
+            true,
+        )
+    }
+}
+
+/// A new instance, or NULL with a log line: for an unusable name, the interface type's
+/// `refusal`, or an instantiation token of another build.
+///
+/// # Safety
+/// `name` and `token` NULL or NUL-terminated.
+unsafe fn instantiate<M: Model>(
+    fmu: &'static StaticFmu<M>,
+    function: &'static str,
+    (name, token): (FmiString, FmiString),
+    (logging_on, (environment, log_message)): (Boolean, (InstanceEnvironment, LogMessageCallback)),
+    refusal: Option<String>,
+    model_exchange: bool,
+) -> C {
     install_panic_hook();
     // SAFETY: the importer passes NUL-terminated strings or NULL.
     let (name_text, token_text) = unsafe { (string(name), string(token)) };
@@ -81,7 +166,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             logger(log_message, environment, text, logging_on).log(
                 Status::Error,
                 Category::StatusError,
-                &format!("fmi3InstantiateCoSimulation: {message}"),
+                &format!("{function}: {message}"),
             );
             std::ptr::null_mut()
         };
@@ -91,20 +176,8 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 "instanceName must be a non-empty UTF-8 string".to_owned(),
             );
         };
-        if event_mode_used != FMI3_FALSE {
-            return refuse(
-                name,
-                "eventModeUsed = true, but this FMU has no Event Mode (hasEventMode=\"false\"): instantiate it with eventModeUsed = false".to_owned(),
-            );
-        }
-        if n_required_intermediate_variables != 0 {
-            return refuse(
-                name,
-                format!(
-                    "{n_required_intermediate_variables} requiredIntermediateVariables, but this FMU provides no intermediate updates \
-                     (providesIntermediateUpdate=\"false\"): pass none"
-                ),
-            );
+        if let Some(message) = refusal {
+            return refuse(name, message);
         }
         let fmu: &'static crate::exports::Fmu<M> = fmu;
         let expected = fmu.fmi3.token.as_str();
@@ -121,22 +194,23 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 );
             }
         }
-        let instance = Box::new(Instance::new(
+        let mut instance = Box::new(Instance::new(
             &fmu.table,
             expected,
             logger(log_message, environment, name, logging_on),
         ));
-        instance.trace(|| {
-            format!("fmi3InstantiateCoSimulation(instanceName={name:?}, loggingOn={logging_on})")
-        });
+        if model_exchange {
+            instance.set_model_exchange();
+        }
+        instance.trace(|| format!("{function}(instanceName={name:?}, loggingOn={logging_on})"));
         crate::unload::instance_created();
         Box::into_raw(instance) as C
     });
     outcome.unwrap_or(std::ptr::null_mut())
 }
 
-/// `fmi3InstantiateModelExchange` and `fmi3InstantiateScheduledExecution`: refused with a
-/// log line through the importer's callback.
+/// `fmi3InstantiateScheduledExecution`, and `fmi3InstantiateModelExchange` of a model
+/// without Model Exchange: refused with a log line through the importer's callback.
 ///
 /// # Safety
 /// `name` NULL or NUL-terminated.
@@ -150,13 +224,20 @@ pub unsafe fn instantiate_other<M: Model>(
 ) -> C {
     // SAFETY: the importer passes a NUL-terminated string or NULL.
     let name = unsafe { string(name) }.unwrap_or("");
+    let (offered, how) = if M::MODEL_EXCHANGE.is_some() {
+        (
+            "Co-Simulation and Model Exchange",
+            "fmi3InstantiateCoSimulation or fmi3InstantiateModelExchange",
+        )
+    } else {
+        ("Co-Simulation", "fmi3InstantiateCoSimulation")
+    };
     let _ = catch_panic(|| {
         logger(log_message, environment, name, logging_on != FMI3_FALSE).log(
             Status::Error,
             Category::StatusError,
             &format!(
-                "{function}: {} is an FMI 3.0 Co-Simulation FMU only, not {interface}: instantiate it with \
-                 fmi3InstantiateCoSimulation",
+                "{function}: {} is an FMI 3.0 {offered} FMU only, not {interface}: instantiate it with {how}",
                 M::INFO.model_identifier
             ),
         );
@@ -253,12 +334,12 @@ pub unsafe fn unsupported<M: Model>(
 /// The table entries behind FMI 3.0 value references of type `expected`, `None` for `time`.
 /// `Err` when a reference is unknown or of another type, when `time` is written, or when
 /// `n_values` is not the references' total element count.
-fn expand<M: Model>(
+pub(super) fn expand<M: Model>(
     interface: &Interface,
     function: &str,
     value_references: &[ValueReference],
     expected: BaseType,
-    n_values: usize,
+    (length_name, n_values): (&str, usize),
     writing: bool,
 ) -> Result<Vec<Option<u32>>, String> {
     let mut elements = Vec::with_capacity(n_values);
@@ -298,7 +379,7 @@ fn expand<M: Model>(
     }
     if elements.len() != n_values {
         return Err(format!(
-            "nValues = {n_values}, but the {} value references name {} values (an array counts all of its elements)",
+            "{length_name} = {n_values}, but the {} value references name {} values (an array counts all of its elements)",
             value_references.len(),
             elements.len()
         ));
@@ -307,7 +388,11 @@ fn expand<M: Model>(
 }
 
 /// The state check of a value function, before its arguments are looked at (as in FMI 2.0).
-fn state_allows<M: Model>(instance: &mut Instance<M>, function: &str, mask: Mask) -> Status {
+pub(super) fn state_allows<M: Model>(
+    instance: &mut Instance<M>,
+    function: &str,
+    mask: Mask,
+) -> Status {
     instance.call(function, mask, |_| Ok(Status::Ok))
 }
 
@@ -339,7 +424,14 @@ fn checked_elements<M: Model, V>(
     let Ok(values) = values else {
         return Err(null_argument(instance, function, "values", n_values));
     };
-    match expand::<M>(&fmu.fmi3, function, vr, expected, n_values, writing) {
+    match expand::<M>(
+        &fmu.fmi3,
+        function,
+        vr,
+        expected,
+        ("nValues", n_values),
+        writing,
+    ) {
         Ok(elements) => Ok((elements, values)),
         Err(message) => Err(refuse(instance, function, &message)),
     }

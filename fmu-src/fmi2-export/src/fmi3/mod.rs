@@ -13,6 +13,7 @@
 pub mod exports;
 pub mod ffi;
 pub mod model_description;
+pub mod model_exchange;
 pub mod vocabulary;
 
 use crate::instance::guid_hash;
@@ -159,9 +160,55 @@ macro_rules! export_fmi3 {
                 }
             }
 
-            $crate::refused_fmi3_instantiations! {
-                fmi3InstantiateModelExchange => "Model Exchange"();
-                fmi3InstantiateScheduledExecution => "Scheduled Execution"(clock_update: ClockUpdateCallback, lock_preemption: PreemptionCallback, unlock_preemption: PreemptionCallback);
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+                instance_name: FmiString,
+                instantiation_token: FmiString,
+                resource_path: FmiString,
+                visible: Boolean,
+                logging_on: Boolean,
+                instance_environment: InstanceEnvironment,
+                log_message: LogMessageCallback,
+            ) -> Instance {
+                // SAFETY: the importer's arguments, checked inside.
+                unsafe {
+                    x::instantiate_model_exchange::<M>(
+                        &FMU,
+                        instance_name,
+                        instantiation_token,
+                        resource_path,
+                        visible,
+                        logging_on,
+                        instance_environment,
+                        log_message,
+                    )
+                }
+            }
+
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
+                instance_name: FmiString,
+                _instantiation_token: FmiString,
+                _resource_path: FmiString,
+                _visible: Boolean,
+                logging_on: Boolean,
+                instance_environment: InstanceEnvironment,
+                log_message: LogMessageCallback,
+                _clock_update: ClockUpdateCallback,
+                _lock_preemption: PreemptionCallback,
+                _unlock_preemption: PreemptionCallback,
+            ) -> Instance {
+                // SAFETY: the importer's name, checked inside; the rest is not read.
+                unsafe {
+                    x::instantiate_other::<M>(
+                        "fmi3InstantiateScheduledExecution",
+                        "Scheduled Execution",
+                        instance_name,
+                        logging_on,
+                        instance_environment,
+                        log_message,
+                    )
+                }
             }
 
             #[unsafe(no_mangle)]
@@ -188,15 +235,28 @@ macro_rules! export_fmi3 {
                 fmi3SerializedFMUStateSize => serialized_fmu_state_size(state: FmuState, size: *mut usize);
                 fmi3SerializeFMUState => serialize_fmu_state(state: FmuState, serialized_state: *mut Byte, size: usize);
                 fmi3DeserializeFMUState => deserialize_fmu_state(serialized_state: *const Byte, size: usize, state: *mut FmuState);
+                fmi3GetDirectionalDerivative => get_directional_derivative(unknowns: *const ValueReference, n_unknowns: usize, knowns: *const ValueReference, n_knowns: usize, seed: *const Float64, n_seed: usize, sensitivity: *mut Float64, n_sensitivity: usize);
+                fmi3EnterEventMode => enter_event_mode();
+                fmi3UpdateDiscreteStates => update_discrete_states(discrete_states_need_update: *mut Boolean, terminate_simulation: *mut Boolean, nominals_of_continuous_states_changed: *mut Boolean, values_of_continuous_states_changed: *mut Boolean, next_event_time_defined: *mut Boolean, next_event_time: *mut Float64);
+                fmi3EnterContinuousTimeMode => enter_continuous_time_mode();
+                fmi3CompletedIntegratorStep => completed_integrator_step(no_set_fmu_state_prior_to_current_point: Boolean, enter_event_mode: *mut Boolean, terminate_simulation: *mut Boolean);
+                fmi3SetTime => set_time(time: Float64);
+                fmi3SetContinuousStates => set_continuous_states(continuous_states: *const Float64, n_continuous_states: usize);
+                fmi3GetContinuousStateDerivatives => get_continuous_state_derivatives(derivatives: *mut Float64, n_continuous_states: usize);
+                fmi3GetEventIndicators => get_event_indicators(event_indicators: *mut Float64, n_event_indicators: usize);
+                fmi3GetContinuousStates => get_continuous_states(continuous_states: *mut Float64, n_continuous_states: usize);
+                fmi3GetNominalsOfContinuousStates => get_nominals_of_continuous_states(nominals: *mut Float64, n_continuous_states: usize);
+                fmi3GetNumberOfEventIndicators => get_number_of_event_indicators(n_event_indicators: *mut usize);
+                fmi3GetNumberOfContinuousStates => get_number_of_continuous_states(n_continuous_states: *mut usize);
                 fmi3DoStep => do_step(current_communication_point: Float64, communication_step_size: Float64, no_set_fmu_state_prior_to_current_point: Boolean, event_handling_needed: *mut Boolean, terminate_simulation: *mut Boolean, early_return: *mut Boolean, last_successful_time: *mut Float64);
             }
 
             $crate::unsupported_fmi3_functions! {
                 "hasEventMode=\"false\"" => {
-                    fmi3EnterEventMode();
                     fmi3EnterStepMode();
+                }
+                "providesEvaluateDiscreteStates=\"false\"" => {
                     fmi3EvaluateDiscreteStates();
-                    fmi3UpdateDiscreteStates(a: *mut Boolean, b: *mut Boolean, c: *mut Boolean, d: *mut Boolean, e: *mut Boolean, f: *mut Float64);
                 }
                 "no variables of this type" => {
                     fmi3GetFloat32(vr: *const ValueReference, nvr: usize, values: *mut f32, n: usize);
@@ -226,8 +286,7 @@ macro_rules! export_fmi3 {
                     fmi3GetNumberOfVariableDependencies(vr: ValueReference, n: *mut usize);
                     fmi3GetVariableDependencies(vr: ValueReference, a: *mut usize, b: *mut ValueReference, c: *mut usize, d: *mut i32, n: usize);
                 }
-                "providesDirectionalDerivatives=\"false\" and providesAdjointDerivatives=\"false\"" => {
-                    fmi3GetDirectionalDerivative(u: *const ValueReference, nu: usize, k: *const ValueReference, nk: usize, s: *const Float64, ns: usize, r: *mut Float64, nr: usize);
+                "providesAdjointDerivatives=\"false\"" => {
                     fmi3GetAdjointDerivative(u: *const ValueReference, nu: usize, k: *const ValueReference, nk: usize, s: *const Float64, ns: usize, r: *mut Float64, nr: usize);
                 }
                 "no structural parameters" => {
@@ -248,18 +307,6 @@ macro_rules! export_fmi3 {
                 "maxOutputDerivativeOrder=\"0\"" => {
                     fmi3GetOutputDerivatives(vr: *const ValueReference, nvr: usize, o: *const i32, v: *mut Float64, n: usize);
                 }
-                "no <ModelExchange> element: a Co-Simulation FMU only" => {
-                    fmi3EnterContinuousTimeMode();
-                    fmi3CompletedIntegratorStep(no_set: Boolean, enter_event_mode: *mut Boolean, terminate: *mut Boolean);
-                    fmi3SetTime(time: Float64);
-                    fmi3SetContinuousStates(x: *const Float64, n: usize);
-                    fmi3GetContinuousStateDerivatives(dx: *mut Float64, n: usize);
-                    fmi3GetEventIndicators(z: *mut Float64, n: usize);
-                    fmi3GetContinuousStates(x: *mut Float64, n: usize);
-                    fmi3GetNominalsOfContinuousStates(x: *mut Float64, n: usize);
-                    fmi3GetNumberOfEventIndicators(n: *mut usize);
-                    fmi3GetNumberOfContinuousStates(n: *mut usize);
-                }
             }
         }
     };
@@ -274,39 +321,6 @@ macro_rules! forward_fmi3_functions {
         pub unsafe extern "C" fn $c_name(instance: Instance, $($argument: $type),*) -> Status {
             // SAFETY: the importer's arguments, checked inside.
             unsafe { x::$function::<M>(&FMU, instance, $($argument),*) }
-        }
-    )*};
-}
-
-/// For [`export_fmi3!`]: the instantiation functions of interface types the FMU does not
-/// implement, each refused with a log line that names the interface type; after the
-/// arguments all three share come those of the interface type, not read.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! refused_fmi3_instantiations {
-    ($($c_name:ident => $interface_type:literal($($argument:ident: $type:ty),*);)*) => {$(
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $c_name(
-            instance_name: FmiString,
-            _instantiation_token: FmiString,
-            _resource_path: FmiString,
-            _visible: Boolean,
-            logging_on: Boolean,
-            instance_environment: InstanceEnvironment,
-            log_message: LogMessageCallback,
-            $(_: $type),*
-        ) -> Instance {
-            // SAFETY: the importer's name, checked inside; the rest is not read.
-            unsafe {
-                x::instantiate_other::<M>(
-                    stringify!($c_name),
-                    $interface_type,
-                    instance_name,
-                    logging_on,
-                    instance_environment,
-                    log_message,
-                )
-            }
         }
     )*};
 }

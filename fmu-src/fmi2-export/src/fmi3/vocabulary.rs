@@ -26,6 +26,16 @@ const WORDS: &[(&str, &str)] = &[
     ("StepComplete", "StepMode"),
     ("StepFailed", "StepDiscarded"),
     ("GUID", "instantiationToken"),
+    // Model Exchange and the directional derivatives: functions and arguments.
+    ("fmi2ModelExchange", "fmi3InstantiateModelExchange"),
+    ("fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"),
+    ("fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates"),
+    ("nx", "nContinuousStates"),
+    ("ni", "nEventIndicators"),
+    ("dvKnown", "seed"),
+    ("dvUnknown", "sensitivity"),
+    ("vKnown_ref", "knowns"),
+    ("vUnknown_ref", "unknowns"),
     ("fmuGUID", "instantiationToken"),
 ];
 
@@ -76,5 +86,9 @@ mod tests {
             "call fmi3Reset, fmi3SetFMUState or fmi3FreeInstance (instantiationToken {1-2})"
         );
         assert_eq!(translate("x = 1.5e-3 m"), "x = 1.5e-3 m");
+        assert_eq!(
+            translate("fmi2GetDerivatives: nx = 12, but QuadrotorTool has 13; dvKnown[0] = NaN"),
+            "fmi3GetContinuousStateDerivatives: nContinuousStates = 12, but QuadrotorTool has 13; seed[0] = NaN"
+        );
     }
 }

@@ -94,3 +94,6 @@ pub const GET_DERIVATIVES: Mask = MODEL_EXCHANGE_READABLE.and(InitializationMode
 pub const GET_EVENT_INDICATORS: Mask = GET_DERIVATIVES;
 pub const GET_CONTINUOUS_STATES: Mask = GET_DERIVATIVES;
 pub const GET_NOMINALS: Mask = MODEL_EXCHANGE_READABLE.and(Instantiated);
+/// `fmi3GetNumberOfContinuousStates` and `fmi3GetNumberOfEventIndicators`: any state after
+/// instantiation (FMI 3.0, 3.2.1).
+pub const VECTOR_LENGTH: Mask = FREE_INSTANCE;

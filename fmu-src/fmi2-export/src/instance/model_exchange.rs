@@ -1,12 +1,14 @@
-//! The FMI 2.0 Model Exchange functions of an instance (FMI 2.0, 3.2), and
+//! The Model Exchange functions of an instance (FMI 2.0, 3.2; FMI 3.0, 3.2), and
 //! `fmi2GetDirectionalDerivative` for both interfaces, over the model's
-//! [`ModelExchange`] and [`DirectionalDerivative`].
+//! [`ModelExchange`] and [`DirectionalDerivative`]: one implementation for both front ends,
+//! its log lines in FMI 2.0 words (the FMI 3.0 logger translates them).
 
 use super::{Instance, Refusal, describe_real, masks};
 use crate::ffi::Status;
 use crate::logging::Category;
 use crate::model::{Model, ModelExchange};
 use crate::state::Phase;
+use crate::variables::{Access, Variable, VariableTable};
 
 /// What `fmi2NewDiscreteStates` reports: whether the simulation must end.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,20 +23,40 @@ pub struct IntegratorStep {
     pub terminate_simulation: bool,
 }
 
+fn elements<'a, M>(
+    table: &'a VariableTable<M>,
+    declared_name: &'a str,
+) -> impl Iterator<Item = &'a Variable<M>> {
+    table
+        .variables()
+        .iter()
+        .filter(move |v| v.declared_name == declared_name)
+}
+
 /// The number of state-vector elements of `M`, from its table.
-pub fn state_count<M: Model>(table: &crate::variables::VariableTable<M>) -> usize {
+pub fn state_count<M: Model>(table: &VariableTable<M>) -> usize {
     M::MODEL_EXCHANGE.map_or(0, |me| {
         me.states
             .iter()
-            .map(|s| {
-                table
-                    .variables()
-                    .iter()
-                    .filter(|v| v.declared_name == s.state)
-                    .count()
-            })
+            .map(|s| elements(table, s.state).count())
             .sum()
     })
+}
+
+/// The number of event indicators of `M`: the elements of its indicator variable.
+pub fn event_indicator_count<M: Model>(table: &VariableTable<M>) -> usize {
+    M::MODEL_EXCHANGE.map_or(0, |me| elements(table, me.event_indicators).count())
+}
+
+/// The event indicators, read through the indicator variable's getter.
+fn event_indicators<M: Model>(table: &VariableTable<M>, model: &M, out: &mut [f64]) {
+    let name = M::MODEL_EXCHANGE.map_or("", |me| me.event_indicators);
+    for (variable, value) in elements(table, name).zip(out) {
+        let Access::Real { get, .. } = variable.access else {
+            unreachable!("the event indicators are a Real variable (checked with the table)")
+        };
+        *value = get(model, variable.element);
+    }
 }
 
 impl<M: Model> Instance<M> {
@@ -207,17 +229,31 @@ impl<M: Model> Instance<M> {
         };
         self.call_ode(function, mask, |s| {
             let ode = s.ode()?;
-            let (argument, expected, get) = match vector {
-                OdeVector::States => ("nx", state_count(s.table), ode.get_states),
-                OdeVector::Derivatives => ("nx", state_count(s.table), ode.derivatives),
-                OdeVector::Nominals => ("nx", state_count(s.table), ode.nominals),
-                OdeVector::EventIndicators => {
-                    ("ni", ode.event_indicator_count, ode.event_indicators)
-                }
+            let (argument, expected) = match vector {
+                OdeVector::EventIndicators => ("ni", event_indicator_count(s.table)),
+                _ => ("nx", state_count(s.table)),
             };
             s.check_length(argument, out.len(), expected)?;
-            get(&s.model, out);
+            match vector {
+                OdeVector::States => (ode.get_states)(&s.model, out),
+                OdeVector::Derivatives => (ode.derivatives)(&s.model, out),
+                OdeVector::Nominals => (ode.nominals)(&s.model, out),
+                OdeVector::EventIndicators => event_indicators(s.table, &s.model, out),
+            }
             Ok(Status::Ok)
+        })
+    }
+
+    /// `fmi3GetNumberOfContinuousStates` (`vector` the states) and
+    /// `fmi3GetNumberOfEventIndicators`: the length of one of the model's vectors, in every
+    /// state of a Model Exchange instance.
+    pub fn vector_length(&mut self, function: &str, vector: OdeVector) -> Result<usize, Status> {
+        self.call_ode_for(function, masks::VECTOR_LENGTH, |s| {
+            s.ode()?;
+            Ok(match vector {
+                OdeVector::EventIndicators => event_indicator_count(s.table),
+                _ => state_count(s.table),
+            })
         })
     }
 
