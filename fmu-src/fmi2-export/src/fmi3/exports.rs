@@ -89,25 +89,27 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         None
     };
     const FUNCTION: &str = "fmi3InstantiateCoSimulation";
-    let callback = (environment, log_message);
+    let (strings, logging) = ((name, token), (logging_on, (environment, log_message)));
     // SAFETY: forwarded contract.
-    unsafe {
-        instantiate(
-            fmu,
-            FUNCTION,
-            (name, token),
-            (logging_on, callback),
-            refusal,
-            false,
-        )
-    }
+    unsafe { instantiate(fmu, FUNCTION, strings, logging, refusal, false) }
 }
 
+/// The interface types instantiated by a function of their own besides Co-Simulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OtherInterface {
+    ModelExchange,
+    ScheduledExecution,
+}
+
+/// `fmi3InstantiateModelExchange` (refused for a model without Model Exchange) and
+/// `fmi3InstantiateScheduledExecution` (always refused).
+///
 /// # Safety
-/// Arguments as `fmi3InstantiateModelExchange` receives them from an importer.
+/// Arguments as the function receives them from an importer.
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn instantiate_model_exchange<M: Model>(
+pub unsafe fn instantiate_interface<M: Model>(
     fmu: &'static StaticFmu<M>,
+    interface: OtherInterface,
     name: FmiString,
     token: FmiString,
     _resource_path: FmiString,
@@ -116,13 +118,18 @@ pub unsafe fn instantiate_model_exchange<M: Model>(
     environment: InstanceEnvironment,
     log_message: LogMessageCallback,
 ) -> C {
-    const FUNCTION: &str = "fmi3InstantiateModelExchange";
-    if M::MODEL_EXCHANGE.is_none() {
+    let (function, interface_name) = match interface {
+        OtherInterface::ModelExchange => ("fmi3InstantiateModelExchange", "Model Exchange"),
+        OtherInterface::ScheduledExecution => {
+            ("fmi3InstantiateScheduledExecution", "Scheduled Execution")
+        }
+    };
+    if interface == OtherInterface::ScheduledExecution || M::MODEL_EXCHANGE.is_none() {
         // SAFETY: forwarded contract.
         return unsafe {
             instantiate_other::<M>(
-                FUNCTION,
-                "Model Exchange",
+                function,
+                interface_name,
                 name,
                 logging_on,
                 environment,
@@ -130,18 +137,9 @@ pub unsafe fn instantiate_model_exchange<M: Model>(
             )
         };
     }
-    let callback = (environment, log_message);
+    let (strings, logging) = ((name, token), (logging_on, (environment, log_message)));
     // SAFETY: forwarded contract.
-    unsafe {
-        instantiate(
-            fmu,
-            FUNCTION,
-            (name, token),
-            (logging_on, callback),
-            None,
-            true,
-        )
-    }
+    unsafe { instantiate(fmu, function, strings, logging, None, true) }
 }
 
 /// A new instance, or NULL with a log line: for an unusable name, the interface type's

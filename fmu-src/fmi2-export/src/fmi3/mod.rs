@@ -160,55 +160,9 @@ macro_rules! export_fmi3 {
                 }
             }
 
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-                instance_name: FmiString,
-                instantiation_token: FmiString,
-                resource_path: FmiString,
-                visible: Boolean,
-                logging_on: Boolean,
-                instance_environment: InstanceEnvironment,
-                log_message: LogMessageCallback,
-            ) -> Instance {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe {
-                    x::instantiate_model_exchange::<M>(
-                        &FMU,
-                        instance_name,
-                        instantiation_token,
-                        resource_path,
-                        visible,
-                        logging_on,
-                        instance_environment,
-                        log_message,
-                    )
-                }
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-                instance_name: FmiString,
-                _instantiation_token: FmiString,
-                _resource_path: FmiString,
-                _visible: Boolean,
-                logging_on: Boolean,
-                instance_environment: InstanceEnvironment,
-                log_message: LogMessageCallback,
-                _clock_update: ClockUpdateCallback,
-                _lock_preemption: PreemptionCallback,
-                _unlock_preemption: PreemptionCallback,
-            ) -> Instance {
-                // SAFETY: the importer's name, checked inside; the rest is not read.
-                unsafe {
-                    x::instantiate_other::<M>(
-                        "fmi3InstantiateScheduledExecution",
-                        "Scheduled Execution",
-                        instance_name,
-                        logging_on,
-                        instance_environment,
-                        log_message,
-                    )
-                }
+            $crate::fmi3_instantiations! {
+                fmi3InstantiateModelExchange => ModelExchange();
+                fmi3InstantiateScheduledExecution => ScheduledExecution(clock_update: ClockUpdateCallback, lock_preemption: PreemptionCallback, unlock_preemption: PreemptionCallback);
             }
 
             #[unsafe(no_mangle)]
@@ -321,6 +275,42 @@ macro_rules! forward_fmi3_functions {
         pub unsafe extern "C" fn $c_name(instance: Instance, $($argument: $type),*) -> Status {
             // SAFETY: the importer's arguments, checked inside.
             unsafe { x::$function::<M>(&FMU, instance, $($argument),*) }
+        }
+    )*};
+}
+
+/// For [`export_fmi3!`]: the instantiation functions of Model Exchange and Scheduled
+/// Execution; after the arguments all three share come those of the interface type, not
+/// read (this FMU has no clocks).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi3_instantiations {
+    ($($c_name:ident => $interface:ident($($argument:ident: $type:ty),*);)*) => {$(
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $c_name(
+            instance_name: FmiString,
+            instantiation_token: FmiString,
+            resource_path: FmiString,
+            visible: Boolean,
+            logging_on: Boolean,
+            instance_environment: InstanceEnvironment,
+            log_message: LogMessageCallback,
+            $(_: $type),*
+        ) -> Instance {
+            // SAFETY: the importer's arguments, checked inside.
+            unsafe {
+                x::instantiate_interface::<M>(
+                    &FMU,
+                    x::OtherInterface::$interface,
+                    instance_name,
+                    instantiation_token,
+                    resource_path,
+                    visible,
+                    logging_on,
+                    instance_environment,
+                    log_message,
+                )
+            }
         }
     )*};
 }
