@@ -86,10 +86,12 @@ class ExtractedFmu3(ExtractedArchive):
 
 
 class Instance3:
-    """One FMI 3.0 CS instance through the raw C functions; every call returns the status."""
+    """One FMI 3.0 CS (or, with `model_exchange`, ME) instance through the raw C functions;
+    every call returns the status."""
 
     def __init__(self, fmu: ExtractedFmu3, name: str = "inst", logging_on: bool = False,
-                 token: str | None = None, event_mode_used: bool = False) -> None:
+                 token: str | None = None, event_mode_used: bool = False,
+                 model_exchange: bool = False) -> None:
         self.fmu = fmu
         self.records: list[LogRecord3] = []
 
@@ -104,20 +106,25 @@ class Instance3:
             modelIdentifier=fmu.md.coSimulation.modelIdentifier,
             instanceName=name,
         )
-        self.instance = self.slave.dll.fmi3InstantiateCoSimulation(
-            name.encode(),
-            (token if token is not None else fmu.md.guid).encode(),
-            None,
-            False,
-            logging_on,
-            event_mode_used,
-            False,
-            None,
-            0,
-            None,
-            self.callback,
-            fmi3IntermediateUpdateCallback(),
-        )
+        token_bytes = (token if token is not None else fmu.md.guid).encode()
+        if model_exchange:  # the same C functions as FMU3Slave's, argtypes set by FMPy
+            self.instance = self.slave.dll.fmi3InstantiateModelExchange(
+                name.encode(), token_bytes, None, False, logging_on, None, self.callback)
+        else:
+            self.instance = self.slave.dll.fmi3InstantiateCoSimulation(
+                name.encode(),
+                token_bytes,
+                None,
+                False,
+                logging_on,
+                event_mode_used,
+                False,
+                None,
+                0,
+                None,
+                self.callback,
+                fmi3IntermediateUpdateCallback(),
+            )
         self.freed = not self.instance
         if not self.instance:
             return

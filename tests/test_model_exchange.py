@@ -298,7 +298,11 @@ def test_model_exchange_calls_are_refused_where_the_state_machine_forbids_them(m
 
 # -- the closed loop with the ME plant ----------------------------------------------------
 
-CLOSED_LOOP_HORIZON = 2.0  # s; the tracking scenario's 20 s take minutes through ctypes
+CLOSED_LOOP_HORIZON = 20.0  # s: the tracking scenario's full length (both loops about 15 s)
+# CVode restarts at every communication point (the inputs jump), so it integrates each 1 ms
+# with low-order steps; at 1e-10 the loop's y drifts to 9.2e-7 m over 20 s (1e-11: 1.0e-7),
+# too near the 1e-6 m bound. At 1e-12 it is 8.6e-9 m, for 20 % more run time.
+CLOSED_LOOP_TOLERANCE = 1e-12
 
 
 class _HeldInputs:
@@ -370,7 +374,7 @@ def _closed_loop(plant_interface: str, stop_time: float, tmp_path) -> tuple[np.n
                                  get_dx=plant.getDerivatives, get_z=plant.getEventIndicators,
                                  get_nominals=plant.getNominalsOfContinuousStates, set_time=plant.setTime,
                                  input=_HeldInputs(), startTime=0.0, maxStep=h,
-                                 relativeTolerance=TOLERANCE)
+                                 relativeTolerance=CLOSED_LOOP_TOLERANCE)
         y_vrs = [vr("plant", n) for n in Y]
         steps = int(round(stop_time / h))
         times, ys = [], []
