@@ -229,7 +229,7 @@ def test_fmi3_directional_derivative_checks_its_array_lengths_and_refuses_the_ad
     me.i.expect("fmi3GetDirectionalDerivative", "nSensitivity = 3", "6 values")
     status, _ = me.directional_derivative(["der(w)"], ["m"], [1.0])
     assert status == ERROR
-    me.i.expect("fmi3GetDirectionalDerivative", "the known m", "neither a continuous state")
+    me.i.expect("fmi3GetDirectionalDerivative", "the known m", "the knowns are the continuous states")
     out = (c_double * 3)()
     status = me.i.call("fmi3GetAdjointDerivative", me.i.vrs(["der(w)"]), 1, me.i.vrs(["w"]), 1,
                        (c_double * 3)(1, 0, 0), 3, out, 3)

@@ -195,8 +195,8 @@ pub fn directional_derivative(
                 Some(i) => dx[i] += value,
                 None => {
                     return Err(format!(
-                        "the known {full} is neither a continuous state (x, v, q, w) nor an \
-                         input (lambda, tau, f_e, tau_e)"
+                        "the known {full} is not one: the knowns are the continuous states \
+                         (x, v, q, w) and the inputs (lambda, tau, f_e, tau_e)"
                     ));
                 }
             },
@@ -222,8 +222,8 @@ pub fn directional_derivative(
                 Some(i) => dx[i],
                 None => {
                     return Err(format!(
-                        "the unknown {full} is neither a state derivative nor a Real output \
-                         (x, v, q, w, R, y, y_dot, roll, pitch, yaw)"
+                        "the unknown {full} is not one: the unknowns are the state derivatives \
+                         and the Real outputs (x, v, q, w, R, y, y_dot, roll, pitch, yaw)"
                     ));
                 }
             },
