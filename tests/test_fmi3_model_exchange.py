@@ -16,7 +16,7 @@ from lxml import etree
 
 from fmi2_harness import DRIVEN_INPUTS, DRIVEN_START, ERROR, OK
 from fmi3_harness import ExtractedFmu3, Instance3
-from test_model_exchange import ESCAPE, TOLERANCE, me_run, orthonormality
+from test_model_exchange import ESCAPE, TOLERANCE, check_against_central_differences, me_run, random_point
 
 STATES = ("x", "v", "q", "w")
 DERIVATIVES = tuple(f"der({s})" for s in STATES)
@@ -170,11 +170,9 @@ def test_fmi3_directional_derivatives_match_central_differences_at_random_states
     unknowns = DERIVATIVES + REAL_OUTPUTS
     worst = 0.0
     for _ in range(4):
-        q = rng.normal(size=4)
-        q *= rng.uniform(0.8, 1.25) / np.linalg.norm(q)  # off the unit sphere, as a solver leaves it
-        x = np.concatenate([rng.uniform(-1, 1, 6), q, rng.uniform(-3, 3, 3)])
-        u = {"lambda": [rng.uniform(5, 15)], "tau": list(rng.uniform(-1, 1, 3)),
-             "f_e": list(rng.uniform(-1, 1, 3)), "tau_e": list(rng.uniform(-1, 1, 3))}
+        x, inputs = random_point(rng)
+        u = {"lambda": [inputs[0]], "tau": list(inputs[1:4]), "f_e": list(inputs[4:7]),
+             "tau_e": list(inputs[7:10])}
 
         def evaluate(x, u):
             assert me.set_states(x) == OK
@@ -193,20 +191,17 @@ def test_fmi3_directional_derivatives_match_central_differences_at_random_states
                 status, exact = me.directional_derivative(unknowns, [known], seed)
                 assert status == OK, me.i.dump()
                 value = x[offsets[known] + element] if known in offsets else u[known][element]
-                h = 1e-6 * max(1.0, abs(value))
-                shifted = []
-                for sign in (1, -1):
+
+                def shifted(delta):
                     xs, us = x.copy(), {k: list(v) for k, v in u.items()}
                     if known in offsets:
-                        xs[offsets[known] + element] += sign * h
+                        xs[offsets[known] + element] += delta
                     else:
-                        us[known][element] += sign * h
-                    shifted.append(evaluate(xs, us))
-                central = (shifted[0] - shifted[1]) / (2 * h)
-                error = np.max(np.abs(exact - central))
-                scale = np.max(np.abs(central))
-                assert error <= 1e-6 * scale + 1e-9, f"d/d{known}[{element}]: {error:.2e} vs scale {scale:.2e}"
-                worst = max(worst, error / max(scale, 1e-300))
+                        us[known][element] += delta
+                    return evaluate(xs, us)
+
+                label = f"{known}[{element}]"
+                worst = max(worst, check_against_central_differences(exact, shifted, value, label))
     print(f"fmi3GetDirectionalDerivative vs central differences, 4 random states x 23 known elements: "
           f"worst relative error {worst:.2e}")
     # A Co-Simulation instance gives the same exact derivatives (of its own state and inputs).

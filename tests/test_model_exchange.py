@@ -186,16 +186,35 @@ def test_torque_free_tumbling_keeps_energy_momentum_and_so3(plant):
 
 # -- directional derivatives --------------------------------------------------------------
 
+def random_point(rng) -> tuple[np.ndarray, np.ndarray]:
+    """A random state x, v, q, w (q off the unit sphere, as a solver leaves it) and the inputs
+    lambda, tau, f_e, tau_e as one vector."""
+    q = rng.normal(size=4)
+    q *= rng.uniform(0.8, 1.25) / np.linalg.norm(q)
+    x = np.concatenate([rng.uniform(-1, 1, 6), q, rng.uniform(-3, 3, 3)])
+    return x, np.concatenate([[rng.uniform(5, 15)], rng.uniform(-1, 1, 9)])
+
+
+def check_against_central_differences(exact, shifted, value, known) -> float:
+    """Asserts that `exact` (one directional derivative) matches the central difference of
+    `shifted` (the unknowns with the known moved by its argument) to 1e-6 relative, with
+    h = 1e-6 max(1, |value|); returns the relative error."""
+    h = 1e-6 * max(1.0, abs(value))
+    central = (shifted(h) - shifted(-h)) / (2 * h)
+    error = np.max(np.abs(exact - central))
+    scale = np.max(np.abs(central))
+    assert error <= 1e-6 * scale + 1e-9, f"d/d{known}: {error:.2e} vs scale {scale:.2e}"
+    return error / max(scale, 1e-300)
+
+
 def test_directional_derivatives_match_central_differences_at_random_states(plant, me_instance):
     rng = np.random.default_rng(2026)
     instance = me_instance({"J[1,2]": 0.001, "J[2,1]": 0.001, "J[3,3]": 0.05, "d[2]": 0.05})
     unknowns = DERIVATIVES + REAL_OUTPUTS
     worst = 0.0
     for _ in range(5):
-        q = rng.normal(size=4)
-        q *= rng.uniform(0.8, 1.25) / np.linalg.norm(q)  # off the unit sphere, as a solver leaves it
-        x = np.concatenate([rng.uniform(-1, 1, 6), q, rng.uniform(-3, 3, 3)])
-        u = dict(zip(INPUTS, np.concatenate([[rng.uniform(5, 15)], rng.uniform(-1, 1, 9)])))
+        x, inputs = random_point(rng)
+        u = dict(zip(INPUTS, inputs))
 
         def evaluate(x, u):
             instance.set_states(x)
@@ -206,20 +225,17 @@ def test_directional_derivatives_match_central_differences_at_random_states(plan
             evaluate(x, u)
             exact = np.array(instance.model.getDirectionalDerivative(
                 instance.vrs(unknowns), instance.vrs([known]), [1.0]))
-            h = 1e-6 * max(1.0, abs(x[k] if k < 13 else u[known]))
-            shifted = []
-            for sign in (1, -1):
+
+            def shifted(delta):
                 xs, us = x.copy(), dict(u)
                 if k < 13:
-                    xs[k] += sign * h
+                    xs[k] += delta
                 else:
-                    us[known] += sign * h
-                shifted.append(evaluate(xs, us))
-            central = (shifted[0] - shifted[1]) / (2 * h)
-            error = np.max(np.abs(exact - central))
-            scale = np.max(np.abs(central))
-            assert error <= 1e-6 * scale + 1e-9, f"d/d{known}: {error:.2e} vs scale {scale:.2e}"
-            worst = max(worst, error / max(scale, 1e-300))
+                    us[known] += delta
+                return evaluate(xs, us)
+
+            value = x[k] if k < 13 else u[known]
+            worst = max(worst, check_against_central_differences(exact, shifted, value, known))
     print(f"directional derivatives vs central differences, 5 random states x 23 knowns: "
           f"worst relative error {worst:.2e}")
 

@@ -68,7 +68,8 @@ macro_rules! shared_model_exchange_functions {
     (
         $with:ident, $component:ty, $status:ty, $boolean:ty;
         $set_time:literal, $set_states:literal($x:literal), $completed:literal;
-        $($name:ident($c_name:literal, $argument:literal) => $vector:ident;)*
+        [$states:literal($sa:literal), $derivatives:literal($da:literal),
+         $nominals:literal($na:literal), $indicators:literal($ia:literal)]
     ) => {
         /// # Safety
         /// `c` as an importer passes it.
@@ -121,6 +122,18 @@ macro_rules! shared_model_exchange_functions {
             }
         }
 
+        $crate::exports::shared_model_exchange_functions! {
+            @vectors $with, $component, $status;
+            get_continuous_states($states, $sa) => States;
+            get_derivatives($derivatives, $da) => Derivatives;
+            get_nominals_of_continuous_states($nominals, $na) => Nominals;
+            get_event_indicators($indicators, $ia) => EventIndicators;
+        }
+    };
+    (
+        @vectors $with:ident, $component:ty, $status:ty;
+        $($name:ident($c_name:literal, $argument:literal) => $vector:ident;)*
+    ) => {
         $(
             /// # Safety
             /// Arguments as an importer passes them: `n` writable values behind `values`.
@@ -146,10 +159,8 @@ pub(crate) use shared_model_exchange_functions;
 shared_model_exchange_functions! {
     with_instance, Component, Status, Boolean;
     "fmi2SetTime", "fmi2SetContinuousStates"("x"), "fmi2CompletedIntegratorStep";
-    get_continuous_states("fmi2GetContinuousStates", "x") => States;
-    get_derivatives("fmi2GetDerivatives", "derivatives") => Derivatives;
-    get_nominals_of_continuous_states("fmi2GetNominalsOfContinuousStates", "x_nominal") => Nominals;
-    get_event_indicators("fmi2GetEventIndicators", "eventIndicators") => EventIndicators;
+    ["fmi2GetContinuousStates"("x"), "fmi2GetDerivatives"("derivatives"),
+     "fmi2GetNominalsOfContinuousStates"("x_nominal"), "fmi2GetEventIndicators"("eventIndicators")]
 }
 
 /// `fmi2SetContinuousStates` and `fmi3SetContinuousStates` on their instance; `argument`

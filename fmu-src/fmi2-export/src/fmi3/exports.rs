@@ -10,9 +10,9 @@ use super::ffi::{
     InstanceEnvironment, Int32, LogMessageCallback, Status as CStatus, ValueReference,
 };
 pub use super::model_exchange::{
-    completed_integrator_step, enter_continuous_time_mode, enter_event_mode,
-    get_continuous_state_derivatives, get_continuous_states, get_directional_derivative,
-    get_event_indicators, get_nominals_of_continuous_states, get_number_of_continuous_states,
+    completed_integrator_step, enter_continuous_time_mode, enter_event_mode, get_continuous_states,
+    get_derivatives, get_directional_derivative, get_event_indicators,
+    get_nominals_of_continuous_states, get_number_of_continuous_states,
     get_number_of_event_indicators, set_continuous_states, set_time, update_discrete_states,
 };
 use super::{Interface, Resolved};

@@ -196,7 +196,7 @@ macro_rules! export_fmi3 {
                 fmi3CompletedIntegratorStep => completed_integrator_step(no_set_fmu_state_prior_to_current_point: Boolean, enter_event_mode: *mut Boolean, terminate_simulation: *mut Boolean);
                 fmi3SetTime => set_time(time: Float64);
                 fmi3SetContinuousStates => set_continuous_states(continuous_states: *const Float64, n_continuous_states: usize);
-                fmi3GetContinuousStateDerivatives => get_continuous_state_derivatives(derivatives: *mut Float64, n_continuous_states: usize);
+                fmi3GetContinuousStateDerivatives => get_derivatives(derivatives: *mut Float64, n_continuous_states: usize);
                 fmi3GetEventIndicators => get_event_indicators(event_indicators: *mut Float64, n_event_indicators: usize);
                 fmi3GetContinuousStates => get_continuous_states(continuous_states: *mut Float64, n_continuous_states: usize);
                 fmi3GetNominalsOfContinuousStates => get_nominals_of_continuous_states(nominals: *mut Float64, n_continuous_states: usize);

@@ -21,39 +21,60 @@ fn boolean(value: bool) -> Boolean {
     if value { FMI3_TRUE } else { FMI3_FALSE }
 }
 
-/// Runs `body` on the instance if the model offers Model Exchange; a Co-Simulation
-/// instance is refused by the instance itself.
+/// [`with_interface`] for a Model Exchange function.
 ///
 /// # Safety
 /// `c` as an importer passes it.
-unsafe fn with_model_exchange<M: Model>(
+unsafe fn with_model_exchange<M, B>(
     fmu: &StaticFmu<M>,
     c: C,
-    function: &'static str,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> CStatus {
+    name: &'static str,
+    body: B,
+) -> CStatus
+where
+    M: Model,
+    B: FnOnce(&mut Instance<M>) -> Status,
+{
     // SAFETY: forwarded contract.
-    unsafe { with_interface(fmu, c, function, NO_MODEL_EXCHANGE, body) }
+    unsafe { with_interface(fmu, c, name, Needs::ModelExchange, body) }
 }
 
-/// [`with_model_exchange`] for the Event Mode functions Co-Simulation has too: a model
-/// without Model Exchange, or a Co-Simulation instance, is told that it has no Event Mode.
+/// What a function needs besides an instance of this FMU.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Needs {
+    /// A model with Model Exchange; a Co-Simulation instance is refused by the instance.
+    ModelExchange,
+    /// For the Event Mode functions Co-Simulation has too: a model without Model Exchange,
+    /// or a Co-Simulation instance, is told that it has no Event Mode.
+    EventMode,
+}
+
+/// Runs `body` on the instance if it has what the function `needs`, else refuses the call
+/// with the declaration that rules it out.
 ///
 /// # Safety
 /// `c` as an importer passes it.
-unsafe fn with_event_mode<M: Model>(
+unsafe fn with_interface<M: Model>(
     fmu: &StaticFmu<M>,
     c: C,
     function: &'static str,
+    needs: Needs,
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> CStatus {
+    let missing = match needs {
+        Needs::ModelExchange => NO_MODEL_EXCHANGE,
+        Needs::EventMode => NO_EVENT_MODE,
+    };
     // SAFETY: forwarded contract.
     unsafe {
-        with_interface(fmu, c, function, NO_EVENT_MODE, |instance| {
-            if instance.is_model_exchange() {
-                body(instance)
+        if M::MODEL_EXCHANGE.is_none() {
+            return unsupported(fmu, c, function, missing);
+        }
+        with_instance(fmu, c, function, |instance| {
+            if needs == Needs::EventMode && !instance.is_model_exchange() {
+                instance.unsupported(function, masks::FMU_STATE, missing)
             } else {
-                instance.unsupported(function, masks::FMU_STATE, NO_EVENT_MODE)
+                body(instance)
             }
         })
     }
@@ -61,27 +82,13 @@ unsafe fn with_event_mode<M: Model>(
 
 /// # Safety
 /// `c` as an importer passes it.
-unsafe fn with_interface<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    function: &'static str,
-    missing: &'static str,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        if M::MODEL_EXCHANGE.is_none() {
-            return unsupported(fmu, c, function, missing);
-        }
-        with_instance(fmu, c, function, body)
-    }
-}
-
-/// # Safety
-/// `c` as an importer passes it.
 pub unsafe fn enter_event_mode<M: Model>(fmu: &StaticFmu<M>, c: C) -> CStatus {
     // SAFETY: forwarded contract.
-    unsafe { with_event_mode(fmu, c, "fmi3EnterEventMode", |i| i.enter_event_mode()) }
+    unsafe {
+        with_interface(fmu, c, "fmi3EnterEventMode", Needs::EventMode, |i| {
+            i.enter_event_mode()
+        })
+    }
 }
 
 /// # Safety
@@ -113,7 +120,7 @@ pub unsafe fn update_discrete_states<M: Model>(
     ];
     // SAFETY: forwarded contract: every output, checked for NULL, is writable.
     unsafe {
-        with_event_mode(fmu, c, FUNCTION, |instance| {
+        with_interface(fmu, c, FUNCTION, Needs::EventMode, |instance| {
             let null = flags
                 .iter()
                 .find(|(_, p)| p.is_null())
@@ -141,70 +148,48 @@ pub unsafe fn update_discrete_states<M: Model>(
 pub unsafe fn enter_continuous_time_mode<M: Model>(fmu: &StaticFmu<M>, c: C) -> CStatus {
     // SAFETY: forwarded contract.
     unsafe {
-        with_model_exchange(fmu, c, "fmi3EnterContinuousTimeMode", |i| {
-            i.enter_continuous_time_mode()
-        })
+        with_interface(
+            fmu,
+            c,
+            "fmi3EnterContinuousTimeMode",
+            Needs::ModelExchange,
+            |i| i.enter_continuous_time_mode(),
+        )
     }
 }
 
 crate::exports::shared_model_exchange_functions! {
     with_model_exchange, C, CStatus, Boolean;
     "fmi3SetTime", "fmi3SetContinuousStates"("continuousStates"), "fmi3CompletedIntegratorStep";
-    get_continuous_states("fmi3GetContinuousStates", "continuousStates") => States;
-    get_continuous_state_derivatives("fmi3GetContinuousStateDerivatives", "derivatives") => Derivatives;
-    get_nominals_of_continuous_states("fmi3GetNominalsOfContinuousStates", "nominals") => Nominals;
-    get_event_indicators("fmi3GetEventIndicators", "eventIndicators") => EventIndicators;
+    ["fmi3GetContinuousStates"("continuousStates"), "fmi3GetContinuousStateDerivatives"("derivatives"),
+     "fmi3GetNominalsOfContinuousStates"("nominals"), "fmi3GetEventIndicators"("eventIndicators")]
 }
 
-/// `fmi3GetNumberOfContinuousStates` and `fmi3GetNumberOfEventIndicators`.
-///
-/// # Safety
-/// `n` NULL or writable; `c` as an importer passes it.
-unsafe fn number_of<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    function: &'static str,
-    argument: &str,
-    vector: OdeVector,
-    n: *mut usize,
-) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_model_exchange(fmu, c, function, |instance| {
-            if n.is_null() {
-                return refuse(instance, function, &format!("{argument} is NULL"));
+/// `fmi3GetNumberOfContinuousStates` and `fmi3GetNumberOfEventIndicators`: the length of
+/// one vector into `*n`.
+macro_rules! number_functions {
+    ($($name:ident($c_name:literal, $argument:literal) => $vector:ident;)*) => {$(
+        /// # Safety
+        /// `n` NULL or writable; `c` as an importer passes it.
+        pub unsafe fn $name<M: Model>(fmu: &StaticFmu<M>, c: C, n: *mut usize) -> CStatus {
+            // SAFETY: forwarded contract.
+            unsafe {
+                with_model_exchange(fmu, c, $c_name, |instance| {
+                    if n.is_null() {
+                        return refuse(instance, $c_name, concat!($argument, " is NULL"));
+                    }
+                    let length = instance.vector_length($c_name, OdeVector::$vector);
+                    // SAFETY: non-NULL, and writable by contract.
+                    answered(length, |length| *n = length)
+                })
             }
-            // SAFETY: non-NULL, and writable by contract.
-            answered(instance.vector_length(function, vector), |length| {
-                *n = length
-            })
-        })
-    }
+        }
+    )*};
 }
 
-/// # Safety
-/// `n` NULL or writable; `c` as an importer passes it.
-pub unsafe fn get_number_of_continuous_states<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    n: *mut usize,
-) -> CStatus {
-    const FUNCTION: &str = "fmi3GetNumberOfContinuousStates";
-    // SAFETY: forwarded contract.
-    unsafe { number_of(fmu, c, FUNCTION, "nContinuousStates", OdeVector::States, n) }
-}
-
-/// # Safety
-/// `n` NULL or writable; `c` as an importer passes it.
-pub unsafe fn get_number_of_event_indicators<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    n: *mut usize,
-) -> CStatus {
-    const FUNCTION: &str = "fmi3GetNumberOfEventIndicators";
-    let vector = OdeVector::EventIndicators;
-    // SAFETY: forwarded contract.
-    unsafe { number_of(fmu, c, FUNCTION, "nEventIndicators", vector, n) }
+number_functions! {
+    get_number_of_continuous_states("fmi3GetNumberOfContinuousStates", "nContinuousStates") => States;
+    get_number_of_event_indicators("fmi3GetNumberOfEventIndicators", "nEventIndicators") => EventIndicators;
 }
 
 /// The table entries of the Float64 arrays `value_references` name; `time` is refused.
