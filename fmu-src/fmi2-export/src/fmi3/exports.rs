@@ -394,44 +394,47 @@ pub(super) fn state_allows<M: Model>(
     instance.call(function, mask, |_| Ok(Status::Ok))
 }
 
-/// What every fmi3Get* and fmi3Set* checks first, in this order: the state, the value
-/// references, the values (sliced by the caller) and the table entries the references name.
-#[allow(clippy::too_many_arguments)]
-fn checked_elements<M: Model, V>(
+/// Runs `body` on the instance after what every fmi3Get* and fmi3Set* (`function`, writing or
+/// not, of type `expected`) checks first, in this order: the state, the value references, the values (`values` slices them) and the table
+/// entries the references name. `body` gets those entries (`None` for `time`), the table
+/// value references among them and the values.
+///
+/// # Safety
+/// `c` as an importer passes it, `nvr` value references behind `vr`.
+unsafe fn with_elements<M: Model, V>(
     fmu: &StaticFmu<M>,
-    instance: &mut Instance<M>,
-    function: &'static str,
-    writing: bool,
-    expected: BaseType,
-    vr: Result<&[ValueReference], ()>,
-    nvr: usize,
-    values: Result<V, ()>,
-    n_values: usize,
-) -> Result<(Vec<Option<u32>>, V), Status> {
+    c: C,
+    (function, writing, expected): (&'static str, bool, BaseType),
+    (vr, nvr): (*const ValueReference, usize),
+    (values, n_values): (impl FnOnce() -> Result<V, ()>, usize),
+    body: impl FnOnce(&mut Instance<M>, &[Option<u32>], &[u32], V) -> Status,
+) -> CStatus {
     let mask = if writing {
         masks::SET_VALUES
     } else {
         masks::GET_VALUES
     };
-    if state_allows(instance, function, mask) != Status::Ok {
-        return Err(Status::Error);
-    }
-    let Ok(vr) = vr else {
-        return Err(null_argument(instance, function, "valueReferences", nvr));
-    };
-    let Ok(values) = values else {
-        return Err(null_argument(instance, function, "values", n_values));
-    };
-    match expand::<M>(
-        &fmu.fmi3,
-        function,
-        vr,
-        expected,
-        ("nValues", n_values),
-        writing,
-    ) {
-        Ok(elements) => Ok((elements, values)),
-        Err(message) => Err(refuse(instance, function, &message)),
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, function, |instance| {
+            if state_allows(instance, function, mask) != Status::Ok {
+                return Status::Error;
+            }
+            let Ok(vr) = slice(vr, nvr) else {
+                return null_argument(instance, function, "valueReferences", nvr);
+            };
+            let Ok(values) = values() else {
+                return null_argument(instance, function, "values", n_values);
+            };
+            let length = ("nValues", n_values);
+            match expand::<M>(&fmu.fmi3, function, vr, expected, length, writing) {
+                Ok(elements) => {
+                    let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
+                    body(instance, &elements, &table_vrs, values)
+                }
+                Err(message) => refuse(instance, function, &message),
+            }
+        })
     }
 }
 
@@ -453,42 +456,34 @@ unsafe fn get_values<M: Model, T: Copy + Default, U>(
     read: impl Fn(&mut Instance<M>, &[u32], &mut [T]) -> Status,
     convert: impl Fn(T) -> U,
 ) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, function, |instance| {
-            let (elements, values) = match checked_elements(
-                fmu,
-                instance,
-                function,
-                false,
-                expected,
-                slice(vr, nvr),
-                nvr,
-                slice_mut(values, n_values),
-                n_values,
-            ) {
-                Ok(checked) => checked,
-                Err(status) => return status,
+    let read_into = |instance: &mut Instance<M>,
+                     elements: &[Option<u32>],
+                     table_vrs: &[u32],
+                     values: &mut [U]| {
+        let mut read_values = vec![T::default(); table_vrs.len()];
+        let result = read(instance, table_vrs, &mut read_values);
+        if result > Status::Warning {
+            return result;
+        }
+        let mut read_values = read_values.into_iter();
+        for (element, value) in elements.iter().zip(values.iter_mut()) {
+            *value = match element {
+                None => time(instance.time()),
+                Some(_) => convert(read_values.next().expect("one value per table entry")),
             };
-            let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
-            let mut read_values = vec![T::default(); table_vrs.len()];
-            let result = read(instance, &table_vrs, &mut read_values);
-            if result > Status::Warning {
-                return result;
-            }
-            let mut read_values = read_values.into_iter();
-            for (element, value) in elements.iter().zip(values.iter_mut()) {
-                *value = match element {
-                    None => time(instance.time()),
-                    Some(_) => convert(read_values.next().expect("one value per table entry")),
-                };
-            }
-            result
-        })
-    }
+        }
+        result
+    };
+    // SAFETY: forwarded contract (`n_values` writable values behind `values`).
+    let (call, slots) = (
+        (function, false, expected),
+        (|| unsafe { slice_mut(values, n_values) }, n_values),
+    );
+    // SAFETY: forwarded contract.
+    unsafe { with_elements(fmu, c, call, (vr, nvr), slots, read_into) }
 }
 
-/// Writes values of one type; `check` refuses a C value before anything is written.
+/// Writes values of one type; `convert` refuses a C value before anything is written.
 ///
 /// # Safety
 /// Arguments as an importer passes them.
@@ -505,24 +500,8 @@ unsafe fn set_values<M: Model, T: Copy, U: Copy>(
     convert: impl Fn(usize, U) -> Result<T, String>,
     write: impl Fn(&mut Instance<M>, &[u32], &[T]) -> Status,
 ) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, function, |instance| {
-            let (elements, values) = match checked_elements(
-                fmu,
-                instance,
-                function,
-                true,
-                expected,
-                slice(vr, nvr),
-                nvr,
-                slice(values, n_values),
-                n_values,
-            ) {
-                Ok(checked) => checked,
-                Err(status) => return status,
-            };
-            let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
+    let write_from =
+        |instance: &mut Instance<M>, _: &[Option<u32>], table_vrs: &[u32], values: &[U]| {
             let mut converted = Vec::with_capacity(values.len());
             for (i, &value) in values.iter().enumerate() {
                 match convert(i, value) {
@@ -530,9 +509,15 @@ unsafe fn set_values<M: Model, T: Copy, U: Copy>(
                     Err(message) => return refuse(instance, function, &message),
                 }
             }
-            write(instance, &table_vrs, &converted)
-        })
-    }
+            write(instance, table_vrs, &converted)
+        };
+    // SAFETY: forwarded contract (`n_values` readable values behind `values`).
+    let (call, slots) = (
+        (function, true, expected),
+        (|| unsafe { slice(values, n_values) }, n_values),
+    );
+    // SAFETY: forwarded contract.
+    unsafe { with_elements(fmu, c, call, (vr, nvr), slots, write_from) }
 }
 
 /// The typed fmi3Get* and fmi3Set*: each [`get_values`] or [`set_values`] for one type,
