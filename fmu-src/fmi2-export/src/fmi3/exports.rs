@@ -9,6 +9,12 @@ use super::ffi::{
     Boolean, FMI3_FALSE, FMI3_TRUE, Float64, FmiString, FmuState, Instance as C,
     InstanceEnvironment, Int32, LogMessageCallback, Status as CStatus, ValueReference,
 };
+pub use super::model_exchange::{
+    completed_integrator_step, enter_continuous_time_mode, enter_event_mode, get_continuous_states,
+    get_derivatives, get_directional_derivative, get_event_indicators,
+    get_nominals_of_continuous_states, get_number_of_continuous_states,
+    get_number_of_event_indicators, set_continuous_states, set_time, update_discrete_states,
+};
 use super::{Interface, Resolved};
 use crate::exports::{
     self as x, FrontEnd, StaticFmu, catch_panic, install_panic_hook, null_argument, refuse, slice,
@@ -41,7 +47,7 @@ fn logger(
 
 /// # Safety
 /// Runs a function body on the FMI 3.0 instance behind `c`; `c` as an importer passes it.
-unsafe fn with_instance<M: Model>(
+pub(super) unsafe fn with_instance<M: Model>(
     fmu: &StaticFmu<M>,
     c: C,
     function: &'static str,
@@ -72,6 +78,83 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     environment: InstanceEnvironment,
     log_message: LogMessageCallback,
 ) -> C {
+    let refusal = if event_mode_used != FMI3_FALSE {
+        Some("eventModeUsed = true, but this FMU has no Event Mode (hasEventMode=\"false\"): instantiate it with eventModeUsed = false".to_owned())
+    } else if n_required_intermediate_variables != 0 {
+        Some(format!(
+            "{n_required_intermediate_variables} requiredIntermediateVariables, but this FMU provides no intermediate updates \
+             (providesIntermediateUpdate=\"false\"): pass none"
+        ))
+    } else {
+        None
+    };
+    const FUNCTION: &str = "fmi3InstantiateCoSimulation";
+    let (strings, logging) = ((name, token), (logging_on, (environment, log_message)));
+    // SAFETY: forwarded contract.
+    unsafe { instantiate(fmu, FUNCTION, strings, logging, refusal, false) }
+}
+
+/// The interface types instantiated by a function of their own besides Co-Simulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OtherInterface {
+    ModelExchange,
+    ScheduledExecution,
+}
+
+/// `fmi3InstantiateModelExchange` (refused for a model without Model Exchange) and
+/// `fmi3InstantiateScheduledExecution` (always refused).
+///
+/// # Safety
+/// Arguments as the function receives them from an importer.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_interface<M: Model>(
+    fmu: &'static StaticFmu<M>,
+    interface: OtherInterface,
+    name: FmiString,
+    token: FmiString,
+    _resource_path: FmiString,
+    _visible: Boolean,
+    logging_on: Boolean,
+    environment: InstanceEnvironment,
+    log_message: LogMessageCallback,
+) -> C {
+    let (function, interface_name) = match interface {
+        OtherInterface::ModelExchange => ("fmi3InstantiateModelExchange", "Model Exchange"),
+        OtherInterface::ScheduledExecution => {
+            ("fmi3InstantiateScheduledExecution", "Scheduled Execution")
+        }
+    };
+    if interface == OtherInterface::ScheduledExecution || M::MODEL_EXCHANGE.is_none() {
+        // SAFETY: forwarded contract.
+        return unsafe {
+            instantiate_other::<M>(
+                function,
+                interface_name,
+                name,
+                logging_on,
+                environment,
+                log_message,
+            )
+        };
+    }
+    let (strings, logging) = ((name, token), (logging_on, (environment, log_message)));
+    // SAFETY: forwarded contract.
+    unsafe { instantiate(fmu, function, strings, logging, None, true) }
+}
+
+/// A new instance, or NULL with a log line: for an unusable name, the interface type's
+/// `refusal`, or an instantiation token of another build.
+///
+/// # Safety
+/// `name` and `token` NULL or NUL-terminated.
+unsafe fn instantiate<M: Model>(
+    fmu: &'static StaticFmu<M>,
+    function: &'static str,
+    (name, token): (FmiString, FmiString),
+    (logging_on, (environment, log_message)): (Boolean, (InstanceEnvironment, LogMessageCallback)),
+    refusal: Option<String>,
+    model_exchange: bool,
+) -> C {
     install_panic_hook();
     // SAFETY: the importer passes NUL-terminated strings or NULL.
     let (name_text, token_text) = unsafe { (string(name), string(token)) };
@@ -81,7 +164,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             logger(log_message, environment, text, logging_on).log(
                 Status::Error,
                 Category::StatusError,
-                &format!("fmi3InstantiateCoSimulation: {message}"),
+                &format!("{function}: {message}"),
             );
             std::ptr::null_mut()
         };
@@ -91,20 +174,8 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 "instanceName must be a non-empty UTF-8 string".to_owned(),
             );
         };
-        if event_mode_used != FMI3_FALSE {
-            return refuse(
-                name,
-                "eventModeUsed = true, but this FMU has no Event Mode (hasEventMode=\"false\"): instantiate it with eventModeUsed = false".to_owned(),
-            );
-        }
-        if n_required_intermediate_variables != 0 {
-            return refuse(
-                name,
-                format!(
-                    "{n_required_intermediate_variables} requiredIntermediateVariables, but this FMU provides no intermediate updates \
-                     (providesIntermediateUpdate=\"false\"): pass none"
-                ),
-            );
+        if let Some(message) = refusal {
+            return refuse(name, message);
         }
         let fmu: &'static crate::exports::Fmu<M> = fmu;
         let expected = fmu.fmi3.token.as_str();
@@ -121,22 +192,23 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 );
             }
         }
-        let instance = Box::new(Instance::new(
+        let mut instance = Box::new(Instance::new(
             &fmu.table,
             expected,
             logger(log_message, environment, name, logging_on),
         ));
-        instance.trace(|| {
-            format!("fmi3InstantiateCoSimulation(instanceName={name:?}, loggingOn={logging_on})")
-        });
+        if model_exchange {
+            instance.set_model_exchange();
+        }
+        instance.trace(|| format!("{function}(instanceName={name:?}, loggingOn={logging_on})"));
         crate::unload::instance_created();
         Box::into_raw(instance) as C
     });
     outcome.unwrap_or(std::ptr::null_mut())
 }
 
-/// `fmi3InstantiateModelExchange` and `fmi3InstantiateScheduledExecution`: refused with a
-/// log line through the importer's callback.
+/// `fmi3InstantiateScheduledExecution`, and `fmi3InstantiateModelExchange` of a model
+/// without Model Exchange: refused with a log line through the importer's callback.
 ///
 /// # Safety
 /// `name` NULL or NUL-terminated.
@@ -150,13 +222,20 @@ pub unsafe fn instantiate_other<M: Model>(
 ) -> C {
     // SAFETY: the importer passes a NUL-terminated string or NULL.
     let name = unsafe { string(name) }.unwrap_or("");
+    let (offered, how) = if M::MODEL_EXCHANGE.is_some() {
+        (
+            "Co-Simulation and Model Exchange",
+            "fmi3InstantiateCoSimulation or fmi3InstantiateModelExchange",
+        )
+    } else {
+        ("Co-Simulation", "fmi3InstantiateCoSimulation")
+    };
     let _ = catch_panic(|| {
         logger(log_message, environment, name, logging_on != FMI3_FALSE).log(
             Status::Error,
             Category::StatusError,
             &format!(
-                "{function}: {} is an FMI 3.0 Co-Simulation FMU only, not {interface}: instantiate it with \
-                 fmi3InstantiateCoSimulation",
+                "{function}: {} is an FMI 3.0 {offered} FMU only, not {interface}: instantiate it with {how}",
                 M::INFO.model_identifier
             ),
         );
@@ -253,12 +332,12 @@ pub unsafe fn unsupported<M: Model>(
 /// The table entries behind FMI 3.0 value references of type `expected`, `None` for `time`.
 /// `Err` when a reference is unknown or of another type, when `time` is written, or when
 /// `n_values` is not the references' total element count.
-fn expand<M: Model>(
+pub(super) fn expand<M: Model>(
     interface: &Interface,
     function: &str,
     value_references: &[ValueReference],
     expected: BaseType,
-    n_values: usize,
+    (length_name, n_values): (&str, usize),
     writing: bool,
 ) -> Result<Vec<Option<u32>>, String> {
     let mut elements = Vec::with_capacity(n_values);
@@ -298,7 +377,7 @@ fn expand<M: Model>(
     }
     if elements.len() != n_values {
         return Err(format!(
-            "nValues = {n_values}, but the {} value references name {} values (an array counts all of its elements)",
+            "{length_name} = {n_values}, but the {} value references name {} values (an array counts all of its elements)",
             value_references.len(),
             elements.len()
         ));
@@ -307,41 +386,55 @@ fn expand<M: Model>(
 }
 
 /// The state check of a value function, before its arguments are looked at (as in FMI 2.0).
-fn state_allows<M: Model>(instance: &mut Instance<M>, function: &str, mask: Mask) -> Status {
+pub(super) fn state_allows<M: Model>(
+    instance: &mut Instance<M>,
+    function: &str,
+    mask: Mask,
+) -> Status {
     instance.call(function, mask, |_| Ok(Status::Ok))
 }
 
-/// What every fmi3Get* and fmi3Set* checks first, in this order: the state, the value
-/// references, the values (sliced by the caller) and the table entries the references name.
-#[allow(clippy::too_many_arguments)]
-fn checked_elements<M: Model, V>(
+/// Runs `body` on the instance after what every fmi3Get* and fmi3Set* (`function`, writing or
+/// not, of type `expected`) checks first, in this order: the state, the value references, the values (`values` slices them) and the table
+/// entries the references name. `body` gets those entries (`None` for `time`), the table
+/// value references among them and the values.
+///
+/// # Safety
+/// `c` as an importer passes it, `nvr` value references behind `vr`.
+unsafe fn with_elements<M: Model, V>(
     fmu: &StaticFmu<M>,
-    instance: &mut Instance<M>,
-    function: &'static str,
-    writing: bool,
-    expected: BaseType,
-    vr: Result<&[ValueReference], ()>,
-    nvr: usize,
-    values: Result<V, ()>,
-    n_values: usize,
-) -> Result<(Vec<Option<u32>>, V), Status> {
+    c: C,
+    (function, writing, expected): (&'static str, bool, BaseType),
+    (vr, nvr): (*const ValueReference, usize),
+    (values, n_values): (impl FnOnce() -> Result<V, ()>, usize),
+    body: impl FnOnce(&mut Instance<M>, &[Option<u32>], &[u32], V) -> Status,
+) -> CStatus {
     let mask = if writing {
         masks::SET_VALUES
     } else {
         masks::GET_VALUES
     };
-    if state_allows(instance, function, mask) != Status::Ok {
-        return Err(Status::Error);
-    }
-    let Ok(vr) = vr else {
-        return Err(null_argument(instance, function, "valueReferences", nvr));
-    };
-    let Ok(values) = values else {
-        return Err(null_argument(instance, function, "values", n_values));
-    };
-    match expand::<M>(&fmu.fmi3, function, vr, expected, n_values, writing) {
-        Ok(elements) => Ok((elements, values)),
-        Err(message) => Err(refuse(instance, function, &message)),
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance(fmu, c, function, |instance| {
+            if state_allows(instance, function, mask) != Status::Ok {
+                return Status::Error;
+            }
+            let Ok(vr) = slice(vr, nvr) else {
+                return null_argument(instance, function, "valueReferences", nvr);
+            };
+            let Ok(values) = values() else {
+                return null_argument(instance, function, "values", n_values);
+            };
+            let length = ("nValues", n_values);
+            match expand::<M>(&fmu.fmi3, function, vr, expected, length, writing) {
+                Ok(elements) => {
+                    let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
+                    body(instance, &elements, &table_vrs, values)
+                }
+                Err(message) => refuse(instance, function, &message),
+            }
+        })
     }
 }
 
@@ -363,42 +456,34 @@ unsafe fn get_values<M: Model, T: Copy + Default, U>(
     read: impl Fn(&mut Instance<M>, &[u32], &mut [T]) -> Status,
     convert: impl Fn(T) -> U,
 ) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, function, |instance| {
-            let (elements, values) = match checked_elements(
-                fmu,
-                instance,
-                function,
-                false,
-                expected,
-                slice(vr, nvr),
-                nvr,
-                slice_mut(values, n_values),
-                n_values,
-            ) {
-                Ok(checked) => checked,
-                Err(status) => return status,
+    let read_into = |instance: &mut Instance<M>,
+                     elements: &[Option<u32>],
+                     table_vrs: &[u32],
+                     values: &mut [U]| {
+        let mut read_values = vec![T::default(); table_vrs.len()];
+        let result = read(instance, table_vrs, &mut read_values);
+        if result > Status::Warning {
+            return result;
+        }
+        let mut read_values = read_values.into_iter();
+        for (element, value) in elements.iter().zip(values.iter_mut()) {
+            *value = match element {
+                None => time(instance.time()),
+                Some(_) => convert(read_values.next().expect("one value per table entry")),
             };
-            let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
-            let mut read_values = vec![T::default(); table_vrs.len()];
-            let result = read(instance, &table_vrs, &mut read_values);
-            if result > Status::Warning {
-                return result;
-            }
-            let mut read_values = read_values.into_iter();
-            for (element, value) in elements.iter().zip(values.iter_mut()) {
-                *value = match element {
-                    None => time(instance.time()),
-                    Some(_) => convert(read_values.next().expect("one value per table entry")),
-                };
-            }
-            result
-        })
-    }
+        }
+        result
+    };
+    // SAFETY: forwarded contract (`n_values` writable values behind `values`).
+    let (call, slots) = (
+        (function, false, expected),
+        (|| unsafe { slice_mut(values, n_values) }, n_values),
+    );
+    // SAFETY: forwarded contract.
+    unsafe { with_elements(fmu, c, call, (vr, nvr), slots, read_into) }
 }
 
-/// Writes values of one type; `check` refuses a C value before anything is written.
+/// Writes values of one type; `convert` refuses a C value before anything is written.
 ///
 /// # Safety
 /// Arguments as an importer passes them.
@@ -415,24 +500,8 @@ unsafe fn set_values<M: Model, T: Copy, U: Copy>(
     convert: impl Fn(usize, U) -> Result<T, String>,
     write: impl Fn(&mut Instance<M>, &[u32], &[T]) -> Status,
 ) -> CStatus {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance(fmu, c, function, |instance| {
-            let (elements, values) = match checked_elements(
-                fmu,
-                instance,
-                function,
-                true,
-                expected,
-                slice(vr, nvr),
-                nvr,
-                slice(values, n_values),
-                n_values,
-            ) {
-                Ok(checked) => checked,
-                Err(status) => return status,
-            };
-            let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
+    let write_from =
+        |instance: &mut Instance<M>, _: &[Option<u32>], table_vrs: &[u32], values: &[U]| {
             let mut converted = Vec::with_capacity(values.len());
             for (i, &value) in values.iter().enumerate() {
                 match convert(i, value) {
@@ -440,9 +509,15 @@ unsafe fn set_values<M: Model, T: Copy, U: Copy>(
                     Err(message) => return refuse(instance, function, &message),
                 }
             }
-            write(instance, &table_vrs, &converted)
-        })
-    }
+            write(instance, table_vrs, &converted)
+        };
+    // SAFETY: forwarded contract (`n_values` readable values behind `values`).
+    let (call, slots) = (
+        (function, true, expected),
+        (|| unsafe { slice(values, n_values) }, n_values),
+    );
+    // SAFETY: forwarded contract.
+    unsafe { with_elements(fmu, c, call, (vr, nvr), slots, write_from) }
 }
 
 /// The typed fmi3Get* and fmi3Set*: each [`get_values`] or [`set_values`] for one type,
