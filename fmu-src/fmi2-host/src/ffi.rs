@@ -167,3 +167,24 @@ pub type GetRealStatusFn = unsafe extern "C" fn(Component, c_int, *mut Real) -> 
 pub type GetIntegerStatusFn = unsafe extern "C" fn(Component, c_int, *mut Integer) -> RawStatus;
 pub type GetBooleanStatusFn = unsafe extern "C" fn(Component, c_int, *mut Boolean) -> RawStatus;
 pub type GetStringStatusFn = unsafe extern "C" fn(Component, c_int, *mut FmiString) -> RawStatus;
+
+/// `fmi2EventInfo`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: Boolean,
+    pub terminate_simulation: Boolean,
+    pub nominals_of_continuous_states_changed: Boolean,
+    pub values_of_continuous_states_changed: Boolean,
+    pub next_event_time_defined: Boolean,
+    pub next_event_time: Real,
+}
+
+pub type NewDiscreteStatesFn = unsafe extern "C" fn(Component, *mut EventInfo) -> RawStatus;
+pub type CompletedIntegratorStepFn =
+    unsafe extern "C" fn(Component, Boolean, *mut Boolean, *mut Boolean) -> RawStatus;
+pub type SetTimeFn = unsafe extern "C" fn(Component, Real) -> RawStatus;
+pub type SetContinuousStatesFn = unsafe extern "C" fn(Component, *const Real, usize) -> RawStatus;
+/// `fmi2GetEventIndicators`, `fmi2GetContinuousStates`, `fmi2GetDerivatives`,
+/// `fmi2GetNominalsOfContinuousStates`.
+pub type GetVectorFn = unsafe extern "C" fn(Component, *mut Real, usize) -> RawStatus;

@@ -14,6 +14,7 @@
 
 pub mod calls;
 pub mod ffi;
+pub mod fmi3;
 pub mod fmu;
 pub mod fuzz;
 pub mod instance;

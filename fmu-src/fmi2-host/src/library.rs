@@ -16,26 +16,25 @@ pub enum LoadMode {
     Global,
 }
 
-/// Declares [`Functions`], [`FUNCTION_NAMES`] and `Functions::resolve` from one list of
-/// field, C type and symbol.
+/// Declares a struct of raw C function pointers, the array of their C names (in field order)
+/// and `resolve`, from one list of field, C type and symbol.
 macro_rules! fmi2_functions {
-    ($($field:ident: $type:ty = $name:literal,)*) => {
-        /// The FMI 2.0 CS functions of one loaded binary, as raw C function pointers. They are
-        /// valid while the [`Library`] that holds them is alive; calling them is `unsafe` and
-        /// nothing stops a caller from passing NULLs, wrong states or random arguments: that is
-        /// the point.
+    ($(#[$doc:meta])* $struct:ident, $names:ident: [$count:literal] {
+        $($field:ident: $type:ty = $name:literal,)*
+    }) => {
+        $(#[$doc])*
         #[derive(Clone, Copy)]
-        pub struct Functions {
+        pub struct $struct {
             $(pub $field: $type,)*
         }
 
-        /// The names of the 34 functions, in the order of [`Functions`].
-        pub const FUNCTION_NAMES: [&str; 34] = [$($name,)*];
+        /// The C names of the functions, in field order.
+        pub const $names: [&str; $count] = [$($name,)*];
 
-        impl Functions {
+        impl $struct {
             /// Resolves every function of `library`.
-            fn resolve(library: &UnixLibrary, path: &Path) -> Result<Functions, String> {
-                Ok(Functions {
+            fn resolve(library: &UnixLibrary, path: &Path) -> Result<$struct, String> {
+                Ok($struct {
                     $(
                         // SAFETY: the field's type is the FMI 2.0 C type of that function.
                         $field: unsafe { resolve(library, path, $name)? },
@@ -47,6 +46,11 @@ macro_rules! fmi2_functions {
 }
 
 fmi2_functions! {
+    /// The FMI 2.0 CS functions of one loaded binary, as raw C function pointers. They are
+    /// valid while the [`Library`] that holds them is alive; calling them is `unsafe` and
+    /// nothing stops a caller from passing NULLs, wrong states or random arguments: that is
+    /// the point.
+    Functions, FUNCTION_NAMES: [34] {
     get_types_platform: GetTypesPlatformFn = "fmi2GetTypesPlatform",
     get_version: GetVersionFn = "fmi2GetVersion",
     set_debug_logging: SetDebugLoggingFn = "fmi2SetDebugLogging",
@@ -81,29 +85,33 @@ fmi2_functions! {
     get_integer_status: GetIntegerStatusFn = "fmi2GetIntegerStatus",
     get_boolean_status: GetBooleanStatusFn = "fmi2GetBooleanStatus",
     get_string_status: GetStringStatusFn = "fmi2GetStringStatus",
-}
+}}
 
-/// The 10 functions of the FMI 2.0 Model Exchange part of the API (fmi2Functions.h), which
-/// every binary of the export layer exports too (one C API per binary); only a model that
-/// declares `<ModelExchange>` accepts them.
-pub const MODEL_EXCHANGE_FUNCTION_NAMES: [&str; 10] = [
-    "fmi2EnterEventMode",
-    "fmi2NewDiscreteStates",
-    "fmi2EnterContinuousTimeMode",
-    "fmi2CompletedIntegratorStep",
-    "fmi2SetTime",
-    "fmi2SetContinuousStates",
-    "fmi2GetEventIndicators",
-    "fmi2GetContinuousStates",
-    "fmi2GetDerivatives",
-    "fmi2GetNominalsOfContinuousStates",
-];
+fmi2_functions! {
+    /// The 10 functions of the FMI 2.0 Model Exchange part of the API (fmi2Functions.h), which
+    /// every binary of the export layer exports too (one C API per binary); only a model that
+    /// declares `<ModelExchange>` accepts them. `fmi2GetDirectionalDerivative` is among the
+    /// 34 of [`Functions`].
+    ModelExchangeFunctions, MODEL_EXCHANGE_FUNCTION_NAMES: [10] {
+    enter_event_mode: ComponentFn = "fmi2EnterEventMode",
+    new_discrete_states: NewDiscreteStatesFn = "fmi2NewDiscreteStates",
+    enter_continuous_time_mode: ComponentFn = "fmi2EnterContinuousTimeMode",
+    completed_integrator_step: CompletedIntegratorStepFn = "fmi2CompletedIntegratorStep",
+    set_time: SetTimeFn = "fmi2SetTime",
+    set_continuous_states: SetContinuousStatesFn = "fmi2SetContinuousStates",
+    get_event_indicators: GetVectorFn = "fmi2GetEventIndicators",
+    get_continuous_states: GetVectorFn = "fmi2GetContinuousStates",
+    get_derivatives: GetVectorFn = "fmi2GetDerivatives",
+    get_nominals_of_continuous_states: GetVectorFn = "fmi2GetNominalsOfContinuousStates",
+}}
 
 /// A loaded FMU binary.
 pub struct Library {
     pub path: PathBuf,
     pub mode: LoadMode,
     pub f: Functions,
+    /// The Model Exchange functions, `None` for a binary without them (a C test fixture).
+    pub me: Option<ModelExchangeFunctions>,
     // Declared last: dropped after `f`, whose pointers point into it.
     _library: UnixLibrary,
 }
@@ -135,10 +143,12 @@ impl Library {
         let library = unsafe { UnixLibrary::open(Some(OsStr::new(path)), flags) }
             .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
         let f = Functions::resolve(&library, path)?;
+        let me = ModelExchangeFunctions::resolve(&library, path).ok();
         Ok(Library {
             path: path.to_owned(),
             mode,
             f,
+            me,
             _library: library,
         })
     }

@@ -136,6 +136,14 @@ impl LogSink {
         )
     }
 
+    /// Adds a line (for the FMI 3.0 callback, which needs no C).
+    pub fn push(&self, line: LogLine) {
+        self.lines
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .push(line);
+    }
+
     /// Whether any line is buffered, without taking them.
     pub fn is_empty(&self) -> bool {
         self.lines

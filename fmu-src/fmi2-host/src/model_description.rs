@@ -79,6 +79,11 @@ pub struct ModelDescription {
     pub provides_directional_derivative: bool,
     /// The value references of the continuous states (the `derivative` attributes' targets).
     pub states: Vec<u32>,
+    /// The value references of the state derivatives (the variables with a `derivative`
+    /// attribute), in the order of `states`.
+    pub derivatives: Vec<u32>,
+    /// `numberOfEventIndicators`.
+    pub event_indicators: usize,
 }
 
 fn attribute<'a>(node: roxmltree::Node<'a, '_>, name: &str) -> Result<&'a str, String> {
@@ -107,6 +112,7 @@ impl ModelDescription {
             .and_then(|s| s.parse().ok());
         let mut variables = Vec::new();
         let mut derivative_of: Vec<usize> = Vec::new();
+        let mut derivatives = Vec::new();
         let model_variables = root
             .children()
             .find(|n| n.has_tag_name("ModelVariables"))
@@ -147,6 +153,7 @@ impl ModelDescription {
             });
             let number = |a: &str| type_node.attribute(a).and_then(|s| s.parse().ok());
             if let Some(index) = type_node.attribute("derivative") {
+                derivatives.push(value_reference);
                 derivative_of.push(
                     index
                         .parse()
@@ -183,6 +190,11 @@ impl ModelDescription {
                         .ok_or_else(|| format!("derivative=\"{index}\" names no ScalarVariable"))
                 })
                 .collect::<Result<_, _>>()?,
+            derivatives,
+            event_indicators: root
+                .attribute("numberOfEventIndicators")
+                .and_then(|n| n.parse().ok())
+                .unwrap_or(0),
             variables,
         })
     }

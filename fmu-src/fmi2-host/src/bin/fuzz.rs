@@ -1,10 +1,15 @@
 //! The long fuzz run: random FMI call sequences through the real C ABI of each built FMU,
-//! checked against the model of the FMI 2.0 state machine (see `fmi2_host::fuzz`).
+//! checked against the model of the FMI 2.0 state machine (see `fmi2_host::fuzz`) and the
+//! table of the FMI 3.0 CS and Model Exchange ones (`fmi2_host::fuzz::machine`).
 //!
 //! ```text
 //! cargo run --release -p fmi2-host --bin fuzz -- --calls 1000000 [--seed S] [--fmu Id]... [--jobs N]
+//!     [--interface fmi2cs|fmi3cs|fmi2me]... [--interface-calls N]
 //! ```
-//! Each FMU is fuzzed with `--calls` calls from seed `S` (another FMU supplies the foreign
+//! Each FMU is fuzzed with `--calls` calls of FMI 2.0 CS from seed `S` and, one after the
+//! other on the same thread, `--interface-calls` (default: `--calls`) of FMI 3.0 CS and of
+//! FMI 2.0 ME (which every FMU but the plant must refuse); `--interface` picks some of the
+//! three (default all). Another FMU supplies the foreign
 //! component and foreign serialized states), FMUs in parallel on `--jobs` threads (default:
 //! the available cores). A watchdog reports a hang when one call has not returned after
 //! `--hang-seconds` (default 60) and aborts. Exit status 0 only if every FMU passed.
@@ -14,8 +19,10 @@ use std::sync::Arc;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
+use fmi2_host::FMU_IDS;
+use fmi2_host::fmi3::Fmu3;
+use fmi2_host::fuzz::machine::Interface;
 use fmi2_host::fuzz::{self, FuzzConfig, Progress};
-use fmi2_host::{FMU_IDS, Fmu};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -27,6 +34,9 @@ fn main() -> ExitCode {
     let mut jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut hang_seconds = 60u64;
     let mut print_trace = false;
+    let mut fmi2_co_simulation = false;
+    let mut interfaces: Vec<Interface> = Vec::new();
+    let mut interface_calls: Option<u64> = None;
     let mut i = 0;
     while i < args.len() {
         let value = args.get(i + 1).cloned().unwrap_or_default();
@@ -47,6 +57,16 @@ fn main() -> ExitCode {
             "--jobs" => jobs = number().max(1) as usize,
             "--hang-seconds" => hang_seconds = number(),
             "--fmu" => ids.push(value.clone()),
+            "--interface-calls" => interface_calls = Some(number()),
+            "--interface" => match value.as_str() {
+                "fmi2cs" => fmi2_co_simulation = true,
+                "fmi3cs" => interfaces.push(Interface::Fmi3CoSimulation),
+                "fmi2me" => interfaces.push(Interface::Fmi2ModelExchange),
+                other => {
+                    eprintln!("fuzz: --interface {other:?}: fmi2cs, fmi3cs or fmi2me");
+                    return ExitCode::from(2);
+                }
+            },
             other => {
                 eprintln!(
                     "fuzz: unknown argument {other:?}\nusage: fuzz [--calls N] [--seed S] [--fmu Id]... [--jobs N] [--hang-seconds S] [--print-trace]"
@@ -56,15 +76,21 @@ fn main() -> ExitCode {
         }
         i += 2;
     }
+    if !fmi2_co_simulation && interfaces.is_empty() {
+        fmi2_co_simulation = true;
+        interfaces = vec![Interface::Fmi3CoSimulation, Interface::Fmi2ModelExchange];
+    }
+    let mut interface_config = config.clone();
+    interface_config.calls = interface_calls.unwrap_or(config.calls);
     if ids.is_empty() {
         ids = FMU_IDS.iter().map(|s| (*s).to_owned()).collect();
     }
-    let fmus: Vec<(Arc<Fmu>, Arc<Fmu>)> = match ids
+    let fmus: Vec<(Arc<Fmu3>, Arc<Fmu3>)> = match ids
         .iter()
         .map(|id| {
             let k = FMU_IDS.iter().position(|f| f == id).unwrap_or(0);
             let foreign = FMU_IDS[(k + 1) % FMU_IDS.len()];
-            Ok((Fmu::load(id)?, Fmu::load(foreign)?))
+            Ok((Fmu3::load(id)?, Fmu3::load(foreign)?))
         })
         .collect::<Result<Vec<_>, String>>()
     {
@@ -75,12 +101,25 @@ fn main() -> ExitCode {
         }
     };
     println!(
-        "fuzzing {} FMU(s), {} calls each, seed {}, {} thread(s)",
+        "fuzzing {} FMU(s), seed {}, {} thread(s): {} calls each of {}",
         fmus.len(),
-        config.calls,
         config.seed,
-        jobs
+        jobs,
+        config.calls,
+        if fmi2_co_simulation {
+            "FMI 2.0 CS"
+        } else {
+            "nothing"
+        },
     );
+    if !interfaces.is_empty() {
+        let names: Vec<&str> = interfaces.iter().map(|i| i.name()).collect();
+        println!(
+            "  and {} calls each of {}",
+            interface_config.calls,
+            names.join(", ")
+        );
+    }
     let started = Instant::now();
     let mut failed = false;
     for chunk in fmus.chunks(jobs) {
@@ -89,10 +128,12 @@ fn main() -> ExitCode {
                 .iter()
                 .map(|(target, foreign)| {
                     let config = config.clone();
+                    let interface_config = interface_config.clone();
+                    let interfaces = interfaces.clone();
                     scope.spawn(move || {
                         let progress = Arc::new(Progress::default());
                         let watched = progress.clone();
-                        let id = target.id.clone();
+                        let id = target.id().to_owned();
                         let done = Arc::new(std::sync::atomic::AtomicBool::new(false));
                         let finished = done.clone();
                         let watchdog = std::thread::spawn(move || {
@@ -114,10 +155,27 @@ fn main() -> ExitCode {
                             }
                         });
                         let t0 = Instant::now();
-                        let result = fuzz::run(target, foreign, &config, Some(&progress));
+                        let result = if fmi2_co_simulation {
+                            Some(fuzz::run(&target.fmi2, &foreign.fmi2, &config, Some(&progress)))
+                        } else {
+                            None
+                        };
+                        let elapsed = t0.elapsed();
+                        let mut others = Vec::new();
+                        for &interface in &interfaces {
+                            let t1 = Instant::now();
+                            let stats = fuzz::run_interface(
+                                interface,
+                                target,
+                                foreign,
+                                &interface_config,
+                                Some(&progress),
+                            );
+                            others.push((stats, t1.elapsed()));
+                        }
                         done.store(true, Ordering::Relaxed);
                         let _ = watchdog.join();
-                        (target.id.clone(), result, t0.elapsed())
+                        (target.id().to_owned(), result, elapsed, others)
                     })
                 })
                 .collect();
@@ -126,9 +184,23 @@ fn main() -> ExitCode {
                 .map(|h| h.join().expect("a fuzz thread panicked"))
                 .collect()
         });
-        for (id, result, elapsed) in results {
+        for (id, result, elapsed, others) in results {
+            for (outcome, elapsed) in others {
+                match outcome {
+                    Ok(stats) => println!(
+                        "{id}: PASS in {:.1} s ({:.0} calls/s): {stats}",
+                        elapsed.as_secs_f64(),
+                        stats.calls as f64 / elapsed.as_secs_f64()
+                    ),
+                    Err(failure) => {
+                        failed = true;
+                        println!("{id}: FAIL\n{failure}");
+                    }
+                }
+            }
             match result {
-                Ok(stats) => {
+                None => {}
+                Some(Ok(stats)) => {
                     println!(
                         "{id}: PASS in {:.1} s ({:.0} calls/s): {stats}",
                         elapsed.as_secs_f64(),
@@ -140,7 +212,7 @@ fn main() -> ExitCode {
                         }
                     }
                 }
-                Err(failure) => {
+                Some(Err(failure)) => {
                     failed = true;
                     println!("{id}: FAIL\n{failure}");
                 }

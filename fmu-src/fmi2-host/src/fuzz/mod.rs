@@ -28,7 +28,9 @@
 
 mod arguments;
 mod fmu_state;
+mod interfaces;
 mod life_cycle;
+pub mod machine;
 mod model;
 mod oracle;
 mod report;
@@ -47,6 +49,7 @@ use crate::log::LogSink;
 use crate::model_description::{BaseType, Causality, ScalarVariable};
 use crate::prng::Rng;
 
+pub use interfaces::{InterfaceStats, run_interface};
 use model::{Blob, BlobKind, Live, Snap};
 pub use model::{Function, Phase, allowed, is_close};
 pub use report::{FuzzConfig, FuzzFailure, FuzzStats, Progress, per_function_table};

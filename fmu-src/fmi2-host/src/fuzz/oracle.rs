@@ -8,7 +8,7 @@ use super::model::*;
 use crate::ffi::*;
 use crate::log::LogLine;
 
-const PANIC_TEXT: &str = "a Rust panic, caught at the FMI boundary";
+pub(super) const PANIC_TEXT: &str = "a Rust panic, caught at the FMI boundary";
 
 impl Fuzzer<'_> {
     /// Checks a returned status and the log lines of the call against the prediction.
