@@ -42,12 +42,14 @@ pub fn other(fmu: &Fmu) -> Arc<Fmu> {
     self::fmu(FMU_IDS[(k + 1) % FMU_IDS.len()])
 }
 
-/// Whether the call's lines include an fmi2Error line that contains every fragment.
+/// Whether the call's lines include an fmi2Error line that contains every fragment (an FMI
+/// 2.0 line formatted with `"%s"`, or an FMI 3.0 line, which has no format or name).
 pub fn has_error(lines: &[LogLine], fragments: &[&str]) -> bool {
     lines.iter().any(|l| {
         l.status == Status::Error as c_int
             && l.category() == "logStatusError"
-            && l.format.as_deref() == Some("%s")
+            && (l.format.as_deref() == Some("%s")
+                || (l.format.is_none() && l.instance_name.is_none()))
             && fragments.iter().all(|f| l.text().contains(f))
     })
 }

@@ -9,6 +9,7 @@
 
 mod arguments;
 mod fmu_states;
+mod interfaces;
 mod values;
 
 use std::ptr;
