@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Runs the FMI-level tests of fmi2-host (tests/*.rs: the misuse matrix, the short fuzz run,
+# Runs the FMI-level tests of fmi2-host (tests/*.rs: the misuse matrix with its FMI 3.0 CS
+# and FMI 2.0 ME rows, the short fuzz runs of FMI 2.0 CS, FMI 3.0 CS and FMI 2.0 ME,
 # 10^4 instantiate/free cycles per FMU, full simulations, threads, several binaries loaded
 # together, rollback, determinism, regressions) under valgrind memcheck, with the FMUs'
 # shared objects loaded into the test processes. Fails on any memcheck error and on any
 # definitely lost byte (--error-exitcode, --errors-for-leak-kinds=definite).
 #
 # Under valgrind the tests set FMI2_HOST_UNDER_VALGRIND=1 and shorten what is long natively:
-# 20,000 fuzz calls per FMU (instead of 3 x 60,000), 2,000-step closed loops, 40 steps per
+# 20,000 FMI 2.0 CS fuzz calls per FMU (instead of 3 x 60,000), 5,000 FMI 3.0 CS and
+# FMI 2.0 ME calls (instead of 60,000), 2,000-step closed loops, 40 steps per
 # instance in the 64-instance thread test, 50 steps in the cross-process determinism runs.
 # The 10^4 instantiate/free cycles per FMU are the same as natively. About a minute on
 # 2 cores. First it checks that memcheck catches a planted leak (an instance never freed),
@@ -43,7 +45,7 @@ for line in sys.stdin:
         print(m["target"]["name"] + " " + m["executable"])
 '
 )
-if [[ ${#tests[@]} -lt 9 ]]; then
+if [[ ${#tests[@]} -lt 10 ]]; then
     echo "valgrind.sh: expected the fmi2-host test executables, found: ${tests[*]:-none}" >&2
     exit 2
 fi

@@ -94,15 +94,6 @@ impl Description {
     pub fn variable(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
     }
-
-    /// One past the largest value reference.
-    pub fn vr_end(&self) -> u32 {
-        self.variables
-            .iter()
-            .map(|v| v.value_reference + 1)
-            .max()
-            .unwrap_or(0)
-    }
 }
 
 /// The FMI 3.0 modelDescription of `id`, as `build-fmus.sh` writes it.

@@ -30,17 +30,20 @@ fn fuzz_one(id: &str, interface: Interface) {
         return;
     }
     let reached = |s: State| stats.per_state[s as usize] > 0;
+    let assert_reached = |states: &[State]| {
+        for &s in states {
+            assert!(reached(s), "{id}: no {} call in {s:?}", interface.name());
+        }
+    };
     let plant = target.fmi2.description.model_exchange;
     match interface {
         Interface::Fmi3CoSimulation => {
-            for s in [
+            assert_reached(&[
                 State::Instantiated,
                 State::InitializationMode,
                 State::StepMode,
                 State::Terminated,
-            ] {
-                assert!(reached(s), "{id}: no FMI 3.0 call in {s:?}");
-            }
+            ]);
             assert!(stats.states_restored > 0 && stats.deserialized > 0);
             assert!(stats.refused_instantiations > 0 && stats.instances > 0);
             if plant {
@@ -51,15 +54,13 @@ fn fuzz_one(id: &str, interface: Interface) {
             }
         }
         _ if plant => {
-            for s in [
+            assert_reached(&[
                 State::Instantiated,
                 State::InitializationMode,
                 State::EventMode,
                 State::ContinuousTimeMode,
                 State::Terminated,
-            ] {
-                assert!(reached(s), "{id}: no Model Exchange call in {s:?}");
-            }
+            ]);
             assert!(stats.states_restored > 0 && stats.deserialized > 0);
         }
         _ => {

@@ -204,7 +204,7 @@ fn fmi3_array_arguments_are_checked() {
             &i.sink.take(),
             &["fmi3GetInt32: value reference 0 is time, of type Float64"],
         );
-        let unknown = [fmu.description.vr_end() + 3];
+        let unknown = [fmu.fmi2.description.vr_end() + 3];
         // SAFETY: as above.
         let raw = unsafe { b.fmi3GetFloat64(i.raw, unknown.as_ptr(), 1, values.as_mut_ptr(), 1) };
         assert_refused(

@@ -451,7 +451,7 @@ impl Fuzzer<'_> {
             ),
             _ => {}
         }
-        let unknown_vr = self.fmu.description.vr_end() + 7;
+        let unknown_vr = self.fmu.fmi2.description.vr_end() + 7;
         let vrs: Vec<u32> = chosen
             .iter()
             .map(|v| v.as_ref().map_or(unknown_vr, |v| v.value_reference))
@@ -1045,22 +1045,7 @@ impl Fuzzer<'_> {
         } else {
             &raw mut size
         };
-        let c = self.instance(target);
-        // SAFETY: the instance as picked; a pointer to a local or NULL.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu
-                    .binding
-                    .fmi3SerializedFMUStateSize(c, handle as *mut c_void, pointer)
-                    as c_int
-            } else {
-                (self.fmu.fmi2.library.f.serialized_fmu_state_size)(
-                    c,
-                    handle as *mut c_void,
-                    pointer,
-                )
-            }
-        };
+        let raw = self.serialized_size_raw(self.instance(target), handle, pointer);
         if self.check(function, target, raw, &p)? == Status::Ok && (size == 0 || size > 1 << 20) {
             return Err(format!("{function} returned OK with size {size}"));
         }
@@ -1155,24 +1140,28 @@ impl Fuzzer<'_> {
         let (Target::Live(i), "own") = (target, kind) else {
             return 64;
         };
-        let c = self.lives[i].instance;
         let mut size = 0usize;
-        // SAFETY: a live instance, its own handle, a pointer to a local.
-        let raw = unsafe {
+        if self.serialized_size_raw(self.lives[i].instance, handle, &mut size) == 0 {
+            size
+        } else {
+            64
+        }
+    }
+
+    /// fmi3SerializedFMUStateSize or fmi2SerializedFMUstateSize, as the interface calls it.
+    fn serialized_size_raw(&self, c: *mut c_void, handle: usize, size: *mut usize) -> c_int {
+        // SAFETY: `c` as the fuzzer picked it; the handle is only looked up by the FMU;
+        // `size` NULL or a pointer to the caller's local.
+        unsafe {
             if self.interface.is_fmi3() {
                 self.fmu
                     .binding
-                    .fmi3SerializedFMUStateSize(c, handle as *mut c_void, &mut size)
+                    .fmi3SerializedFMUStateSize(c, handle as *mut c_void, size)
                     as c_int
             } else {
-                (self.fmu.fmi2.library.f.serialized_fmu_state_size)(
-                    c,
-                    handle as *mut c_void,
-                    &mut size,
-                )
+                (self.fmu.fmi2.library.f.serialized_fmu_state_size)(c, handle as *mut c_void, size)
             }
-        };
-        if raw == 0 { size } else { 64 }
+        }
     }
 
     pub(super) fn deserialize(&mut self) -> Result<&'static str, String> {
