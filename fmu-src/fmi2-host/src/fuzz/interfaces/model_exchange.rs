@@ -61,6 +61,16 @@ impl Fuzzer<'_> {
         })
     }
 
+    /// The prediction of a call that checks a NULL output before the state: `reason` for a
+    /// NULL on a live instance, else the target's or the state's refusal, else OK.
+    fn null_first(&mut self, target: Target, null: bool, reason: &str, call: Call) -> Prediction {
+        if self.snap(target).is_some() && null {
+            error(reason)
+        } else {
+            self.by_target_or_state(call, target).unwrap_or_else(ok)
+        }
+    }
+
     fn is_plant(&self) -> bool {
         self.fmu.fmi2.description.model_exchange
     }
@@ -262,14 +272,12 @@ impl Fuzzer<'_> {
             "{F}({target:?}{})",
             if null { ", eventInfo NULL" } else { "" }
         ));
-        let p = match (
-            self.snap(target).is_some() && null,
-            self.by_target_or_state(Call::UpdateDiscreteStates, target),
-        ) {
-            (true, _) => error("eventInfo is NULL"),
-            (false, Some(p)) => p,
-            (false, None) => ok(),
-        };
+        let p = self.null_first(
+            target,
+            null,
+            "eventInfo is NULL",
+            Call::UpdateDiscreteStates,
+        );
         let mut info = EventInfo {
             new_discrete_states_needed: 7,
             terminate_simulation: 7,
@@ -305,14 +313,7 @@ impl Fuzzer<'_> {
             "{F}({target:?}{})",
             if null { ", a flag NULL" } else { "" }
         ));
-        let p = match (
-            self.snap(target).is_some() && null,
-            self.by_target_or_state(Call::CompletedIntegratorStep, target),
-        ) {
-            (true, _) => error("is NULL"),
-            (false, Some(p)) => p,
-            (false, None) => ok(),
-        };
+        let p = self.null_first(target, null, "is NULL", Call::CompletedIntegratorStep);
         let (mut enter, mut terminate) = (7, 7);
         let me = self.fmu.fmi2.library.me.expect("ME functions");
         // SAFETY: the instance as picked; local flags or NULL.
