@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the FMI-level tests of fmi2-host (tests/*.rs: the misuse matrix with its FMI 3.0 CS
-# and FMI 2.0 ME rows, the short fuzz runs of FMI 2.0 CS, FMI 3.0 CS and FMI 2.0 ME,
+# and FMI 2.0 ME rows, the short fuzz runs of FMI 2.0 CS, FMI 3.0 CS, FMI 2.0 and 3.0 ME,
 # 10^4 instantiate/free cycles per FMU, full simulations, threads, several binaries loaded
 # together, rollback, determinism, regressions) under valgrind memcheck, with the FMUs'
 # shared objects loaded into the test processes. Fails on any memcheck error and on any
@@ -8,7 +8,7 @@
 #
 # Under valgrind the tests set FMI2_HOST_UNDER_VALGRIND=1 and shorten what is long natively:
 # 20,000 FMI 2.0 CS fuzz calls per FMU (instead of 3 x 60,000), 5,000 FMI 3.0 CS and
-# FMI 2.0 ME calls (instead of 60,000), 2,000-step closed loops, 40 steps per
+# Model Exchange calls (instead of 60,000), 2,000-step closed loops, 40 steps per
 # instance in the 64-instance thread test, 50 steps in the cross-process determinism runs.
 # The 10^4 instantiate/free cycles per FMU are the same as natively. About a minute on
 # 2 cores. First it checks that memcheck catches a planted leak (an instance never freed),

@@ -41,6 +41,10 @@ pub struct Description {
     pub variables: Vec<Variable>,
     /// Whether it declares `<ModelExchange>`.
     pub model_exchange: bool,
+    /// The value references of the state derivatives (the variables with a `derivative`
+    /// attribute) and, in the same order, of the states they are the derivatives of.
+    pub derivatives: Vec<u32>,
+    pub states: Vec<u32>,
 }
 
 impl Description {
@@ -57,6 +61,7 @@ impl Description {
             .ok_or("no <ModelVariables>")?;
         let mut variables = Vec::new();
         let mut next_fmi2 = 0u32;
+        let (mut derivatives, mut states) = (Vec::new(), Vec::new());
         for node in model_variables.children().filter(|n| n.is_element()) {
             let name = node.attribute("name").ok_or("a variable without name")?;
             let value_reference = node
@@ -70,6 +75,10 @@ impl Description {
                 .product::<Option<usize>>()
                 .ok_or_else(|| format!("{name}: a <Dimension> without a numeric start"))?;
             let causality = node.attribute("causality").unwrap_or("local").to_owned();
+            if let Some(state) = node.attribute("derivative") {
+                derivatives.push(value_reference);
+                states.push(state.parse().map_err(|_| format!("{name}: derivative"))?);
+            }
             let fmi2_first = (causality != "independent").then(|| {
                 let first = next_fmi2;
                 next_fmi2 += count as u32;
@@ -88,6 +97,8 @@ impl Description {
             instantiation_token: token,
             variables,
             model_exchange: root.children().any(|n| n.has_tag_name("ModelExchange")),
+            derivatives,
+            states,
         })
     }
 
@@ -111,7 +122,7 @@ pub struct Fmu3 {
 
 /// The FMI 3.0 functions the fuzzer and the misuse tests call; loading fails if one is
 /// missing, so that a call never hits `fmi-sys`'s "function not loaded" panic.
-const USED: [&str; 31] = [
+const USED: [&str; 36] = [
     "fmi3GetVersion",
     "fmi3SetDebugLogging",
     "fmi3InstantiateCoSimulation",
@@ -143,6 +154,11 @@ const USED: [&str; 31] = [
     "fmi3GetContinuousStateDerivatives",
     "fmi3GetEventIndicators",
     "fmi3GetDirectionalDerivative",
+    "fmi3UpdateDiscreteStates",
+    "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
 ];
 
 impl Fmu3 {

@@ -1,6 +1,7 @@
-//! The short fuzz run of the FMI 3.0 CS functions of every FMU and of the FMI 2.0 ME
-//! functions (the plant's; every other FMU must refuse them), checked after every call
-//! against the table of `fmi2_host::fuzz::machine`. Seeded: the same calls every run.
+//! The short fuzz run of the FMI 3.0 CS functions of every FMU and of the FMI 2.0 and 3.0 ME
+//! functions (the plant's, where its modelDescription of that version declares
+//! `<ModelExchange>`; every other FMU must refuse them), checked after every call against
+//! the table of `fmi2_host::fuzz::machine`. Seeded: the same calls every run.
 
 use fmi2_host::FMU_IDS;
 use fmi2_host::fmi3::Fmu3;
@@ -35,7 +36,12 @@ fn fuzz_one(id: &str, interface: Interface) {
             assert!(reached(s), "{id}: no {} call in {s:?}", interface.name());
         }
     };
-    let plant = target.fmi2.description.model_exchange;
+    // Whether the FMU declares Model Exchange in the fuzzed version's modelDescription.
+    let plant = if interface.is_fmi3() {
+        target.description.model_exchange
+    } else {
+        target.fmi2.description.model_exchange
+    };
     match interface {
         Interface::Fmi3CoSimulation => {
             assert_reached(&[
@@ -64,7 +70,7 @@ fn fuzz_one(id: &str, interface: Interface) {
             assert!(stats.states_restored > 0 && stats.deserialized > 0);
         }
         _ => {
-            assert_eq!(stats.instances, 0, "{id} must refuse fmi2ModelExchange");
+            assert_eq!(stats.instances, 0, "{id} must refuse {}", interface.name());
             assert!(stats.refused_instantiations > 0);
         }
     }
@@ -89,4 +95,6 @@ fuzz_tests! {
     model_exchange_quadrotor_tool: "QuadrotorTool", Fmi2ModelExchange;
     model_exchange_refused_by_tool_tip_tracker: "ToolTipTracker", Fmi2ModelExchange;
     model_exchange_refused_by_rotor_mixer: "RotorMixer", Fmi2ModelExchange;
+    fmi3_model_exchange_quadrotor_tool: "QuadrotorTool", Fmi3ModelExchange;
+    fmi3_model_exchange_refused_by_worksite: "Worksite", Fmi3ModelExchange;
 }

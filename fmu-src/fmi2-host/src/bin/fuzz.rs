@@ -4,12 +4,12 @@
 //!
 //! ```text
 //! cargo run --release -p fmi2-host --bin fuzz -- --calls 1000000 [--seed S] [--fmu Id]... [--jobs N]
-//!     [--interface fmi2cs|fmi3cs|fmi2me]... [--interface-calls N]
+//!     [--interface fmi2cs|fmi3cs|fmi2me|fmi3me]... [--interface-calls N]
 //! ```
 //! Each FMU is fuzzed with `--calls` calls of FMI 2.0 CS from seed `S` and, one after the
-//! other on the same thread, `--interface-calls` (default: `--calls`) of FMI 3.0 CS and of
-//! FMI 2.0 ME (which every FMU but the plant must refuse); `--interface` picks some of the
-//! three (default all). Another FMU supplies the foreign
+//! other on the same thread, `--interface-calls` (default: `--calls`) of FMI 3.0 CS, FMI 2.0
+//! ME and FMI 3.0 ME (which every FMU without `<ModelExchange>` in that version's
+//! modelDescription must refuse); `--interface` picks some of the four (default all). Another FMU supplies the foreign
 //! component and foreign serialized states), FMUs in parallel on `--jobs` threads (default:
 //! the available cores). A watchdog reports a hang when one call has not returned after
 //! `--hang-seconds` (default 60) and aborts. Exit status 0 only if every FMU passed.
@@ -62,8 +62,9 @@ fn main() -> ExitCode {
                 "fmi2cs" => fmi2_co_simulation = true,
                 "fmi3cs" => interfaces.push(Interface::Fmi3CoSimulation),
                 "fmi2me" => interfaces.push(Interface::Fmi2ModelExchange),
+                "fmi3me" => interfaces.push(Interface::Fmi3ModelExchange),
                 other => {
-                    eprintln!("fuzz: --interface {other:?}: fmi2cs, fmi3cs or fmi2me");
+                    eprintln!("fuzz: --interface {other:?}: fmi2cs, fmi3cs, fmi2me or fmi3me");
                     return ExitCode::from(2);
                 }
             },
@@ -78,7 +79,11 @@ fn main() -> ExitCode {
     }
     if !fmi2_co_simulation && interfaces.is_empty() {
         fmi2_co_simulation = true;
-        interfaces = vec![Interface::Fmi3CoSimulation, Interface::Fmi2ModelExchange];
+        interfaces = vec![
+            Interface::Fmi3CoSimulation,
+            Interface::Fmi2ModelExchange,
+            Interface::Fmi3ModelExchange,
+        ];
     }
     let mut interface_config = config.clone();
     interface_config.calls = interface_calls.unwrap_or(config.calls);

@@ -98,6 +98,8 @@ pub enum Call {
     /// fmi*GetContinuousStates.
     GetOdeVector,
     GetNominals,
+    /// fmi3GetNumberOfContinuousStates, fmi3GetNumberOfEventIndicators.
+    VectorLength,
     DirectionalDerivative,
 }
 
@@ -114,6 +116,7 @@ impl Call {
                 | Call::SetContinuousStates
                 | Call::GetOdeVector
                 | Call::GetNominals
+                | Call::VectorLength
         )
     }
 }
@@ -126,7 +129,11 @@ pub fn allowed(interface: Interface, call: Call, state: State) -> bool {
         return false;
     }
     match call {
-        Call::SetDebugLogging | Call::FreeInstance | Call::Reset | Call::FmuState => true,
+        Call::SetDebugLogging
+        | Call::FreeInstance
+        | Call::Reset
+        | Call::FmuState
+        | Call::VectorLength => true,
         Call::SetupExperiment | Call::EnterInitializationMode => state == Instantiated,
         Call::ExitInitializationMode => state == InitializationMode,
         Call::Terminate => matches!(

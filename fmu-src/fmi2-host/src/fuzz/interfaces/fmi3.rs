@@ -240,7 +240,7 @@ impl Fuzzer<'_> {
         Ok(F)
     }
 
-    fn free_instance_fmi3(&mut self) -> Result<&'static str, String> {
+    pub(super) fn free_instance_fmi3(&mut self) -> Result<&'static str, String> {
         const F: &str = "fmi3FreeInstance";
         let target = self.pick_target();
         self.describe(format!("{F}({target:?})"));
@@ -308,7 +308,7 @@ impl Fuzzer<'_> {
         Ok(F)
     }
 
-    fn enter_initialization_mode_fmi3(&mut self) -> Result<&'static str, String> {
+    pub(super) fn enter_initialization_mode_fmi3(&mut self) -> Result<&'static str, String> {
         const F: &str = "fmi3EnterInitializationMode";
         let target = self.pick_target();
         let start = match self.choose(&[80, 10, 6, 4]) {
@@ -360,7 +360,7 @@ impl Fuzzer<'_> {
     }
 
     /// fmi3ExitInitializationMode, fmi3Terminate, fmi3Reset.
-    fn simple_fmi3(&mut self, call: Call) -> Result<&'static str, String> {
+    pub(super) fn simple_fmi3(&mut self, call: Call) -> Result<&'static str, String> {
         let function = match call {
             Call::ExitInitializationMode => "fmi3ExitInitializationMode",
             Call::Terminate => "fmi3Terminate",
@@ -405,7 +405,7 @@ impl Fuzzer<'_> {
     }
 
     /// fmi3Get/Set{Float64,Int32,Boolean}.
-    fn values_fmi3(
+    pub(super) fn values_fmi3(
         &mut self,
         writing: bool,
         type_name: &'static str,
@@ -596,9 +596,13 @@ impl Fuzzer<'_> {
             if null_vr { ", vr NULL" } else { "" },
             if null_values { ", values NULL" } else { "" },
             if writing && !at_start {
-                ", not the start values"
+                match type_name {
+                    "Float64" => format!(", values {float64:?}"),
+                    "Int32" => format!(", values {int32:?}"),
+                    _ => format!(", values {boolean:?}"),
+                }
             } else {
-                ""
+                String::new()
             }
         ));
         let c = self.instance(target);
@@ -696,7 +700,7 @@ impl Fuzzer<'_> {
             .join(" ")
     }
 
-    fn do_step_fmi3(&mut self) -> Result<&'static str, String> {
+    pub(super) fn do_step_fmi3(&mut self) -> Result<&'static str, String> {
         const F: &str = "fmi3DoStep";
         let target = self.pick_target();
         let now = self.snap(target).map_or(0.0, |s| s.time);

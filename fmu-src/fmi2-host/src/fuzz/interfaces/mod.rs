@@ -1,6 +1,7 @@
 //! Random call-sequence fuzzing of the interfaces beyond FMI 2.0 Co-Simulation: FMI 3.0
-//! Co-Simulation (every FMU) and FMI 2.0 Model Exchange (the plant; every other FMU must
-//! refuse it), through the real C ABI, against the table of [`machine`](super::machine).
+//! Co-Simulation (every FMU) and FMI 2.0 and FMI 3.0 Model Exchange (the plant, where that
+//! version's modelDescription declares `<ModelExchange>`; every other FMU must refuse it),
+//! through the real C ABI, against the table of [`machine`](super::machine).
 //!
 //! Each call is predicted (exactly where the state, a NULL, a wrong length or value
 //! reference or the interface decides, as a set where the numbers do) and checked:
@@ -10,11 +11,8 @@
 //! that category is off, no line worse than the status, no line on an instance the call
 //! was not given, and no NaN (or Boolean other than 0/1) handed back with fmi*OK.
 //!
-//! FMI 3.0 Model Exchange: `fmi3InstantiateModelExchange` must return NULL with a log line
-//! for an FMU whose FMI 3.0 modelDescription declares no `<ModelExchange>` and an instance
-//! for one that does; the ME functions are refused on Co-Simulation instances. Driving an
-//! FMI 3.0 ME instance through its modes is [`Interface::Fmi3ModelExchange`] in the table and
-//! the FMI 2.0 ME calls of `model_exchange.rs` with FMI 3.0's C functions.
+//! The FMI 3.0 CS calls are in `fmi3.rs` (with the FMU-state calls of every interface), the
+//! Model Exchange calls of both versions in `model_exchange.rs`.
 
 mod fmi3;
 mod model_exchange;

@@ -8,12 +8,12 @@ use super::*;
 use crate::model_description::{BaseType, Causality};
 
 /// Relative weights of the calls of [`Fuzzer::step_model_exchange`], in its order.
-const WEIGHTS: [u32; 26] = [
+const WEIGHTS: [u32; 27] = [
     3, 2, 4, 6, 8, 2, 2, // life cycle
     6, 6, 8, 10, 12, 14, // modes, time and states
     14, 8, 6, 3, 6, // vectors, directional derivative
     2, 5, 5, 4, 4, 4, // fmi2DoStep, FMU state
-    6, 4, // values
+    6, 4, 3, // values, vector lengths
 ];
 
 /// The ODE vectors of [`Fuzzer::vector`].
@@ -28,12 +28,28 @@ enum Vector {
 impl Fuzzer<'_> {
     pub(super) fn step_model_exchange(&mut self) -> Result<&'static str, String> {
         let k = self.rng.weighted(&WEIGHTS);
-        // The FMI 2.0 CS instance of this FMU accepts every call but those of ME (it has
-        // directional derivatives too).
-        self.allow_other_kind = matches!(k, 7..=16);
+        let fmi3 = self.interface.is_fmi3();
+        // The FMI 2.0 CS instance of this FMU accepts every FMI 2.0 call but those of ME (it
+        // has directional derivatives too); every FMI 3.0 call refuses it.
+        self.allow_other_kind = fmi3 || matches!(k, 7..=16);
+        let life_cycle = [
+            Call::EnterInitializationMode,
+            Call::ExitInitializationMode,
+            Call::Terminate,
+            Call::Reset,
+        ];
         Ok(match k {
             0 => return self.instantiate_model_exchange(),
+            1 if fmi3 => self.free_instance_fmi3()?,
             1 => self.free_instance_fmi2()?,
+            2 | 3 if fmi3 => self.enter_initialization_mode_fmi3()?,
+            4..=6 if fmi3 => self.simple_fmi3(life_cycle[k - 3])?,
+            17 if fmi3 => self.directional_derivative_fmi3()?,
+            18 if fmi3 => self.do_step_fmi3()?,
+            24 if fmi3 => self.values_fmi3(false, "Float64")?,
+            25 if fmi3 => self.values_fmi3(true, "Float64")?,
+            26 if fmi3 => self.vector_length()?,
+            26 => self.get_real_me()?,
             2 => self.setup_experiment_me()?,
             3 => self.simple_me(Call::EnterInitializationMode)?,
             4 => self.simple_me(Call::ExitInitializationMode)?,
@@ -71,11 +87,24 @@ impl Fuzzer<'_> {
         }
     }
 
+    /// Whether the FMU declares Model Exchange in the fuzzed FMI version.
     fn is_plant(&self) -> bool {
-        self.fmu.fmi2.description.model_exchange
+        if self.interface.is_fmi3() {
+            self.fmu.description.model_exchange
+        } else {
+            self.fmu.fmi2.description.model_exchange
+        }
+    }
+
+    /// The C name of a function in the fuzzed FMI version.
+    fn named(&self, fmi2: &'static str, fmi3: &'static str) -> &'static str {
+        if self.interface.is_fmi3() { fmi3 } else { fmi2 }
     }
 
     fn instantiate_model_exchange(&mut self) -> Result<&'static str, String> {
+        if self.interface.is_fmi3() {
+            return self.instantiate_me_fmi3();
+        }
         const F: &str = "fmi2Instantiate";
         if self.lives.len() >= self.config.max_instances {
             return self.free_instance_fmi2();
@@ -152,6 +181,88 @@ impl Fuzzer<'_> {
         Ok(F)
     }
 
+    /// `fmi3InstantiateModelExchange`: an instance exactly when the FMI 3.0
+    /// modelDescription declares `<ModelExchange>`.
+    fn instantiate_me_fmi3(&mut self) -> Result<&'static str, String> {
+        const F: &str = "fmi3InstantiateModelExchange";
+        if self.lives.len() >= self.config.max_instances {
+            return self.free_instance_fmi3();
+        }
+        self.next_name += 1;
+        let name = CString::new(format!("fuzz3-me-{}", self.next_name)).expect("no NUL");
+        let token_ok = self.choose(&[90, 10]) == 0;
+        let token = CString::new(if token_ok {
+            self.fmu.description.instantiation_token.clone()
+        } else {
+            self.fmu.fmi2.description.guid.clone()
+        })
+        .expect("no NUL");
+        let logging_on = self.rng.chance(0.3);
+        let sink = LogSink::new();
+        self.describe(format!(
+            "{F}(token_ok={token_ok}, loggingOn={logging_on}, declared={})",
+            self.is_plant()
+        ));
+        // SAFETY: live strings and sink; the sink outlives the instance (kept in its `Live`).
+        let instance = unsafe {
+            self.fmu.binding.fmi3InstantiateModelExchange(
+                name.as_ptr(),
+                token.as_ptr(),
+                ptr::null(),
+                false,
+                logging_on,
+                sink.environment(),
+                Some(crate::fmi3::log_message),
+            )
+        };
+        let expected_ok = self.is_plant() && token_ok;
+        self.instantiated(F, instance, expected_ok, sink, true, Some(name), logging_on)?;
+        Ok(F)
+    }
+
+    /// fmi3GetNumberOfContinuousStates or fmi3GetNumberOfEventIndicators.
+    fn vector_length(&mut self) -> Result<&'static str, String> {
+        let states = self.rng.chance(0.5);
+        let (function, expected) = if states {
+            (
+                "fmi3GetNumberOfContinuousStates",
+                self.fmu.fmi2.description.states.len(),
+            )
+        } else {
+            (
+                "fmi3GetNumberOfEventIndicators",
+                self.fmu.fmi2.description.event_indicators,
+            )
+        };
+        let target = self.pick_target();
+        let null = self.odd(0.05) && target != Target::OtherKind;
+        self.describe(format!(
+            "{function}({target:?}{})",
+            if null { ", NULL" } else { "" }
+        ));
+        let p = self
+            .by_target_or_state(Call::VectorLength, target)
+            .unwrap_or_else(|| if null { error("is NULL") } else { ok() });
+        let mut n = usize::MAX;
+        let pointer = if null { ptr::null_mut() } else { &raw mut n };
+        let (b, c) = (&self.fmu.binding, self.instance(target));
+        // SAFETY: the instance as picked; a pointer to a local or NULL.
+        let raw = unsafe {
+            if states {
+                b.fmi3GetNumberOfContinuousStates(c, pointer)
+            } else {
+                b.fmi3GetNumberOfEventIndicators(c, pointer)
+            }
+        } as c_int;
+        if self.check(function, target, raw, &p)? == Status::Ok
+            && self.snap(target).is_some()
+            && n != expected
+        {
+            return Err(format!("{function} returned OK with {n}, not {expected}"));
+        }
+        Ok(function)
+    }
+
     fn free_instance_fmi2(&mut self) -> Result<&'static str, String> {
         const F: &str = "fmi2FreeInstance";
         let target = self.pick_target();
@@ -224,6 +335,10 @@ impl Fuzzer<'_> {
             .library
             .me
             .expect("the export layer's binaries have ME functions");
+        let fmi3_name = match call {
+            Call::EnterEventMode => "fmi3EnterEventMode",
+            _ => "fmi3EnterContinuousTimeMode",
+        };
         let (function, c_function) = match call {
             Call::EnterInitializationMode => {
                 ("fmi2EnterInitializationMode", f.enter_initialization_mode)
@@ -236,6 +351,8 @@ impl Fuzzer<'_> {
             Call::EnterEventMode => ("fmi2EnterEventMode", me.enter_event_mode),
             _ => ("fmi2EnterContinuousTimeMode", me.enter_continuous_time_mode),
         };
+        let fmi3 = self.interface.is_fmi3();
+        let function = if fmi3 { fmi3_name } else { function };
         let target = self.pick_target();
         self.describe(format!("{function}({target:?})"));
         let snap = self.snap(target).cloned();
@@ -249,8 +366,16 @@ impl Fuzzer<'_> {
                 _ => ok(),
             }
         });
+        let c = self.instance(target);
+        let b = &self.fmu.binding;
         // SAFETY: the instance as picked.
-        let raw = unsafe { c_function(self.instance(target)) };
+        let raw = unsafe {
+            match (fmi3, call) {
+                (false, _) => c_function(c),
+                (true, Call::EnterEventMode) => b.fmi3EnterEventMode(c) as c_int,
+                (true, _) => b.fmi3EnterContinuousTimeMode(c) as c_int,
+            }
+        };
         let interface = self.interface;
         if self.check(function, target, raw, &p)? <= Status::Warning
             && let Some(live) = self.live(target)
@@ -264,84 +389,146 @@ impl Fuzzer<'_> {
         Ok(function)
     }
 
+    /// fmi2NewDiscreteStates, fmi3UpdateDiscreteStates.
     fn new_discrete_states(&mut self) -> Result<&'static str, String> {
-        const F: &str = "fmi2NewDiscreteStates";
+        let fmi3 = self.interface.is_fmi3();
+        let function = self.named("fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates");
         let target = self.pick_target();
         let null = self.odd(0.05) && target != Target::OtherKind;
+        // FMI 3.0 has six outputs: which one is NULL.
+        let which = if fmi3 { self.rng.below(6) } else { 0 };
         self.describe(format!(
-            "{F}({target:?}{})",
-            if null { ", eventInfo NULL" } else { "" }
+            "{function}({target:?}{})",
+            if null {
+                format!(", output {which} NULL")
+            } else {
+                String::new()
+            }
         ));
-        let p = self.null_first(
-            target,
-            null,
-            "eventInfo is NULL",
-            Call::UpdateDiscreteStates,
-        );
+        let reason = if fmi3 { "is NULL" } else { "eventInfo is NULL" };
+        let p = self.null_first(target, null, reason, Call::UpdateDiscreteStates);
         let mut info = EventInfo {
             new_discrete_states_needed: 7,
             terminate_simulation: 7,
             ..EventInfo::default()
         };
-        let me = self.fmu.fmi2.library.me.expect("ME functions");
-        // SAFETY: the instance as picked; a local EventInfo or NULL.
-        let raw = unsafe {
-            (me.new_discrete_states)(
-                self.instance(target),
-                if null { ptr::null_mut() } else { &mut info },
-            )
+        let c = self.instance(target);
+        let raw = if fmi3 {
+            let mut flags = [7u8; 5];
+            let mut next = f64::NAN;
+            let flag: Vec<*mut bool> = flags
+                .iter_mut()
+                .enumerate()
+                .map(|(k, f)| {
+                    if null && which == k {
+                        ptr::null_mut()
+                    } else {
+                        (f as *mut u8).cast()
+                    }
+                })
+                .collect();
+            let next_pointer = if null && which == 5 {
+                ptr::null_mut()
+            } else {
+                &raw mut next
+            };
+            // SAFETY: the instance as picked; local bytes (never read as Rust bools) or NULL.
+            let raw = unsafe {
+                self.fmu.binding.fmi3UpdateDiscreteStates(
+                    c,
+                    flag[0],
+                    flag[1],
+                    flag[2],
+                    flag[3],
+                    flag[4],
+                    next_pointer,
+                )
+            } as c_int;
+            let [a, b, n, v, d] = flags.map(c_int::from);
+            info = EventInfo {
+                new_discrete_states_needed: a,
+                terminate_simulation: b,
+                nominals_of_continuous_states_changed: n,
+                values_of_continuous_states_changed: v,
+                next_event_time_defined: d,
+                next_event_time: next,
+            };
+            raw
+        } else {
+            let me = self.fmu.fmi2.library.me.expect("ME functions");
+            // SAFETY: the instance as picked; a local EventInfo or NULL.
+            unsafe { (me.new_discrete_states)(c, if null { ptr::null_mut() } else { &mut info }) }
         };
-        if self.check(F, target, raw, &p)? == Status::Ok
+        if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
             if info.terminate_simulation > 1
                 || info.new_discrete_states_needed != 0
+                || info.nominals_of_continuous_states_changed != 0
+                || info.values_of_continuous_states_changed != 0
                 || info.next_event_time_defined != 0
             {
-                return Err(format!("{F} returned OK with {info:?}"));
+                return Err(format!("{function} returned OK with {info:?}"));
             }
             live.snap.terminated |= info.terminate_simulation == FMI2_TRUE;
         }
-        Ok(F)
+        Ok(function)
     }
 
     fn completed_integrator_step(&mut self) -> Result<&'static str, String> {
-        const F: &str = "fmi2CompletedIntegratorStep";
+        let f = self.named("fmi2CompletedIntegratorStep", "fmi3CompletedIntegratorStep");
         let target = self.pick_target();
         let null = self.odd(0.05) && target != Target::OtherKind;
         self.describe(format!(
-            "{F}({target:?}{})",
+            "{f}({target:?}{})",
             if null { ", a flag NULL" } else { "" }
         ));
         let p = self.null_first(target, null, "is NULL", Call::CompletedIntegratorStep);
         let (mut enter, mut terminate) = (7, 7);
-        let me = self.fmu.fmi2.library.me.expect("ME functions");
-        // SAFETY: the instance as picked; local flags or NULL.
-        let raw = unsafe {
-            (me.completed_integrator_step)(
-                self.instance(target),
-                FMI2_TRUE,
-                if null { ptr::null_mut() } else { &mut enter },
-                &mut terminate,
-            )
+        let c = self.instance(target);
+        let raw = if self.interface.is_fmi3() {
+            let (mut e, mut t) = (7u8, 7u8);
+            let e_pointer: *mut u8 = if null { ptr::null_mut() } else { &raw mut e };
+            // SAFETY: the instance as picked; local bytes (never read as Rust bools) or NULL.
+            let raw = unsafe {
+                self.fmu.binding.fmi3CompletedIntegratorStep(
+                    c,
+                    true,
+                    e_pointer.cast(),
+                    (&raw mut t).cast(),
+                )
+            } as c_int;
+            (enter, terminate) = (c_int::from(e), c_int::from(t));
+            raw
+        } else {
+            let me = self.fmu.fmi2.library.me.expect("ME functions");
+            // SAFETY: the instance as picked; local flags or NULL.
+            unsafe {
+                (me.completed_integrator_step)(
+                    c,
+                    FMI2_TRUE,
+                    if null { ptr::null_mut() } else { &mut enter },
+                    &mut terminate,
+                )
+            }
         };
-        if self.check(F, target, raw, &p)? == Status::Ok && (enter != 0 || terminate != 0) {
+        if self.check(f, target, raw, &p)? == Status::Ok && (enter != 0 || terminate != 0) {
             return Err(format!(
-                "{F} returned OK with enterEventMode = {enter}, terminateSimulation = {terminate}: this plant has no step events"
+                "{f} returned OK with enterEventMode = {enter}, terminateSimulation = {terminate}: this plant has no step events"
             ));
         }
-        Ok(F)
+        Ok(f)
     }
 
     fn set_time(&mut self) -> Result<&'static str, String> {
-        const F: &str = "fmi2SetTime";
+        let f = self.named("fmi2SetTime", "fmi3SetTime");
         let target = self.pick_target();
         let now = self.snap(target).map_or(0.0, |s| s.time);
         let time = match self.choose(&[90, 10]) {
             0 => now + self.rng.uniform(0.0, 1e-2),
             _ => *self.rng.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY]),
         };
-        self.describe(format!("{F}({target:?}, {time})"));
+        self.describe(format!("{f}({target:?}, {time})"));
         let p = self
             .by_target_or_state(Call::SetTime, target)
             .unwrap_or_else(|| {
@@ -352,18 +539,25 @@ impl Fuzzer<'_> {
                 }
             });
         let me = self.fmu.fmi2.library.me.expect("ME functions");
+        let c = self.instance(target);
         // SAFETY: the instance as picked; a plain value.
-        let raw = unsafe { (me.set_time)(self.instance(target), time) };
-        if self.check(F, target, raw, &p)? == Status::Ok
+        let raw = unsafe {
+            if self.interface.is_fmi3() {
+                self.fmu.binding.fmi3SetTime(c, time) as c_int
+            } else {
+                (me.set_time)(c, time)
+            }
+        };
+        if self.check(f, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
             live.snap.time = time;
         }
-        Ok(F)
+        Ok(f)
     }
 
     fn set_continuous_states(&mut self) -> Result<&'static str, String> {
-        const F: &str = "fmi2SetContinuousStates";
+        let f = self.named("fmi2SetContinuousStates", "fmi3SetContinuousStates");
         let target = self.pick_target();
         let nx_model = self.fmu.fmi2.description.states.len();
         let known = self.live(target).and_then(|l| l.x.clone());
@@ -410,7 +604,7 @@ impl Fuzzer<'_> {
         }
         let null = self.odd(0.04) && target != Target::OtherKind;
         self.describe(format!(
-            "{F}({target:?}, nx={} of {nx_model}{}{})",
+            "{f}({target:?}, nx={} of {nx_model}{}{})",
             x.len(),
             if null { ", x NULL" } else { "" },
             if known.is_none() {
@@ -420,57 +614,80 @@ impl Fuzzer<'_> {
             }
         ));
         let p = if self.snap(target).is_some() && null && !x.is_empty() {
-            error("x is NULL")
+            error("is NULL")
         } else if let Some(p) = self.by_target_or_state(Call::SetContinuousStates, target) {
             p
         } else if x.len() != nx_model {
-            error("nx = ")
+            length_error("nx = ")
         } else if non_finite {
             error("must be a finite number")
         } else {
             ok()
         };
         let me = self.fmu.fmi2.library.me.expect("ME functions");
+        let (c, pointer) = (
+            self.instance(target),
+            if null { ptr::null() } else { x.as_ptr() },
+        );
         // SAFETY: the instance as picked; `x.len()` values or NULL.
         let raw = unsafe {
-            (me.set_continuous_states)(
-                self.instance(target),
-                if null { ptr::null() } else { x.as_ptr() },
-                x.len(),
-            )
+            if self.interface.is_fmi3() {
+                self.fmu
+                    .binding
+                    .fmi3SetContinuousStates(c, pointer, x.len()) as c_int
+            } else {
+                (me.set_continuous_states)(c, pointer, x.len())
+            }
         };
-        if self.check(F, target, raw, &p)? == Status::Ok
+        if self.check(f, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
             live.snap.wild |= wild;
             live.x = None;
         }
-        Ok(F)
+        Ok(f)
     }
 
     fn vector(&mut self, vector: Vector) -> Result<&'static str, String> {
         let description = &self.fmu.fmi2.description;
+        let fmi3 = self.interface.is_fmi3();
         let (function, argument, expected, call) = match vector {
             Vector::Derivatives => (
-                "fmi2GetDerivatives",
+                if fmi3 {
+                    "fmi3GetContinuousStateDerivatives"
+                } else {
+                    "fmi2GetDerivatives"
+                },
                 "nx = ",
                 description.states.len(),
                 Call::GetOdeVector,
             ),
             Vector::EventIndicators => (
-                "fmi2GetEventIndicators",
+                if fmi3 {
+                    "fmi3GetEventIndicators"
+                } else {
+                    "fmi2GetEventIndicators"
+                },
                 "ni = ",
                 description.event_indicators,
                 Call::GetOdeVector,
             ),
             Vector::States => (
-                "fmi2GetContinuousStates",
+                if fmi3 {
+                    "fmi3GetContinuousStates"
+                } else {
+                    "fmi2GetContinuousStates"
+                },
                 "nx = ",
                 description.states.len(),
                 Call::GetOdeVector,
             ),
             Vector::Nominals => (
-                "fmi2GetNominalsOfContinuousStates",
+                if fmi3 {
+                    "fmi3GetNominalsOfContinuousStates"
+                } else {
+                    "fmi2GetNominalsOfContinuousStates"
+                },
                 "nx = ",
                 description.states.len(),
                 Call::GetNominals,
@@ -493,7 +710,7 @@ impl Fuzzer<'_> {
         } else if let Some(p) = self.by_target_or_state(call, target) {
             p
         } else if n != expected {
-            error(argument)
+            length_error(argument)
         } else if wild && !matches!(vector, Vector::Nominals | Vector::States) {
             one_of(&[Status::Ok, Status::Error])
         } else {
@@ -507,17 +724,26 @@ impl Fuzzer<'_> {
             Vector::States => me.get_continuous_states,
             Vector::Nominals => me.get_nominals_of_continuous_states,
         };
+        let c = self.instance(target);
+        let pointer = if null {
+            ptr::null_mut()
+        } else {
+            values.as_mut_ptr()
+        };
+        let b = &self.fmu.binding;
         // SAFETY: the instance as picked; `n` writable values or NULL.
         let raw = unsafe {
-            get(
-                self.instance(target),
-                if null {
-                    ptr::null_mut()
-                } else {
-                    values.as_mut_ptr()
-                },
-                n,
-            )
+            match (fmi3, vector) {
+                (false, _) => get(c, pointer, n),
+                (true, Vector::Derivatives) => {
+                    b.fmi3GetContinuousStateDerivatives(c, pointer, n) as c_int
+                }
+                (true, Vector::EventIndicators) => b.fmi3GetEventIndicators(c, pointer, n) as c_int,
+                (true, Vector::States) => b.fmi3GetContinuousStates(c, pointer, n) as c_int,
+                (true, Vector::Nominals) => {
+                    b.fmi3GetNominalsOfContinuousStates(c, pointer, n) as c_int
+                }
+            }
         };
         if self.check(function, target, raw, &p)? == Status::Ok && self.snap(target).is_some() {
             self.check_finite(function, &values)?;
@@ -606,6 +832,109 @@ impl Fuzzer<'_> {
                 },
             )
         };
+        if self.check(F, target, raw, &p)? == Status::Ok && self.snap(target).is_some() {
+            self.check_finite(F, &sensitivity)?;
+        }
+        Ok(F)
+    }
+
+    /// fmi3GetDirectionalDerivative: derivatives with respect to states, as FMI 3.0 arrays.
+    fn directional_derivative_fmi3(&mut self) -> Result<&'static str, String> {
+        const F: &str = "fmi3GetDirectionalDerivative";
+        let target = self.pick_target();
+        let d = &self.fmu.description;
+        let count = |vr: u32| {
+            d.variables
+                .iter()
+                .find(|v| v.value_reference == vr)
+                .map_or(1, |v| v.count)
+        };
+        // Without declared derivatives (no FMI 3.0 Model Exchange): unknown references.
+        let unknown = self.fmu.fmi2.description.vr_end() + 3;
+        let or_unknown = |v: &Vec<u32>| {
+            if v.is_empty() {
+                vec![unknown]
+            } else {
+                v.clone()
+            }
+        };
+        let (derivatives, states) = (or_unknown(&d.derivatives), or_unknown(&d.states));
+        let mut unknowns: Vec<u32> = (0..1 + self.rng.below(2))
+            .map(|_| *self.rng.pick(&derivatives))
+            .collect();
+        let knowns: Vec<u32> = (0..1 + self.rng.below(2))
+            .map(|_| *self.rng.pick(&states))
+            .collect();
+        let mut n_sensitivity: usize = unknowns.iter().map(|&vr| count(vr)).sum();
+        let mut n_seed: usize = knowns.iter().map(|&vr| count(vr)).sum();
+        let mut seed: Vec<f64> = (0..n_seed + 1)
+            .map(|_| self.rng.uniform(-1.0, 1.0))
+            .collect();
+        let mut reason = None;
+        match self.choose(&[76, 8, 8, 8]) {
+            1 => {
+                // Time counted in nSensitivity, so that its reference is what is refused.
+                unknowns.push(0);
+                n_sensitivity += 1;
+                reason = Some("is time");
+            }
+            2 => {
+                n_seed += 1;
+                reason = Some("nSeed");
+            }
+            3 => {
+                seed[0] = f64::NAN;
+                reason = Some("must be a finite number");
+            }
+            _ => {}
+        }
+        let null = if self.odd(0.04) && target != Target::OtherKind {
+            1 + self.rng.below(4)
+        } else {
+            0
+        };
+        self.describe(format!("{F}({target:?}, unknowns {unknowns:?}, knowns {knowns:?}, nSeed {n_seed}, NULL #{null})"));
+        let wild = self.snap(target).is_some_and(|s| s.wild);
+        // The export layer's order: the state; the unknowns (NULL, references), the knowns
+        // (NULL, references, nSeed), the seed and sensitivity NULLs; then the seed's values.
+        let p = self
+            .by_target_or_state(Call::DirectionalDerivative, target)
+            .unwrap_or_else(|| match (null, reason) {
+                (1, _) => error("is NULL"),
+                (_, Some("")) => error_any(Vec::new()),
+                (_, Some("is time")) => error("is time"),
+                (2, _) => error("is NULL"),
+                (_, Some("nSeed")) => error("nSeed"),
+                (3 | 4, _) => error("is NULL"),
+                (_, Some(r)) => error(r),
+                _ if wild => one_of(&[Status::Ok, Status::Error]),
+                _ => ok(),
+            });
+        let mut sensitivity = vec![f64::NAN; n_sensitivity];
+        let n = |k: usize, p: *const u32| if null == k { ptr::null() } else { p };
+        // SAFETY: the instance as picked; arrays at least as long as the lengths passed
+        // (`seed` has one spare), or NULL.
+        let raw = unsafe {
+            self.fmu.binding.fmi3GetDirectionalDerivative(
+                self.instance(target),
+                n(1, unknowns.as_ptr()),
+                unknowns.len(),
+                n(2, knowns.as_ptr()),
+                knowns.len(),
+                if null == 3 {
+                    ptr::null()
+                } else {
+                    seed.as_ptr()
+                },
+                n_seed,
+                if null == 4 {
+                    ptr::null_mut()
+                } else {
+                    sensitivity.as_mut_ptr()
+                },
+                n_sensitivity,
+            )
+        } as c_int;
         if self.check(F, target, raw, &p)? == Status::Ok && self.snap(target).is_some() {
             self.check_finite(F, &sensitivity)?;
         }
@@ -713,4 +1042,15 @@ impl Fuzzer<'_> {
         self.check(F, target, raw, &p)?;
         Ok(F)
     }
+}
+
+/// A wrong vector length, named as FMI 2.0 (`nx`, `ni`) or FMI 3.0 (`nContinuousStates`,
+/// `nEventIndicators`) names it.
+fn length_error(fmi2_argument: &str) -> Prediction {
+    let fmi3_argument = if fmi2_argument == "ni = " {
+        "nEventIndicators = "
+    } else {
+        "nContinuousStates = "
+    };
+    error_any(vec![fmi2_argument.to_owned(), fmi3_argument.to_owned()])
 }
