@@ -1177,7 +1177,8 @@ impl Fuzzer<'_> {
         } else {
             (0, "NULL")
         };
-        let null_bytes = self.odd(0.03);
+        // NULL with 0 bytes is no NULL argument: an empty (truncated) state.
+        let null_bytes = self.odd(0.03) && !self.blobs[k].bytes.is_empty();
         let null_pointer = self.odd(0.03);
         let accepted = self.blobs[k].snap.clone();
         self.describe(format!(
