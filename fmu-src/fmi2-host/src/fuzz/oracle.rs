@@ -67,51 +67,7 @@ impl Fuzzer<'_> {
         };
         self.stats.log_lines += lines.len() as u64;
         self.check_lines(function, &lines, &name, &categories)?;
-        let count = |s: Status| lines.iter().filter(|l| l.status == s as c_int).count();
-        match status {
-            Status::Error => {
-                if count(Status::Error) == 0 {
-                    return Err(format!(
-                        "{} returned fmi2Error without an error log line (lines: {lines:?})",
-                        function.name()
-                    ));
-                }
-                if !p.reasons.is_empty()
-                    && !lines.iter().any(|l| {
-                        l.status == Status::Error as c_int
-                            && p.reasons.iter().any(|r| l.text().contains(r.as_str()))
-                    })
-                {
-                    return Err(format!(
-                        "{} returned fmi2Error, but no error line gives a reason of {:?}: {lines:?}",
-                        function.name(),
-                        p.reasons
-                    ));
-                }
-            }
-            Status::Discard | Status::Warning => {
-                let category = if status == Status::Discard {
-                    "logStatusDiscard"
-                } else {
-                    "logStatusWarning"
-                };
-                if category_enabled(&categories, category) && count(status) == 0 {
-                    return Err(format!(
-                        "{} returned {} without a {category} line: {lines:?}",
-                        function.name(),
-                        status.name()
-                    ));
-                }
-            }
-            _ => {}
-        }
-        if lines.iter().any(|l| l.status > status as c_int) {
-            return Err(format!(
-                "{} returned {} but logged a worse status: {lines:?}",
-                function.name(),
-                status.name()
-            ));
-        }
+        status_lines(function.name(), status, &lines, &p.reasons, &categories)?;
         Ok(status)
     }
 
@@ -231,4 +187,57 @@ impl Fuzzer<'_> {
             Some(_) => None,
         }
     }
+}
+
+/// The lines a returned status needs: for an error an error line (with one of `reasons`, if
+/// any), for a warning or discard a line of its category unless that is off, and no line of
+/// a worse status. For the FMI 2.0 CS oracle and that of the other interfaces.
+pub(super) fn status_lines(
+    function: &str,
+    status: Status,
+    lines: &[LogLine],
+    reasons: &[String],
+    categories: &[bool; 6],
+) -> Result<(), String> {
+    let count = |s: Status| lines.iter().filter(|l| l.status == s as c_int).count();
+    match status {
+        Status::Error => {
+            if count(Status::Error) == 0 {
+                return Err(format!(
+                    "{function} returned an error without an error log line (lines: {lines:?})"
+                ));
+            }
+            if !reasons.is_empty()
+                && !lines.iter().any(|l| {
+                    l.status == Status::Error as c_int
+                        && reasons.iter().any(|r| l.text().contains(r.as_str()))
+                })
+            {
+                return Err(format!(
+                    "{function} returned an error, but no error line gives a reason of {reasons:?}: {lines:?}"
+                ));
+            }
+        }
+        Status::Discard | Status::Warning => {
+            let category = if status == Status::Discard {
+                "logStatusDiscard"
+            } else {
+                "logStatusWarning"
+            };
+            if category_enabled(categories, category) && count(status) == 0 {
+                return Err(format!(
+                    "{function} returned {} without a {category} line: {lines:?}",
+                    status.name()
+                ));
+            }
+        }
+        _ => {}
+    }
+    if lines.iter().any(|l| l.status > status as c_int) {
+        return Err(format!(
+            "{function} returned {} but logged a worse status: {lines:?}",
+            status.name()
+        ));
+    }
+    Ok(())
 }

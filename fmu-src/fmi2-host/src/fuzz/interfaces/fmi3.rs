@@ -22,7 +22,7 @@ impl Fuzzer<'_> {
         Ok(match self.rng.weighted(&WEIGHTS) {
             0 => return self.instantiate_fmi3(),
             1 => self.instantiate_model_exchange_fmi3()?,
-            2 => self.free_instance_fmi3()?,
+            2 => self.free_instance()?,
             3 => self.set_debug_logging_fmi3()?,
             4 => self.enter_initialization_mode_fmi3()?,
             5 => self.simple_fmi3(Call::ExitInitializationMode)?,
@@ -46,7 +46,7 @@ impl Fuzzer<'_> {
     fn instantiate_fmi3(&mut self) -> Result<&'static str, String> {
         const F: &str = "fmi3InstantiateCoSimulation";
         if self.lives.len() >= self.config.max_instances {
-            return self.free_instance_fmi3();
+            return self.free_instance();
         }
         self.next_name += 1;
         let k = self.next_name;
@@ -240,18 +240,19 @@ impl Fuzzer<'_> {
         Ok(F)
     }
 
-    pub(super) fn free_instance_fmi3(&mut self) -> Result<&'static str, String> {
-        const F: &str = "fmi3FreeInstance";
+    /// fmi3FreeInstance or fmi2FreeInstance, as the interface calls it.
+    pub(super) fn free_instance(&mut self) -> Result<&'static str, String> {
+        let function = self.named("fmi2FreeInstance", "fmi3FreeInstance");
         let target = self.pick_target();
-        self.describe(format!("{F}({target:?})"));
+        self.describe(format!("{function}({target:?})"));
         self.free_raw(self.instance(target));
         match target {
-            Target::Live(i) => self.retire(i, F)?,
+            Target::Live(i) => self.retire(i, function)?,
             Target::Foreign | Target::OtherKind => self.check_outsider_refused_free(target)?,
             _ => {}
         }
         self.check_lines_elsewhere(Target::Null)?;
-        Ok(F)
+        Ok(function)
     }
 
     fn set_debug_logging_fmi3(&mut self) -> Result<&'static str, String> {
@@ -873,7 +874,7 @@ impl Fuzzer<'_> {
     // ----- FMU state, both versions -----
 
     pub(super) fn get_fmu_state(&mut self) -> Result<&'static str, String> {
-        let function = self.state_function("fmi3GetFMUState", "fmi2GetFMUstate");
+        let function = self.named("fmi2GetFMUstate", "fmi3GetFMUState");
         let target = self.pick_target();
         let crowded = matches!(target, Target::Live(i) if self.lives[i].handles.len() >= 12);
         let (existing, kind) = if crowded || self.rng.chance(0.3) {
@@ -931,12 +932,8 @@ impl Fuzzer<'_> {
         Ok(function)
     }
 
-    fn state_function(&self, fmi3: &'static str, fmi2: &'static str) -> &'static str {
-        if self.interface.is_fmi3() { fmi3 } else { fmi2 }
-    }
-
     pub(super) fn set_fmu_state(&mut self) -> Result<&'static str, String> {
-        let function = self.state_function("fmi3SetFMUState", "fmi2SetFMUstate");
+        let function = self.named("fmi2SetFMUstate", "fmi3SetFMUState");
         let target = self.pick_target();
         let (handle, kind) = self.pick_handle(target);
         self.describe(format!("{function}({target:?}, {kind} {handle:#x})"));
@@ -976,7 +973,7 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn free_fmu_state(&mut self) -> Result<&'static str, String> {
-        let function = self.state_function("fmi3FreeFMUState", "fmi2FreeFMUstate");
+        let function = self.named("fmi2FreeFMUstate", "fmi3FreeFMUState");
         let target = self.pick_target();
         let (handle, kind) = self.pick_handle(target);
         let null_pointer = self.odd(0.03);
@@ -1023,8 +1020,7 @@ impl Fuzzer<'_> {
     }
 
     fn serialized_size(&mut self) -> Result<&'static str, String> {
-        let function =
-            self.state_function("fmi3SerializedFMUStateSize", "fmi2SerializedFMUstateSize");
+        let function = self.named("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize");
         let target = self.pick_target();
         let (handle, kind) = self.pick_handle(target);
         let null_size = self.odd(0.05);
@@ -1057,7 +1053,7 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn serialize(&mut self) -> Result<&'static str, String> {
-        let function = self.state_function("fmi3SerializeFMUState", "fmi2SerializeFMUstate");
+        let function = self.named("fmi2SerializeFMUstate", "fmi3SerializeFMUState");
         let target = self.pick_target();
         let (handle, kind) = self.pick_handle(target);
         let needed = self.needed_size(target, handle, kind);
@@ -1169,7 +1165,7 @@ impl Fuzzer<'_> {
     }
 
     pub(super) fn deserialize(&mut self) -> Result<&'static str, String> {
-        let function = self.state_function("fmi3DeserializeFMUState", "fmi2DeSerializeFMUstate");
+        let function = self.named("fmi2DeSerializeFMUstate", "fmi3DeserializeFMUState");
         let target = self.pick_target();
         let k = self.rng.below(self.blobs.len());
         let (existing, kind) = if self.rng.chance(0.3) {

@@ -24,7 +24,7 @@ use std::sync::atomic::Ordering;
 
 use super::machine::{Call, Interface, State, allowed};
 use super::model::{category_enabled, initial_categories};
-use super::oracle::PANIC_TEXT;
+use super::oracle::{PANIC_TEXT, status_lines};
 use super::{FuzzConfig, FuzzFailure, Progress};
 use crate::ffi::*;
 use crate::fmi3::Fmu3;
@@ -425,6 +425,11 @@ impl Fuzzer<'_> {
         Ok(())
     }
 
+    /// The C name of a function in the fuzzed FMI version.
+    pub(super) fn named(&self, fmi2: &'static str, fmi3: &'static str) -> &'static str {
+        if self.interface.is_fmi3() { fmi3 } else { fmi2 }
+    }
+
     fn describe(&mut self, text: String) {
         if let Some(p) = self.progress {
             *p.current.lock().unwrap_or_else(|e| e.into_inner()) = text.clone();
@@ -606,47 +611,7 @@ impl Fuzzer<'_> {
         // The other kind's instance is an FMI 2.0 one and logs in FMI 2.0's format.
         let fmi3_lines = self.interface.is_fmi3() && target != Target::OtherKind;
         self.check_lines(function, &lines, name.as_deref(), &categories, fmi3_lines)?;
-        let count = |s: Status| lines.iter().filter(|l| l.status == s as c_int).count();
-        match status {
-            Status::Error => {
-                if count(Status::Error) == 0 {
-                    return Err(format!(
-                        "{function} returned an error without an error line: {lines:?}"
-                    ));
-                }
-                if !p.reasons.is_empty()
-                    && !lines.iter().any(|l| {
-                        l.status == Status::Error as c_int
-                            && p.reasons.iter().any(|r| l.text().contains(r.as_str()))
-                    })
-                {
-                    return Err(format!(
-                        "{function} returned an error, but no error line gives a reason of {:?}: {lines:?}",
-                        p.reasons
-                    ));
-                }
-            }
-            Status::Warning | Status::Discard => {
-                let category = if status == Status::Discard {
-                    "logStatusDiscard"
-                } else {
-                    "logStatusWarning"
-                };
-                if category_enabled(&categories, category) && count(status) == 0 {
-                    return Err(format!(
-                        "{function} returned {} without a {category} line: {lines:?}",
-                        status.name()
-                    ));
-                }
-            }
-            _ => {}
-        }
-        if lines.iter().any(|l| l.status > status as c_int) {
-            return Err(format!(
-                "{function} returned {} but logged a worse status: {lines:?}",
-                status.name()
-            ));
-        }
+        status_lines(function, status, &lines, &p.reasons, &categories)?;
         Ok(status)
     }
 

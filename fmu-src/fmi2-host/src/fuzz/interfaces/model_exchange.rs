@@ -40,8 +40,7 @@ impl Fuzzer<'_> {
         ];
         Ok(match k {
             0 => return self.instantiate_model_exchange(),
-            1 if fmi3 => self.free_instance_fmi3()?,
-            1 => self.free_instance_fmi2()?,
+            1 => self.free_instance()?,
             2 | 3 if fmi3 => self.enter_initialization_mode_fmi3()?,
             4..=6 if fmi3 => self.simple_fmi3(life_cycle[k - 3])?,
             17 if fmi3 => self.directional_derivative_fmi3()?,
@@ -96,18 +95,13 @@ impl Fuzzer<'_> {
         }
     }
 
-    /// The C name of a function in the fuzzed FMI version.
-    fn named(&self, fmi2: &'static str, fmi3: &'static str) -> &'static str {
-        if self.interface.is_fmi3() { fmi3 } else { fmi2 }
-    }
-
     fn instantiate_model_exchange(&mut self) -> Result<&'static str, String> {
         if self.interface.is_fmi3() {
             return self.instantiate_me_fmi3();
         }
         const F: &str = "fmi2Instantiate";
         if self.lives.len() >= self.config.max_instances {
-            return self.free_instance_fmi2();
+            return self.free_instance();
         }
         self.next_name += 1;
         let k = self.next_name;
@@ -186,7 +180,7 @@ impl Fuzzer<'_> {
     fn instantiate_me_fmi3(&mut self) -> Result<&'static str, String> {
         const F: &str = "fmi3InstantiateModelExchange";
         if self.lives.len() >= self.config.max_instances {
-            return self.free_instance_fmi3();
+            return self.free_instance();
         }
         self.next_name += 1;
         let name = CString::new(format!("fuzz3-me-{}", self.next_name)).expect("no NUL");
@@ -261,20 +255,6 @@ impl Fuzzer<'_> {
             return Err(format!("{function} returned OK with {n}, not {expected}"));
         }
         Ok(function)
-    }
-
-    fn free_instance_fmi2(&mut self) -> Result<&'static str, String> {
-        const F: &str = "fmi2FreeInstance";
-        let target = self.pick_target();
-        self.describe(format!("{F}({target:?})"));
-        self.free_raw(self.instance(target));
-        match target {
-            Target::Live(i) => self.retire(i, F)?,
-            Target::Foreign => self.check_outsider_refused_free(target)?,
-            _ => {}
-        }
-        self.check_lines_elsewhere(Target::Null)?;
-        Ok(F)
     }
 
     fn setup_experiment_me(&mut self) -> Result<&'static str, String> {
