@@ -8,7 +8,7 @@ use super::model::*;
 use crate::ffi::*;
 use crate::log::LogLine;
 
-pub(super) const PANIC_TEXT: &str = "a Rust panic, caught at the FMI boundary";
+const PANIC_TEXT: &str = "a Rust panic, caught at the FMI boundary";
 
 impl Fuzzer<'_> {
     /// Checks a returned status and the log lines of the call against the prediction.
@@ -79,9 +79,7 @@ impl Fuzzer<'_> {
         categories: &[bool; 6],
     ) -> Result<(), String> {
         for line in lines {
-            if line.text().contains(PANIC_TEXT) {
-                return Err(format!("a panic was caught inside the FMU: {line}"));
-            }
+            line_checks(line, categories)?;
             if line.format.as_deref() != Some("%s") {
                 return Err(format!(
                     "a log line was not formatted with \"%s\" (format {:?}): {line}",
@@ -92,24 +90,6 @@ impl Fuzzer<'_> {
                 return Err(format!(
                     "a log line carries instance name {:?}, not {name:?}: {line}",
                     line.instance_name
-                ));
-            }
-            if !category_enabled(categories, line.category()) {
-                return Err(format!(
-                    "a line of category {} was logged, which is off ({categories:?}): {line}",
-                    line.category()
-                ));
-            }
-            let expected_category = match line.status() {
-                Some(Status::Error) => "logStatusError",
-                Some(Status::Discard) => "logStatusDiscard",
-                Some(Status::Warning) => "logStatusWarning",
-                Some(Status::Ok) => "",
-                _ => return Err(format!("a log line has status {}: {line}", line.status)),
-            };
-            if !expected_category.is_empty() && line.category() != expected_category {
-                return Err(format!(
-                    "a line's category does not match its status: {line}"
                 ));
             }
             if line.status != 0 && !line.text().starts_with(function.name()) {
@@ -237,6 +217,33 @@ pub(super) fn status_lines(
         return Err(format!(
             "{function} returned {} but logged a worse status: {lines:?}",
             status.name()
+        ));
+    }
+    Ok(())
+}
+
+/// What every log line must be, whatever the interface: no caught panic, a category that is
+/// on, and the category of its status.
+pub(super) fn line_checks(line: &LogLine, categories: &[bool; 6]) -> Result<(), String> {
+    if line.text().contains(PANIC_TEXT) {
+        return Err(format!("a panic was caught inside the FMU: {line}"));
+    }
+    if !category_enabled(categories, line.category()) {
+        return Err(format!(
+            "a line of category {} was logged, which is off ({categories:?}): {line}",
+            line.category()
+        ));
+    }
+    let expected_category = match line.status() {
+        Some(Status::Error) => "logStatusError",
+        Some(Status::Discard) => "logStatusDiscard",
+        Some(Status::Warning) => "logStatusWarning",
+        Some(Status::Ok) => "",
+        _ => return Err(format!("a log line has status {}: {line}", line.status)),
+    };
+    if !expected_category.is_empty() && line.category() != expected_category {
+        return Err(format!(
+            "a line's category does not match its status: {line}"
         ));
     }
     Ok(())

@@ -932,11 +932,28 @@ impl Fuzzer<'_> {
         Ok(function)
     }
 
-    pub(super) fn set_fmu_state(&mut self) -> Result<&'static str, String> {
-        let function = self.named("fmi2SetFMUstate", "fmi3SetFMUState");
+    /// The target and handle of an FMU-state call and whether its pointer argument is NULL
+    /// (drawn with `null_chance` when that is not 0), described as
+    /// `function(target, kind handle[label])`.
+    fn handle_arguments(
+        &mut self,
+        function: &str,
+        null_chance: f64,
+        label: &str,
+    ) -> (Target, usize, &'static str, bool) {
         let target = self.pick_target();
         let (handle, kind) = self.pick_handle(target);
-        self.describe(format!("{function}({target:?}, {kind} {handle:#x})"));
+        let null = null_chance > 0.0 && self.odd(null_chance);
+        self.describe(format!(
+            "{function}({target:?}, {kind} {handle:#x}{})",
+            if null { label } else { "" }
+        ));
+        (target, handle, kind, null)
+    }
+
+    pub(super) fn set_fmu_state(&mut self) -> Result<&'static str, String> {
+        let function = self.named("fmi2SetFMUstate", "fmi3SetFMUState");
+        let (target, handle, kind, _) = self.handle_arguments(function, 0.0, "");
         let p = self
             .by_target_or_state(Call::FmuState, target)
             .unwrap_or_else(|| {
@@ -974,13 +991,8 @@ impl Fuzzer<'_> {
 
     pub(super) fn free_fmu_state(&mut self) -> Result<&'static str, String> {
         let function = self.named("fmi2FreeFMUstate", "fmi3FreeFMUState");
-        let target = self.pick_target();
-        let (handle, kind) = self.pick_handle(target);
-        let null_pointer = self.odd(0.03);
-        self.describe(format!(
-            "{function}({target:?}, {kind} {handle:#x}{})",
-            if null_pointer { ", pointer NULL" } else { "" }
-        ));
+        let (target, handle, kind, null_pointer) =
+            self.handle_arguments(function, 0.03, ", pointer NULL");
         let p = self
             .by_target_or_state(Call::FmuState, target)
             .unwrap_or_else(|| {
@@ -1021,13 +1033,8 @@ impl Fuzzer<'_> {
 
     fn serialized_size(&mut self) -> Result<&'static str, String> {
         let function = self.named("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize");
-        let target = self.pick_target();
-        let (handle, kind) = self.pick_handle(target);
-        let null_size = self.odd(0.05);
-        self.describe(format!(
-            "{function}({target:?}, {kind} {handle:#x}{})",
-            if null_size { ", size NULL" } else { "" }
-        ));
+        let (target, handle, kind, null_size) =
+            self.handle_arguments(function, 0.05, ", size NULL");
         let p = self
             .by_target_or_state(Call::FmuState, target)
             .unwrap_or_else(|| {

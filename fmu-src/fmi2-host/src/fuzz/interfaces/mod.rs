@@ -23,8 +23,8 @@ use std::fmt;
 use std::sync::atomic::Ordering;
 
 use super::machine::{Call, Interface, State, allowed};
-use super::model::{category_enabled, initial_categories};
-use super::oracle::{PANIC_TEXT, status_lines};
+use super::model::initial_categories;
+use super::oracle::{line_checks, status_lines};
 use super::{FuzzConfig, FuzzFailure, Progress};
 use crate::ffi::*;
 use crate::fmi3::Fmu3;
@@ -625,9 +625,7 @@ impl Fuzzer<'_> {
     ) -> Result<(), String> {
         self.stats.log_lines += lines.len() as u64;
         for line in lines {
-            if line.text().contains(PANIC_TEXT) {
-                return Err(format!("a panic was caught inside the FMU: {line}"));
-            }
+            line_checks(line, categories)?;
             if !fmi3_lines {
                 if line.format.as_deref() != Some("%s") {
                     return Err(format!("a log line was not formatted with \"%s\": {line}"));
@@ -635,24 +633,6 @@ impl Fuzzer<'_> {
                 if line.instance_name.as_deref() != name {
                     return Err(format!("a log line carries another instance name: {line}"));
                 }
-            }
-            if !category_enabled(categories, line.category()) {
-                return Err(format!(
-                    "a line of category {} was logged, which is off: {line}",
-                    line.category()
-                ));
-            }
-            let expected = match line.status() {
-                Some(Status::Error) => "logStatusError",
-                Some(Status::Discard) => "logStatusDiscard",
-                Some(Status::Warning) => "logStatusWarning",
-                Some(Status::Ok) => "",
-                _ => return Err(format!("a log line has status {}: {line}", line.status)),
-            };
-            if !expected.is_empty() && line.category() != expected {
-                return Err(format!(
-                    "a line's category does not match its status: {line}"
-                ));
             }
             // The shared FMU-state and free functions name themselves in FMI 2.0's words on
             // an FMI 2.0 instance's logger, which does not translate.
