@@ -67,51 +67,7 @@ impl Fuzzer<'_> {
         };
         self.stats.log_lines += lines.len() as u64;
         self.check_lines(function, &lines, &name, &categories)?;
-        let count = |s: Status| lines.iter().filter(|l| l.status == s as c_int).count();
-        match status {
-            Status::Error => {
-                if count(Status::Error) == 0 {
-                    return Err(format!(
-                        "{} returned fmi2Error without an error log line (lines: {lines:?})",
-                        function.name()
-                    ));
-                }
-                if !p.reasons.is_empty()
-                    && !lines.iter().any(|l| {
-                        l.status == Status::Error as c_int
-                            && p.reasons.iter().any(|r| l.text().contains(r.as_str()))
-                    })
-                {
-                    return Err(format!(
-                        "{} returned fmi2Error, but no error line gives a reason of {:?}: {lines:?}",
-                        function.name(),
-                        p.reasons
-                    ));
-                }
-            }
-            Status::Discard | Status::Warning => {
-                let category = if status == Status::Discard {
-                    "logStatusDiscard"
-                } else {
-                    "logStatusWarning"
-                };
-                if category_enabled(&categories, category) && count(status) == 0 {
-                    return Err(format!(
-                        "{} returned {} without a {category} line: {lines:?}",
-                        function.name(),
-                        status.name()
-                    ));
-                }
-            }
-            _ => {}
-        }
-        if lines.iter().any(|l| l.status > status as c_int) {
-            return Err(format!(
-                "{} returned {} but logged a worse status: {lines:?}",
-                function.name(),
-                status.name()
-            ));
-        }
+        status_lines(function.name(), status, &lines, &p.reasons, &categories)?;
         Ok(status)
     }
 
@@ -123,9 +79,7 @@ impl Fuzzer<'_> {
         categories: &[bool; 6],
     ) -> Result<(), String> {
         for line in lines {
-            if line.text().contains(PANIC_TEXT) {
-                return Err(format!("a panic was caught inside the FMU: {line}"));
-            }
+            line_checks(line, categories)?;
             if line.format.as_deref() != Some("%s") {
                 return Err(format!(
                     "a log line was not formatted with \"%s\" (format {:?}): {line}",
@@ -136,24 +90,6 @@ impl Fuzzer<'_> {
                 return Err(format!(
                     "a log line carries instance name {:?}, not {name:?}: {line}",
                     line.instance_name
-                ));
-            }
-            if !category_enabled(categories, line.category()) {
-                return Err(format!(
-                    "a line of category {} was logged, which is off ({categories:?}): {line}",
-                    line.category()
-                ));
-            }
-            let expected_category = match line.status() {
-                Some(Status::Error) => "logStatusError",
-                Some(Status::Discard) => "logStatusDiscard",
-                Some(Status::Warning) => "logStatusWarning",
-                Some(Status::Ok) => "",
-                _ => return Err(format!("a log line has status {}: {line}", line.status)),
-            };
-            if !expected_category.is_empty() && line.category() != expected_category {
-                return Err(format!(
-                    "a line's category does not match its status: {line}"
                 ));
             }
             if line.status != 0 && !line.text().starts_with(function.name()) {
@@ -231,4 +167,84 @@ impl Fuzzer<'_> {
             Some(_) => None,
         }
     }
+}
+
+/// The lines a returned status needs: for an error an error line (with one of `reasons`, if
+/// any), for a warning or discard a line of its category unless that is off, and no line of
+/// a worse status. For the FMI 2.0 CS oracle and that of the other interfaces.
+pub(super) fn status_lines(
+    function: &str,
+    status: Status,
+    lines: &[LogLine],
+    reasons: &[String],
+    categories: &[bool; 6],
+) -> Result<(), String> {
+    let count = |s: Status| lines.iter().filter(|l| l.status == s as c_int).count();
+    match status {
+        Status::Error => {
+            if count(Status::Error) == 0 {
+                return Err(format!(
+                    "{function} returned an error without an error log line (lines: {lines:?})"
+                ));
+            }
+            if !reasons.is_empty()
+                && !lines.iter().any(|l| {
+                    l.status == Status::Error as c_int
+                        && reasons.iter().any(|r| l.text().contains(r.as_str()))
+                })
+            {
+                return Err(format!(
+                    "{function} returned an error, but no error line gives a reason of {reasons:?}: {lines:?}"
+                ));
+            }
+        }
+        Status::Discard | Status::Warning => {
+            let category = if status == Status::Discard {
+                "logStatusDiscard"
+            } else {
+                "logStatusWarning"
+            };
+            if category_enabled(categories, category) && count(status) == 0 {
+                return Err(format!(
+                    "{function} returned {} without a {category} line: {lines:?}",
+                    status.name()
+                ));
+            }
+        }
+        _ => {}
+    }
+    if lines.iter().any(|l| l.status > status as c_int) {
+        return Err(format!(
+            "{function} returned {} but logged a worse status: {lines:?}",
+            status.name()
+        ));
+    }
+    Ok(())
+}
+
+/// What every log line must be, whatever the interface: no caught panic, a category that is
+/// on, and the category of its status.
+pub(super) fn line_checks(line: &LogLine, categories: &[bool; 6]) -> Result<(), String> {
+    if line.text().contains(PANIC_TEXT) {
+        return Err(format!("a panic was caught inside the FMU: {line}"));
+    }
+    if !category_enabled(categories, line.category()) {
+        return Err(format!(
+            "a line of category {} was logged, which is off ({categories:?}): {line}",
+            line.category()
+        ));
+    }
+    let expected_category = match line.status() {
+        Some(Status::Error) => "logStatusError",
+        Some(Status::Discard) => "logStatusDiscard",
+        Some(Status::Warning) => "logStatusWarning",
+        Some(Status::Ok) => "",
+        _ => return Err(format!("a log line has status {}: {line}", line.status)),
+    };
+    if !expected_category.is_empty() && line.category() != expected_category {
+        return Err(format!(
+            "a line's category does not match its status: {line}"
+        ));
+    }
+    Ok(())
 }
