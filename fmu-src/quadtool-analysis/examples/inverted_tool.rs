@@ -32,8 +32,8 @@ struct Outcome {
 }
 
 fn run(l: &TrackingLoop, p: f64, duration: f64) -> Outcome {
-    let d = l.plant.tool_offset;
-    let (g, h) = (l.plant.gravity, d.z);
+    let d = l.plant.vehicle.tool_offset;
+    let (g, h) = (l.plant.vehicle.gravity, d.z);
     let k_e = -p.powi(4) * h / g;
     let b_e = -4.0 * p.powi(3) * h / g;
     let c = 4.0 * p - b_e;

@@ -205,7 +205,7 @@ fn deviation_rate(
 
 impl ContinuousLoop for TrackingLoop {
     fn pendulum_frequency(&self) -> f64 {
-        (self.plant.gravity / self.plant.tool_offset.z.abs()).sqrt()
+        self.plant.vehicle.natural_frequency()
     }
 
     fn period(&self) -> f64 {
@@ -249,11 +249,11 @@ impl ContinuousLoop for TrackingLoop {
     }
 
     fn hover(&self) -> TrackingState {
-        let offset =
-            (self.plant.mass - self.law.mass) * self.plant.gravity / self.law.position_gain;
+        let offset = (self.plant.vehicle.mass - self.law.vehicle.mass) * self.plant.vehicle.gravity
+            / self.law.position_gain;
         TrackingState::at_rest(
             self.path.center + Vector3::new(0.0, 0.0, offset),
-            &self.plant.tool_offset,
+            &self.plant.vehicle.tool_offset,
         )
     }
 
@@ -322,7 +322,7 @@ impl ContinuousLoop for TrackingLoop {
 
     fn orbit_guess(&self) -> TrackingState {
         let reference = trajectory::reference(&self.path, 0.0);
-        let mut guess = TrackingState::at_rest(reference.position, &self.plant.tool_offset);
+        let mut guess = TrackingState::at_rest(reference.position, &self.plant.vehicle.tool_offset);
         guess.plant.velocity = reference.velocity;
         guess
     }

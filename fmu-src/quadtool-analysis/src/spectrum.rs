@@ -128,7 +128,7 @@ pub fn hover_spectrum(closed_loop: &TrackingLoop, c: f64) -> Spectrum {
         0.0,
         spectrum_at(0.0),
         base.pendulum_frequency(),
-        base.plant.tool_offset.z > 0.0,
+        base.plant.vehicle.tool_offset.z > 0.0,
     );
     let steps = (c.abs() / 0.05).ceil() as usize;
     for n in 1..=steps {

@@ -48,7 +48,7 @@ pub fn run_tracking(
     h: f64,
 ) -> TrackingRun {
     let late_start = duration - late_window;
-    let d = closed_loop.plant.tool_offset;
+    let d = closed_loop.plant.vehicle.tool_offset;
     let mut late: Vec<(f64, Vector3<f64>)> = Vec::new();
     let (mut sum_sq, mut count, mut max_error) = (0.0, 0usize, 0.0f64);
     let mut least_thrust = f64::INFINITY;

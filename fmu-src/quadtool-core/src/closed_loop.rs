@@ -15,6 +15,7 @@ use crate::plant::{self, Escape, PlantInputs, PlantParameters, PlantState};
 use crate::rotator::{self, RotatorInputs, RotatorOutputs, RotatorParameters};
 use crate::tracker::{self, TrackerInputs, TrackerOutputs, TrackerParameters};
 use crate::trajectory::{self, Reference, TrajectoryParameters, TrajectoryShape};
+use crate::vehicle::VehicleModel;
 use crate::worksite::{self, Contact, WorksiteParameters};
 
 /// The communication step of the paper's scenarios, s.
@@ -126,13 +127,18 @@ impl TrackingLoop {
     /// `k`, `b`, swing damping `c` and the tool offset `d3` in plant and law alike.
     pub fn tracking_scenario(k: f64, b: f64, c: f64, d3: f64) -> Self {
         let plant = PlantParameters {
-            tool_offset: Vector3::new(0.3, 0.0, d3),
+            vehicle: VehicleModel {
+                tool_offset: Vector3::new(0.3, 0.0, d3),
+                ..VehicleModel::default()
+            },
             ..PlantParameters::default()
         };
         let law = TrackerParameters {
-            mass: 1.03 * plant.mass,
-            inertia: 1.03 * plant.inertia,
-            tool_offset: plant.tool_offset,
+            vehicle: VehicleModel {
+                mass: 1.03 * plant.vehicle.mass,
+                inertia: 1.03 * plant.vehicle.inertia,
+                ..plant.vehicle
+            },
             force_sensor_gain: 1.05,
             position_gain: k,
             velocity_gain: b,
@@ -151,10 +157,7 @@ impl TrackingLoop {
     pub fn exact_estimates(self) -> Self {
         Self {
             law: TrackerParameters {
-                mass: self.plant.mass,
-                inertia: self.plant.inertia,
-                tool_offset: self.plant.tool_offset,
-                gravity: self.plant.gravity,
+                vehicle: self.plant.vehicle,
                 force_sensor_gain: 1.0,
                 ..self.law
             },
@@ -185,12 +188,12 @@ impl TrackingLoop {
 
     /// The scenario's start: at rest, level, the tool tip at the path's centre.
     pub fn start(&self) -> TrackingState {
-        TrackingState::at_rest(self.path.center, &self.plant.tool_offset)
+        TrackingState::at_rest(self.path.center, &self.plant.vehicle.tool_offset)
     }
 
     /// The law's inputs at `state`: what the plant and the path output at `time`.
     pub fn law_inputs(&self, time: f64, state: &TrackingState) -> TrackerInputs {
-        let d = self.plant.tool_offset;
+        let d = self.plant.vehicle.tool_offset;
         let Reference {
             position,
             velocity,
@@ -277,7 +280,7 @@ pub struct RotationExchange {
 impl RotationLoop {
     /// The worksite's and the law's outputs at `state` and `time`.
     pub fn exchange(&self, time: f64, state: &PlantState) -> RotationExchange {
-        let d = self.plant.tool_offset;
+        let d = self.plant.vehicle.tool_offset;
         let rotation = state.rotation();
         let contact = worksite::contact(
             &self.worksite,

@@ -22,6 +22,7 @@ pub mod rotor_mixer;
 pub mod so3;
 pub mod tracker;
 pub mod trajectory;
+pub mod vehicle;
 pub mod worksite;
 
 mod validate;

@@ -8,17 +8,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::ParameterError;
 use crate::validate;
+use crate::vehicle::VehicleModel;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantParameters {
-    /// `m`, kg.
-    pub mass: f64,
-    /// `J`, body frame, kg m².
-    pub inertia: Matrix3<f64>,
-    /// `d`, tool tip from the centre of mass in {B}, m.
-    pub tool_offset: Vector3<f64>,
-    /// `g`, m/s², along `+e3` (down).
-    pub gravity: f64,
+    /// The true `m`, `J`, `d`, `g`.
+    pub vehicle: VehicleModel,
     /// `|w|` above this, rad/s, is reported as an escape.
     pub max_angular_rate: f64,
     /// Longest RK4 sub-step of [`advance`], s.
@@ -28,10 +23,7 @@ pub struct PlantParameters {
 impl Default for PlantParameters {
     fn default() -> Self {
         Self {
-            mass: 1.0,
-            inertia: Matrix3::from_diagonal(&Vector3::new(0.02, 0.02, 0.04)),
-            tool_offset: Vector3::new(0.3, 0.0, -0.2),
-            gravity: 9.81,
+            vehicle: VehicleModel::default(),
             max_angular_rate: 50.0,
             max_internal_step: 1e-3,
         }
@@ -43,12 +35,7 @@ pub const MIN_INTERNAL_STEP: f64 = 1e-7;
 
 impl PlantParameters {
     pub fn validate(&self) -> Result<(), ParameterError> {
-        validate::vehicle(self.mass, &self.inertia, &self.tool_offset)?;
-        validate::non_negative(
-            "g",
-            self.gravity,
-            "gravitational acceleration along +D, in m/s^2",
-        )?;
+        self.vehicle.validate()?;
         validate::positive(
             "max_angular_rate",
             self.max_angular_rate,
@@ -337,6 +324,7 @@ impl<'a> Dynamics<'a> {
     pub fn new(parameters: &'a PlantParameters, inputs: &'a PlantInputs) -> Self {
         // A J that failed validation makes the motion NaN, which advance reports.
         let inverse_inertia = parameters
+            .vehicle
             .inertia
             .try_inverse()
             .unwrap_or(Matrix3::from_element(f64::NAN));
@@ -360,13 +348,15 @@ impl<'a> Dynamics<'a> {
         let r = UnitQuaternion::new_normalize(point.attitude).to_rotation_matrix();
         let r_t = r.transpose();
         // (1): m ẍ = −λ R e3 + m g e3 + f_e
-        let acceleration = (u.contact_force - u.thrust * (r * e3)) / p.mass + p.gravity * e3;
+        let acceleration =
+            (u.contact_force - u.thrust * (r * e3)) / p.vehicle.mass + p.vehicle.gravity * e3;
         // (4): τ_c = d × Rᵀ f_e + Rᵀ τ_e; f_e and τ_e are held in {O}, so τ_c turns with R.
-        let tool_torque = p.tool_offset.cross(&(r_t * u.contact_force)) + r_t * u.contact_torque;
+        let tool_torque =
+            p.vehicle.tool_offset.cross(&(r_t * u.contact_force)) + r_t * u.contact_torque;
         // (2): J ẇ + w × J w = τ + τ_c
         let w = point.angular_velocity;
         let angular_acceleration =
-            self.inverse_inertia * (u.torque + tool_torque - w.cross(&(p.inertia * w)));
+            self.inverse_inertia * (u.torque + tool_torque - w.cross(&(p.vehicle.inertia * w)));
         // Ṙ = R S(w) of (2), as q̇ = ½ q ⊗ (0, w).
         let attitude_rate = point.attitude * Quaternion::from_imag(w) * 0.5;
         Rate {
@@ -404,12 +394,7 @@ mod tests {
     /// A motion that exercises every term: thrust off gravity, torque, contact force and torque,
     /// tumbling start, asymmetric J with products of inertia.
     fn driven() -> (PlantParameters, PlantState, PlantInputs) {
-        let p = PlantParameters {
-            inertia: Matrix3::new(
-                0.02, 0.001, -0.002, 0.001, 0.03, 0.0015, -0.002, 0.0015, 0.05,
-            ),
-            ..PlantParameters::default()
-        };
+        let p = crate::test_support::asymmetric_plant();
         let (s, u) = crate::test_support::driven_motion();
         (p, s, u)
     }
@@ -430,7 +415,7 @@ mod tests {
         let p = PlantParameters::default();
         let s0 = PlantState::default();
         let u = PlantInputs {
-            thrust: p.mass * p.gravity,
+            thrust: p.vehicle.mass * p.vehicle.gravity,
             ..PlantInputs::default()
         };
         let s = integrate(&p, &s0, &u, 1e-3, 10_000);
@@ -452,7 +437,7 @@ mod tests {
             s = rk4_step(&p, &s, &PlantInputs::default(), h);
             if step % 1000 == 0 {
                 let t = step as f64 * h;
-                let exact = s0.position.z + 0.5 * p.gravity * t * t;
+                let exact = s0.position.z + 0.5 * p.vehicle.gravity * t * t;
                 // RK4 integrates a quadratic exactly; what is left is round-off of the running
                 // sums, at most a few ulps of |x3| per step.
                 let tolerance = step as f64 * 4.0 * f64::EPSILON * exact.abs();
@@ -462,8 +447,8 @@ mod tests {
                     "t = {t}: error {error:e} > {tolerance:e}"
                 );
                 assert!(
-                    (s.velocity.z - p.gravity * t).abs()
-                        <= step as f64 * 4.0 * f64::EPSILON * p.gravity * t
+                    (s.velocity.z - p.vehicle.gravity * t).abs()
+                        <= step as f64 * 4.0 * f64::EPSILON * p.vehicle.gravity * t
                 );
                 worst = worst.max(error / exact.abs());
             }
@@ -480,10 +465,14 @@ mod tests {
             attitude: crate::so3::attitude_from_euler_zyx(0.3, 0.2, 0.1),
             ..PlantState::default()
         };
-        let energy =
-            |s: &PlantState| 0.5 * s.angular_velocity.dot(&(p.inertia * s.angular_velocity));
-        let body_momentum = |s: &PlantState| (p.inertia * s.angular_velocity).norm();
-        let inertial_momentum = |s: &PlantState| s.attitude * (p.inertia * s.angular_velocity);
+        let energy = |s: &PlantState| {
+            0.5 * s
+                .angular_velocity
+                .dot(&(p.vehicle.inertia * s.angular_velocity))
+        };
+        let body_momentum = |s: &PlantState| (p.vehicle.inertia * s.angular_velocity).norm();
+        let inertial_momentum =
+            |s: &PlantState| s.attitude * (p.vehicle.inertia * s.angular_velocity);
         for (h, steps) in [(1e-3, 10_000), (1e-4, 100_000)] {
             let s = integrate(&p, &s0, &PlantInputs::default(), h, steps);
             let energy_error = (energy(&s) / energy(&s0) - 1.0).abs();
@@ -526,7 +515,7 @@ mod tests {
     #[test]
     fn tool_tip_velocity_is_the_derivative_of_the_tool_tip_position() {
         let (p, s0, u) = driven();
-        let d = p.tool_offset;
+        let d = p.vehicle.tool_offset;
         let delta = 1e-5;
         let mut s = s0;
         for _ in 0..20 {
@@ -588,7 +577,7 @@ mod tests {
         let p = PlantParameters::default();
         // ẇ1 = 1.4 / 0.02 = 70 rad/s², so |w| passes 50 rad/s after 714.3 ms.
         let u = PlantInputs {
-            thrust: p.mass * p.gravity,
+            thrust: p.vehicle.mass * p.vehicle.gravity,
             torque: Vector3::new(1.4, 0.0, 0.0),
             ..PlantInputs::default()
         };
@@ -640,15 +629,15 @@ mod tests {
     fn validate_names_the_bad_parameter() {
         assert_eq!(PlantParameters::default().validate(), Ok(()));
         let cases: [Spoiled<PlantParameters>; 14] = [
-            ("m", |p| p.mass = 0.0),
-            ("m", |p| p.mass = -1.0),
-            ("m", |p| p.mass = f64::NAN),
-            ("J", |p| p.inertia[(0, 1)] = 1e-3),
-            ("J", |p| p.inertia[(1, 1)] = -0.02),
-            ("J", |p| p.inertia = Matrix3::from_element(0.01)),
-            ("J[2,3]", |p| p.inertia[(1, 2)] = f64::NAN),
-            ("d[3]", |p| p.tool_offset.z = f64::INFINITY),
-            ("g", |p| p.gravity = -9.81),
+            ("m", |p| p.vehicle.mass = 0.0),
+            ("m", |p| p.vehicle.mass = -1.0),
+            ("m", |p| p.vehicle.mass = f64::NAN),
+            ("J", |p| p.vehicle.inertia[(0, 1)] = 1e-3),
+            ("J", |p| p.vehicle.inertia[(1, 1)] = -0.02),
+            ("J", |p| p.vehicle.inertia = Matrix3::from_element(0.01)),
+            ("J[2,3]", |p| p.vehicle.inertia[(1, 2)] = f64::NAN),
+            ("d[3]", |p| p.vehicle.tool_offset.z = f64::INFINITY),
+            ("g", |p| p.vehicle.gravity = -9.81),
             ("max_angular_rate", |p| p.max_angular_rate = 0.0),
             ("max_internal_step", |p| p.max_internal_step = 0.0),
             ("max_internal_step", |p| p.max_internal_step = -1e-3),
@@ -661,12 +650,9 @@ mod tests {
             let error = p.validate().expect_err(parameter);
             assert_eq!(error.parameter, parameter, "{error}");
         }
-        let error = PlantParameters {
-            mass: -1.0,
-            ..PlantParameters::default()
-        }
-        .validate()
-        .unwrap_err();
+        let mut p = PlantParameters::default();
+        p.vehicle.mass = -1.0;
+        let error = p.validate().unwrap_err();
         assert_eq!(
             error.to_string(),
             "m = -1 must be a finite number > 0 (the vehicle's mass in kg)"

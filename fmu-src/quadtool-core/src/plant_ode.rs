@@ -129,16 +129,19 @@ pub fn derivatives_tangent(
     let (r, dr) = rotation_and_tangent(&q, &dq);
     let (r_t, dr_t) = (r.transpose(), dr.transpose());
     // (1): m v̇ = −λ R e3 + m g e3 + f_e
-    let acceleration = (du.contact_force - du.thrust * (r * e3) - u.thrust * (dr * e3)) / p.mass;
+    let acceleration =
+        (du.contact_force - du.thrust * (r * e3) - u.thrust * (dr * e3)) / p.vehicle.mass;
     // (4): τ_c = d × Rᵀ f_e + Rᵀ τ_e
     let tool_torque = p
+        .vehicle
         .tool_offset
         .cross(&(dr_t * u.contact_force + r_t * du.contact_force))
         + dr_t * u.contact_torque
         + r_t * du.contact_torque;
     // (2): J ẇ = τ + τ_c − w × J w
-    let gyroscopic = dw.cross(&(p.inertia * w)) + w.cross(&(p.inertia * dw));
+    let gyroscopic = dw.cross(&(p.vehicle.inertia * w)) + w.cross(&(p.vehicle.inertia * dw));
     let inverse_inertia = p
+        .vehicle
         .inertia
         .try_inverse()
         .unwrap_or(Matrix3::from_element(f64::NAN));
@@ -172,8 +175,8 @@ pub fn outputs(p: &PlantParameters, x: &OdeState) -> Outputs {
     let (roll, pitch, yaw) = so3::euler_zyx(&rotation);
     Outputs {
         rotation,
-        tool_tip_position: state.tool_tip_position(&p.tool_offset),
-        tool_tip_velocity: state.tool_tip_velocity(&p.tool_offset),
+        tool_tip_position: state.tool_tip_position(&p.vehicle.tool_offset),
+        tool_tip_velocity: state.tool_tip_velocity(&p.vehicle.tool_offset),
         roll,
         pitch,
         yaw,
@@ -183,7 +186,7 @@ pub fn outputs(p: &PlantParameters, x: &OdeState) -> Outputs {
 /// The directional derivative of [`outputs`] at `x` along `dx`, exact (the outputs do not
 /// depend on the inputs).
 pub fn outputs_tangent(p: &PlantParameters, x: &OdeState, dx: &OdeState) -> Outputs {
-    let d = p.tool_offset;
+    let d = p.vehicle.tool_offset;
     let (r, dr) = rotation_and_tangent(&quaternion(x), &quaternion(dx));
     let (w, dw) = (vector(x, ANGULAR_VELOCITY), vector(dx, ANGULAR_VELOCITY));
     // d atan2(a, b) = (b da − a db) / (a² + b²)
@@ -207,12 +210,7 @@ mod tests {
     use crate::test_support::Rng;
 
     fn random_point(rng: &mut Rng) -> (PlantParameters, PlantInputs, OdeState) {
-        let p = PlantParameters {
-            inertia: Matrix3::new(
-                0.02, 0.001, -0.002, 0.001, 0.03, 0.0015, -0.002, 0.0015, 0.05,
-            ),
-            ..PlantParameters::default()
-        };
+        let p = crate::test_support::asymmetric_plant();
         let u = random_inputs(rng);
         let state = rng.plant_state(3.0);
         // A quaternion off the unit sphere, as a solver may leave it.
@@ -346,7 +344,10 @@ mod tests {
         let (state, _) = from_vector(&x);
         let o = outputs(&p, &x);
         assert_eq!(o.rotation, state.rotation());
-        assert_eq!(o.tool_tip_position, state.tool_tip_position(&p.tool_offset));
+        assert_eq!(
+            o.tool_tip_position,
+            state.tool_tip_position(&p.vehicle.tool_offset)
+        );
         let orthonormality = (o.rotation.transpose() * o.rotation - Matrix3::identity()).norm();
         assert!(orthonormality <= 1e-15, "{orthonormality:e}");
     }

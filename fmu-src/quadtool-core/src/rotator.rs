@@ -10,6 +10,7 @@ use crate::ParameterError;
 use crate::so3;
 use crate::tracker::MIN_ABS_D3;
 use crate::validate;
+use crate::vehicle::VehicleModel;
 
 validate::coded_enum! {
     /// The axis the tool turns about; body and inertial axis coincide in the paper's motions.
@@ -63,14 +64,8 @@ pub struct RotatorParameters {
     pub theta_max: f64,
     /// `ω / w_n`: the commanded frequency relative to the natural one.
     pub omega_ratio: f64,
-    /// `m̂`, kg.
-    pub mass: f64,
-    /// `Ĵ`, body frame, kg m².
-    pub inertia: Matrix3<f64>,
-    /// `d̂`, m, in {B}.
-    pub tool_offset: Vector3<f64>,
-    /// `g`, m/s².
-    pub gravity: f64,
+    /// The estimates `m̂`, `Ĵ`, `d̂` and `g`.
+    pub vehicle: VehicleModel,
     /// Rate gain `α` of (19), 1/s.
     pub alpha: f64,
     /// Attitude gain `β` of (19), 1/s².
@@ -85,10 +80,7 @@ impl Default for RotatorParameters {
             axis: RotationAxis::North,
             theta_max: std::f64::consts::FRAC_PI_6,
             omega_ratio: 1.0,
-            mass: 1.0,
-            inertia: Matrix3::from_diagonal(&Vector3::new(0.02, 0.02, 0.04)),
-            tool_offset: Vector3::new(0.3, 0.0, -0.2),
-            gravity: 9.81,
+            vehicle: VehicleModel::default(),
             alpha: 20.0,
             beta: 100.0,
             force_sensor_gain: 1.0,
@@ -113,13 +105,14 @@ impl RotatorParameters {
             self.omega_ratio,
             "the commanded frequency over w_n = sqrt(g/|d3|)",
         )?;
-        validate::vehicle(self.mass, &self.inertia, &self.tool_offset)?;
+        self.vehicle.validate()?;
+        // w_n = sqrt(g/|d3|) of (18) must be positive: g = 0 would command no motion.
         validate::positive(
             "g",
-            self.gravity,
+            self.vehicle.gravity,
             "gravitational acceleration along +D, in m/s^2",
         )?;
-        let d3 = self.tool_offset.z;
+        let d3 = self.vehicle.tool_offset.z;
         if d3.abs() < MIN_ABS_D3 {
             return Err(validate::refuse(
                 "d[3]",
@@ -139,14 +132,9 @@ impl RotatorParameters {
         )
     }
 
-    /// `w_n = √(g/|d3|)` of (18): the pendulum frequency of the second row of (17).
-    pub fn natural_frequency(&self) -> f64 {
-        (self.gravity / self.tool_offset.z.abs()).sqrt()
-    }
-
     /// `ω = omega_ratio · w_n`, the frequency of `θ^d`.
     pub fn angular_frequency(&self) -> f64 {
-        self.omega_ratio * self.natural_frequency()
+        self.omega_ratio * self.vehicle.natural_frequency()
     }
 }
 
@@ -190,7 +178,7 @@ pub struct RotatorOutputs {
 
 /// The rotation law at `time`. Assumes parameters that passed `validate`.
 pub fn rotation_law(p: &RotatorParameters, time: f64, input: &RotatorInputs) -> RotatorOutputs {
-    let (m, d, g) = (p.mass, p.tool_offset, p.gravity);
+    let (m, d, g) = (p.vehicle.mass, p.vehicle.tool_offset, p.vehicle.gravity);
     let (r, w) = (&input.rotation, &input.angular_velocity);
     let axis = p.axis.unit_vector();
 
@@ -209,8 +197,8 @@ pub fn rotation_law(p: &RotatorParameters, time: f64, input: &RotatorInputs) -> 
     // τ_c of (4) from the measured force and torque.
     let measured_tool_torque = p.force_sensor_gain
         * (d.cross(&(r.transpose() * input.contact_force)) + r.transpose() * input.contact_torque);
-    let torque = w.cross(&(p.inertia * w))
-        + p.inertia
+    let torque = w.cross(&(p.vehicle.inertia * w))
+        + p.vehicle.inertia
             * (desired_acceleration - p.alpha * (w - desired_rate) - p.beta * attitude_error)
         - measured_tool_torque;
 
@@ -229,7 +217,7 @@ pub fn rotation_law(p: &RotatorParameters, time: f64, input: &RotatorInputs) -> 
         torque,
         theta,
         theta_d,
-        omega_n: p.natural_frequency(),
+        omega_n: p.vehicle.natural_frequency(),
     }
 }
 
@@ -244,7 +232,7 @@ mod tests {
         let theta_d = p.theta_max * (omega * time).sin();
         let theta_d_rate = p.theta_max * omega * (omega * time).cos();
         let theta_d_acceleration = -omega * omega * theta_d;
-        let j = p.inertia.diagonal().dot(&p.axis.unit_vector());
+        let j = p.vehicle.inertia.diagonal().dot(&p.axis.unit_vector());
         j * (theta_d_acceleration - p.alpha * (rate - theta_d_rate) - p.beta * (theta - theta_d))
     }
 
@@ -281,7 +269,7 @@ mod tests {
                     out.theta_d,
                     p.theta_max * (p.angular_frequency() * time).sin()
                 );
-                let (m, d, g) = (p.mass, p.tool_offset, p.gravity);
+                let (m, d, g) = (p.vehicle.mass, p.vehicle.tool_offset, p.vehicle.gravity);
                 let thrust = match axis {
                     RotationAxis::North => m * g * theta.cos() - m * d.z * rate * rate,
                     RotationAxis::East => {
@@ -303,12 +291,12 @@ mod tests {
                 ..RotatorParameters::default()
             };
             let out = rotation_law(&p, 0.0, &RotatorInputs::default());
-            assert_eq!(out.thrust, p.mass * p.gravity);
+            assert_eq!(out.thrust, p.vehicle.mass * p.vehicle.gravity);
             assert_eq!((out.theta, out.theta_d), (0.0, 0.0));
             assert_eq!(out.omega_n, (9.81f64 / 0.2).sqrt());
             // At t = 0 only the feed-forward rate term J α θ̇^d a acts.
-            let expected =
-                p.inertia * (p.alpha * p.theta_max * p.angular_frequency() * axis.unit_vector());
+            let expected = p.vehicle.inertia
+                * (p.alpha * p.theta_max * p.angular_frequency() * axis.unit_vector());
             assert_close(&out.torque, &expected, 1e-15);
         }
     }
@@ -334,7 +322,8 @@ mod tests {
             let time = rng.uniform(0.0, 5.0);
             let rt = free.rotation.transpose();
             let tool_torque = 1.05
-                * (p.tool_offset.cross(&(rt * loaded.contact_force)) + rt * loaded.contact_torque);
+                * (p.vehicle.tool_offset.cross(&(rt * loaded.contact_force))
+                    + rt * loaded.contact_torque);
             let difference =
                 rotation_law(&p, time, &free).torque - rotation_law(&p, time, &loaded).torque;
             assert_close(&difference, &tool_torque, 1e-14);
@@ -365,10 +354,10 @@ mod tests {
             ("theta_max", |p| p.theta_max = FRAC_PI_2),
             ("theta_max", |p| p.theta_max = f64::NAN),
             ("omega_ratio", |p| p.omega_ratio = 0.0),
-            ("m", |p| p.mass = -1.0),
-            ("J", |p| p.inertia[(0, 2)] = 0.01),
-            ("g", |p| p.gravity = 0.0),
-            ("d[3]", |p| p.tool_offset.z = 0.0),
+            ("m", |p| p.vehicle.mass = -1.0),
+            ("J", |p| p.vehicle.inertia[(0, 2)] = 0.01),
+            ("g", |p| p.vehicle.gravity = 0.0),
+            ("d[3]", |p| p.vehicle.tool_offset.z = 0.0),
             ("alpha", |p| p.alpha = 0.0),
             ("alpha", |p| p.alpha = -20.0),
             ("beta", |p| p.beta = 0.0),

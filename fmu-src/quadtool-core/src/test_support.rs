@@ -1,9 +1,24 @@
 //! Deterministic random inputs and comparisons for the unit tests.
 
-use nalgebra::{SMatrix, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
 
-use crate::plant::{PlantInputs, PlantState};
+use crate::plant::{PlantInputs, PlantParameters, PlantState};
 use crate::so3;
+use crate::vehicle::VehicleModel;
+
+/// The default plant with an asymmetric `J`, products of inertia included, so that every
+/// term of `w × J w` and `J⁻¹` is non-zero.
+pub fn asymmetric_plant() -> PlantParameters {
+    PlantParameters {
+        vehicle: VehicleModel {
+            inertia: Matrix3::new(
+                0.02, 0.001, -0.002, 0.001, 0.03, 0.0015, -0.002, 0.0015, 0.05,
+            ),
+            ..VehicleModel::default()
+        },
+        ..PlantParameters::default()
+    }
+}
 
 /// A tumbling start and inputs under which every term of (1), (2), (4) is non-zero: thrust
 /// off gravity, torque, contact force and torque (the plant's tests and benches).

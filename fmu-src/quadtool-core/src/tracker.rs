@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ParameterError;
 use crate::validate;
+use crate::vehicle::VehicleModel;
 
 /// Smallest `|d3|`, m, that the allocation divides by; below it Prop. 1 refuses.
 pub const MIN_ABS_D3: f64 = 1e-3;
@@ -15,14 +16,8 @@ pub const MIN_ABS_D3: f64 = 1e-3;
 /// The controller's model of the vehicle (its estimates) and its gains.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrackerParameters {
-    /// `m̂`, kg.
-    pub mass: f64,
-    /// `Ĵ`, body frame, kg m².
-    pub inertia: Matrix3<f64>,
-    /// `d̂`, m, in {B}.
-    pub tool_offset: Vector3<f64>,
-    /// `g`, m/s².
-    pub gravity: f64,
+    /// The estimates `m̂`, `Ĵ`, `d̂` and `g`.
+    pub vehicle: VehicleModel,
     /// `k` of (14), N/m.
     pub position_gain: f64,
     /// `b` of (14), N s/m.
@@ -42,10 +37,7 @@ pub struct TrackerParameters {
 impl Default for TrackerParameters {
     fn default() -> Self {
         Self {
-            mass: 1.0,
-            inertia: Matrix3::from_diagonal(&Vector3::new(0.02, 0.02, 0.04)),
-            tool_offset: Vector3::new(0.3, 0.0, -0.2),
-            gravity: 9.81,
+            vehicle: VehicleModel::default(),
             position_gain: 4.0,
             velocity_gain: 4.0,
             rate_gain: 10.0,
@@ -85,12 +77,7 @@ impl fmt::Display for TrackerWarning {
 impl TrackerParameters {
     /// Refuses what the law cannot run with; warns of what it runs badly with.
     pub fn validate(&self) -> Result<Vec<TrackerWarning>, ParameterError> {
-        validate::vehicle(self.mass, &self.inertia, &self.tool_offset)?;
-        validate::non_negative(
-            "g",
-            self.gravity,
-            "gravitational acceleration along +D, in m/s^2",
-        )?;
+        self.vehicle.validate()?;
         validate::positive("k", self.position_gain, "the position gain of (14) in N/m")?;
         validate::positive(
             "b",
@@ -124,7 +111,7 @@ impl TrackerParameters {
             "the swing damping c of the desired force, in 1/s",
         )?;
 
-        let d3 = self.tool_offset.z;
+        let d3 = self.vehicle.tool_offset.z;
         if d3.abs() < MIN_ABS_D3 {
             return Err(validate::refuse(
                 "d[3]",
@@ -206,7 +193,7 @@ pub fn tracking_law(
     input: &TrackerInputs,
     desired_rate_integral: &Vector3<f64>,
 ) -> TrackerOutputs {
-    let (m, d) = (p.mass, p.tool_offset);
+    let (m, d) = (p.vehicle.mass, p.vehicle.tool_offset);
     let (r, w) = (&input.rotation, &input.angular_velocity);
     let e3 = Vector3::z();
 
@@ -228,7 +215,8 @@ pub fn tracking_law(
 
     // (8), in {B}: m S(d) ẇ + λ e3 = Rᵀ(−u + m g e3) + m S²(w) d =: v'
     // (the paper's text has a stray R before S²(w); see DESIGN "Known slips").
-    let v = r.transpose() * (m * p.gravity * e3 - desired_force) + m * w.cross(&w.cross(&d));
+    let v =
+        r.transpose() * (m * p.vehicle.gravity * e3 - desired_force) + m * w.cross(&w.cross(&d));
     // Rows of m S(d) ẇ: m(d2 ẇ3 − d3 ẇ2), m(d3 ẇ1 − d1 ẇ3), m(d1 ẇ2 − d2 ẇ1); ẇ3 is given.
     let yaw_acceleration = p.yaw_acceleration;
     let pitch_acceleration = (d.y * yaw_acceleration - v.x / m) / d.z;
@@ -242,8 +230,8 @@ pub fn tracking_law(
     // The tracker sees no contact torque τ_e, so none is compensated.
     let measured_tool_torque = d.cross(&(r.transpose() * measured_force));
     let rate_error = w - desired_rate_integral;
-    let torque = w.cross(&(p.inertia * w))
-        + p.inertia * (desired_angular_acceleration - p.rate_gain * rate_error)
+    let torque = w.cross(&(p.vehicle.inertia * w))
+        + p.vehicle.inertia * (desired_angular_acceleration - p.rate_gain * rate_error)
         - p.angular_damping * w
         - measured_tool_torque;
 
@@ -288,16 +276,19 @@ mod tests {
     fn allocation_produces_the_desired_force() {
         random_cases(11, 1000, |case, rng| {
             let p = TrackerParameters {
-                mass: rng.uniform(0.5, 2.0),
-                tool_offset: Vector3::new(
-                    rng.uniform(-0.5, 0.5),
-                    if case % 2 == 0 {
-                        0.0
-                    } else {
-                        rng.uniform(-0.3, 0.3)
-                    },
-                    rng.uniform(-0.5, -0.05),
-                ),
+                vehicle: VehicleModel {
+                    mass: rng.uniform(0.5, 2.0),
+                    tool_offset: Vector3::new(
+                        rng.uniform(-0.5, 0.5),
+                        if case % 2 == 0 {
+                            0.0
+                        } else {
+                            rng.uniform(-0.3, 0.3)
+                        },
+                        rng.uniform(-0.5, -0.05),
+                    ),
+                    ..VehicleModel::default()
+                },
                 force_sensor_gain: rng.uniform(0.9, 1.1),
                 yaw_acceleration: if case % 3 == 0 {
                     0.0
@@ -308,15 +299,22 @@ mod tests {
             };
             let input = random_inputs(rng);
             let out = tracking_law(&p, &input, &rng.vector(1.0));
-            let (r, w, d) = (input.rotation, input.angular_velocity, p.tool_offset);
+            let (r, w, d) = (
+                input.rotation,
+                input.angular_velocity,
+                p.vehicle.tool_offset,
+            );
             let w_dot = out.desired_angular_acceleration;
             // (7): m R [S(ẇ^d) + S²(w)] d − λ R e3 + m g e3 = u
-            let produced = p.mass * r * (hat(&w_dot) + hat(&w) * hat(&w)) * d
+            let produced = p.vehicle.mass * r * (hat(&w_dot) + hat(&w) * hat(&w)) * d
                 - out.thrust * r * Vector3::z()
-                + p.mass * p.gravity * Vector3::z();
+                + p.vehicle.mass * p.vehicle.gravity * Vector3::z();
             // Round-off of a few dozen products of terms of size m g; division by |d3| ≥ 0.05
             // amplifies it by at most 20.
-            let scale = out.desired_force.norm().max(p.mass * p.gravity);
+            let scale = out
+                .desired_force
+                .norm()
+                .max(p.vehicle.mass * p.vehicle.gravity);
             assert!(
                 (produced - out.desired_force).norm() <= 1e-12 * scale,
                 "case {case}"
@@ -338,14 +336,15 @@ mod tests {
             let integral = rng.vector(1.0);
             let out = tracking_law(&p, &input, &integral);
             let e = input.tool_tip_position - input.reference_position;
-            let u = p.mass * input.reference_acceleration
+            let u = p.vehicle.mass * input.reference_acceleration
                 - p.velocity_gain * (input.tool_tip_velocity - input.reference_velocity)
                 - p.position_gain * e
                 - p.force_sensor_gain * input.contact_force;
             assert_eq!(out.tracking_error, e);
             assert_close(&out.desired_force, &u, 1e-15);
-            let (w, j) = (input.angular_velocity, p.inertia);
+            let (w, j) = (input.angular_velocity, p.vehicle.inertia);
             let tool_torque = p
+                .vehicle
                 .tool_offset
                 .cross(&(input.rotation.transpose() * (1.05 * input.contact_force)));
             let torque = w.cross(&(j * w))
@@ -360,7 +359,7 @@ mod tests {
     fn hover_needs_m_g_and_no_torque() {
         let p = TrackerParameters::default();
         let out = tracking_law(&p, &TrackerInputs::default(), &Vector3::zeros());
-        assert_eq!(out.thrust, p.mass * p.gravity);
+        assert_eq!(out.thrust, p.vehicle.mass * p.vehicle.gravity);
         assert_eq!(out.torque, Vector3::zeros());
         assert_eq!(out.desired_angular_acceleration, Vector3::zeros());
     }
@@ -378,10 +377,8 @@ mod tests {
     #[test]
     fn proposition_1_refuses_a_tool_level_with_the_centre_of_mass() {
         for d3 in [0.0, 1e-4, -1e-4] {
-            let p = TrackerParameters {
-                tool_offset: Vector3::new(0.3, 0.0, d3),
-                ..TrackerParameters::default()
-            };
+            let mut p = TrackerParameters::default();
+            p.vehicle.tool_offset = Vector3::new(0.3, 0.0, d3);
             let error = p.validate().unwrap_err();
             assert_eq!(error.parameter, "d[3]");
             assert!(
@@ -394,10 +391,8 @@ mod tests {
     #[test]
     fn proposition_2_warns_of_a_tool_below_the_centre_of_mass() {
         assert_eq!(TrackerParameters::default().validate(), Ok(vec![]));
-        let p = TrackerParameters {
-            tool_offset: Vector3::new(0.3, 0.0, 0.2),
-            ..TrackerParameters::default()
-        };
+        let mut p = TrackerParameters::default();
+        p.vehicle.tool_offset = Vector3::new(0.3, 0.0, 0.2);
         let warnings = p.validate().unwrap();
         assert_eq!(
             warnings,
@@ -413,10 +408,10 @@ mod tests {
     #[test]
     fn validate_names_the_bad_parameter() {
         let cases: [Spoiled<TrackerParameters>; 10] = [
-            ("m", |p| p.mass = 0.0),
-            ("J", |p| p.inertia[(2, 2)] = -1.0),
-            ("d[1]", |p| p.tool_offset.x = f64::NAN),
-            ("g", |p| p.gravity = f64::INFINITY),
+            ("m", |p| p.vehicle.mass = 0.0),
+            ("J", |p| p.vehicle.inertia[(2, 2)] = -1.0),
+            ("d[1]", |p| p.vehicle.tool_offset.x = f64::NAN),
+            ("g", |p| p.vehicle.gravity = f64::INFINITY),
             ("k", |p| p.position_gain = 0.0),
             ("b", |p| p.velocity_gain = -1.0),
             ("alpha", |p| p.rate_gain = 0.0),

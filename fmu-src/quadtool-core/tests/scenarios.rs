@@ -9,6 +9,7 @@ use quadtool_core::plant::{Escape, PlantParameters, PlantState};
 use quadtool_core::rotator::{RotationAxis, RotatorParameters};
 use quadtool_core::tracker::TrackerParameters;
 use quadtool_core::trajectory::TrajectoryParameters;
+use quadtool_core::vehicle::VehicleModel;
 use quadtool_core::worksite::WorksiteParameters;
 
 struct Tracking {
@@ -83,15 +84,18 @@ struct Rotation {
 
 fn run_rotation(axis: RotationAxis, theta_max: f64, omega_ratio: f64) -> Rotation {
     let plant = PlantParameters::default();
-    let d = plant.tool_offset;
+    let d = plant.vehicle.tool_offset;
     let closed_loop = RotationLoop {
         plant,
         law: RotatorParameters {
             axis,
             theta_max,
             omega_ratio,
-            mass: 1.03 * plant.mass,
-            inertia: 1.03 * plant.inertia,
+            vehicle: VehicleModel {
+                mass: 1.03 * plant.vehicle.mass,
+                inertia: 1.03 * plant.vehicle.inertia,
+                ..plant.vehicle
+            },
             force_sensor_gain: 1.05,
             ..RotatorParameters::default()
         },

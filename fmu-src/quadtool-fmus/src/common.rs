@@ -211,8 +211,8 @@ pub const CONTROLLER_VEHICLE: [&str; 4] = [
     "The controller's value of the gravitational acceleration",
 ];
 
-/// Declares the vehicle parameters `m`, `J[i,j]`, `d[i]`, `g` of a model whose parameter
-/// struct (at `$($field).+`) has `mass`, `inertia`, `tool_offset` and `gravity`. Each
+/// Declares the vehicle parameters `m`, `J[i,j]`, `d[i]`, `g` of a model from its
+/// [`VehicleModel`](quadtool_core::vehicle::VehicleModel) at `$($field).+`. Each
 /// controller carries its own estimates (no FMU reads another's parameters). `m` must be
 /// positive and `g` not negative in every model (their checks refuse `m = 0` too).
 macro_rules! declare_vehicle {

@@ -101,7 +101,7 @@ impl Model for QuadrotorTool {
     fn declare_variables(table: &mut VariableTable<Self>) {
         // No output depends on an input; under Model Exchange they depend on the states.
         const ON_ATTITUDE: Dependencies = Dependencies::Inputs(&[All("q")]);
-        declare_vehicle!(table, QuadrotorTool, parameters, PLANT_VEHICLE);
+        declare_vehicle!(table, QuadrotorTool, parameters.vehicle, PLANT_VEHICLE);
         // The Euler angles of the initial attitude: each write sets state.attitude.
         macro_rules! attitude_start {
             ($name:literal, $axis:literal, $description:literal) => {
@@ -221,7 +221,7 @@ impl Model for QuadrotorTool {
     }
 
     fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
-        let d = &self.parameters.tool_offset;
+        let d = &self.parameters.vehicle.tool_offset;
         self.outputs = Outputs {
             rotation: self.state.rotation(),
             tool_tip_position: self.state.tool_tip_position(d),

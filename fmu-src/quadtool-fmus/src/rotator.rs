@@ -83,7 +83,7 @@ impl Model for ToolRotator {
             omega_ratio => parameters.omega_ratio,
                 "Frequency of theta_d as a multiple of omega_n = sqrt(g/|d3|) (1: the paper's (18))", min 0.0;
         );
-        declare_vehicle!(table, ToolRotator, parameters, CONTROLLER_VEHICLE);
+        declare_vehicle!(table, ToolRotator, parameters.vehicle, CONTROLLER_VEHICLE);
         parameters!(table, Self;
             alpha => parameters.alpha, "Angular-rate gain of the attitude torque (19)", unit "1/s", min 0.0;
             beta => parameters.beta, "Angle gain of the attitude torque (19)", unit "1/s2", min 0.0;
@@ -145,7 +145,7 @@ impl Model for ToolRotator {
                     "omega_n",
                     Shape::Scalar,
                     "Natural frequency sqrt(g/|d3|) of the internal pendulum mode",
-                    |s: &Self, _| s.parameters.natural_frequency(),
+                    |s: &Self, _| s.parameters.vehicle.natural_frequency(),
                 )
                 .calculated_parameter()
                 .unit("rad/s"),

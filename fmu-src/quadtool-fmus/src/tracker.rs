@@ -40,7 +40,12 @@ impl Model for ToolTipTracker {
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
-        declare_vehicle!(table, ToolTipTracker, parameters, CONTROLLER_VEHICLE);
+        declare_vehicle!(
+            table,
+            ToolTipTracker,
+            parameters.vehicle,
+            CONTROLLER_VEHICLE
+        );
         parameters!(table, Self;
             k => parameters.position_gain, "Position gain of the desired force (14)", unit "N/m", min 0.0;
             b => parameters.velocity_gain, "Velocity gain of the desired force (14)", unit "N.s/m", min 0.0;
