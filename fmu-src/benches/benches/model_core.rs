@@ -8,12 +8,15 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector3;
 use quadtool_bench::floor;
-use quadtool_core::plant::{self, Dynamics, PlantInputs, PlantParameters, PlantState};
+use quadtool_core::plant::{
+    self, Dynamics, PlantInputs, PlantParameters, PlantState, RotationalState,
+};
 use quadtool_core::rotator::{self, RotatorInputs, RotatorParameters};
 use quadtool_core::so3;
 use quadtool_core::test_support;
 use quadtool_core::tracker::{self, TrackerInputs, TrackerParameters};
-use quadtool_core::trajectory::{self, TrajectoryParameters};
+use quadtool_core::trajectory::{self, Reference, TrajectoryParameters};
+use quadtool_core::worksite::Contact;
 
 /// A tumbling, driven plant: every term of (1), (2), (4) is non-zero.
 fn driven_plant() -> (PlantParameters, PlantState, PlantInputs) {
@@ -48,17 +51,21 @@ fn plant_benches(c: &mut Criterion) {
 
 fn controller_benches(c: &mut Criterion) {
     let tracker_parameters = TrackerParameters::default();
-    let rotation = so3::attitude_from_euler_zyx(0.05, -0.04, 0.1)
-        .to_rotation_matrix()
-        .into_inner();
+    let rotational = RotationalState {
+        rotation: so3::attitude_from_euler_zyx(0.05, -0.04, 0.1)
+            .to_rotation_matrix()
+            .into_inner(),
+        angular_velocity: Vector3::new(0.2, -0.1, 0.05),
+    };
     let tracker_inputs = TrackerInputs {
         tool_tip_position: Vector3::new(0.45, 0.1, -1.15),
         tool_tip_velocity: Vector3::new(0.05, 0.4, 0.02),
-        rotation,
-        angular_velocity: Vector3::new(0.2, -0.1, 0.05),
-        reference_position: Vector3::new(0.5, 0.0, -1.2),
-        reference_velocity: Vector3::new(0.0, 0.5, 0.0),
-        reference_acceleration: Vector3::new(-0.5, 0.0, 0.8),
+        rotational,
+        reference: Reference {
+            position: Vector3::new(0.5, 0.0, -1.2),
+            velocity: Vector3::new(0.0, 0.5, 0.0),
+            acceleration: Vector3::new(-0.5, 0.0, 0.8),
+        },
         contact_force: Vector3::zeros(),
     };
     let integral = Vector3::new(0.01, -0.02, 0.0);
@@ -73,10 +80,11 @@ fn controller_benches(c: &mut Criterion) {
     });
     let rotator_parameters = RotatorParameters::default();
     let rotator_inputs = RotatorInputs {
-        rotation,
-        angular_velocity: Vector3::new(0.2, -0.1, 0.05),
-        contact_force: Vector3::new(-3.0, 1.0, 2.0),
-        contact_torque: Vector3::zeros(),
+        rotational,
+        contact: Contact {
+            force: Vector3::new(-3.0, 1.0, 2.0),
+            torque: Vector3::zeros(),
+        },
     };
     c.bench_function("rotation law (17)-(20)", |b| {
         b.iter(|| {

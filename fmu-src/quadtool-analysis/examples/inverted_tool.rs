@@ -53,14 +53,14 @@ fn run(l: &TrackingLoop, p: f64, duration: f64) -> Outcome {
     for n in 0..(duration / step).round() as usize {
         let t = n as f64 * step;
         let mut input = l.law_inputs(t, &state);
-        let r = input.rotation;
+        let r = input.rotational.rotation;
         let swing = yaw_rotation(r[(1, 0)].atan2(r[(0, 0)])) * d - r * d;
         let swing_rate = state.plant.velocity - state.plant.tool_tip_velocity(&d);
-        let e = input.tool_tip_position - input.reference_position;
-        let e_rate = input.tool_tip_velocity - input.reference_velocity;
+        let e = input.tool_tip_position - input.reference.position;
+        let e_rate = input.tool_tip_velocity - input.reference.velocity;
         let mut command = kappa * swing + c * swing_rate - k_e * e - b_e * e_rate;
         command.z = -4.0 * e.z - 4.0 * e_rate.z;
-        input.reference_acceleration += command;
+        input.reference.acceleration += command;
         let (next, out) = shaped.step_with_inputs(t, &state, &input, step);
         outcome.least_thrust = outcome.least_thrust.min(out.thrust);
         if t >= duration - 20.0 {

@@ -11,10 +11,10 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::plant::{self, Escape, PlantInputs, PlantParameters, PlantState};
+use crate::plant::{self, Escape, PlantInputs, PlantParameters, PlantState, RotationalState};
 use crate::rotator::{self, RotatorInputs, RotatorOutputs, RotatorParameters};
 use crate::tracker::{self, TrackerInputs, TrackerOutputs, TrackerParameters};
-use crate::trajectory::{self, Reference, TrajectoryParameters, TrajectoryShape};
+use crate::trajectory::{self, TrajectoryParameters, TrajectoryShape};
 use crate::vehicle::VehicleModel;
 use crate::worksite::{self, Contact, WorksiteParameters};
 
@@ -194,19 +194,11 @@ impl TrackingLoop {
     /// The law's inputs at `state`: what the plant and the path output at `time`.
     pub fn law_inputs(&self, time: f64, state: &TrackingState) -> TrackerInputs {
         let d = self.plant.vehicle.tool_offset;
-        let Reference {
-            position,
-            velocity,
-            acceleration,
-        } = trajectory::reference(&self.path, time);
         TrackerInputs {
             tool_tip_position: state.plant.tool_tip_position(&d),
             tool_tip_velocity: state.plant.tool_tip_velocity(&d),
-            rotation: state.plant.rotation(),
-            angular_velocity: state.plant.angular_velocity,
-            reference_position: position,
-            reference_velocity: velocity,
-            reference_acceleration: acceleration,
+            rotational: state.plant.rotational(),
+            reference: trajectory::reference(&self.path, time),
             contact_force: Vector3::zeros(),
         }
     }
@@ -293,10 +285,11 @@ impl RotationLoop {
             &self.law,
             time,
             &RotatorInputs {
-                rotation,
-                angular_velocity: state.angular_velocity,
-                contact_force: contact.force,
-                contact_torque: contact.torque,
+                rotational: RotationalState {
+                    rotation,
+                    angular_velocity: state.angular_velocity,
+                },
+                contact,
             },
         );
         RotationExchange { contact, law }

@@ -87,6 +87,26 @@ pub struct PlantState {
     pub angular_velocity: Vector3<f64>,
 }
 
+/// The plant's rotation as its outputs carry it: `R` and `w`, which the laws and the worksite
+/// read.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RotationalState {
+    /// `R`, body to inertial.
+    pub rotation: Matrix3<f64>,
+    /// `w`, rad/s, in {B}.
+    pub angular_velocity: Vector3<f64>,
+}
+
+impl Default for RotationalState {
+    /// Level (`R = I`), not turning.
+    fn default() -> Self {
+        Self {
+            rotation: Matrix3::identity(),
+            angular_velocity: Vector3::zeros(),
+        }
+    }
+}
+
 impl Default for PlantState {
     /// At rest, level, 1 m up.
     fn default() -> Self {
@@ -103,6 +123,14 @@ impl PlantState {
     /// `R`, body to inertial.
     pub fn rotation(&self) -> Matrix3<f64> {
         *self.attitude.to_rotation_matrix().matrix()
+    }
+
+    /// `R` and `w`, as the laws and the worksite read them.
+    pub fn rotational(&self) -> RotationalState {
+        RotationalState {
+            rotation: self.rotation(),
+            angular_velocity: self.angular_velocity,
+        }
     }
 
     /// `y = x + R d` (Sec. 3).

@@ -7,10 +7,12 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::ParameterError;
+use crate::plant::RotationalState;
 use crate::so3;
 use crate::tracker::MIN_ABS_D3;
 use crate::validate;
 use crate::vehicle::VehicleModel;
+use crate::worksite::Contact;
 
 validate::coded_enum! {
     /// The axis the tool turns about; body and inertial axis coincide in the paper's motions.
@@ -138,28 +140,13 @@ impl RotatorParameters {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// By default level (`R = I`), everything else zero.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RotatorInputs {
-    /// `R`, body to inertial.
-    pub rotation: Matrix3<f64>,
-    /// `w`, rad/s, in {B}.
-    pub angular_velocity: Vector3<f64>,
-    /// `f_e`, N, in {O}, before the sensor's gain.
-    pub contact_force: Vector3<f64>,
-    /// `τ_e`, N m, in {O}, before the sensor's gain.
-    pub contact_torque: Vector3<f64>,
-}
-
-impl Default for RotatorInputs {
-    /// Level (`R = I`), everything else zero.
-    fn default() -> Self {
-        Self {
-            rotation: Matrix3::identity(),
-            angular_velocity: Vector3::zeros(),
-            contact_force: Vector3::zeros(),
-            contact_torque: Vector3::zeros(),
-        }
-    }
+    /// `R` and `w`.
+    pub rotational: RotationalState,
+    /// `f_e` and `τ_e`, in {O}, before the sensor's gain.
+    pub contact: Contact,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -179,7 +166,10 @@ pub struct RotatorOutputs {
 /// The rotation law at `time`. Assumes parameters that passed `validate`.
 pub fn rotation_law(p: &RotatorParameters, time: f64, input: &RotatorInputs) -> RotatorOutputs {
     let (m, d, g) = (p.vehicle.mass, p.vehicle.tool_offset, p.vehicle.gravity);
-    let (r, w) = (&input.rotation, &input.angular_velocity);
+    let (r, w) = (
+        &input.rotational.rotation,
+        &input.rotational.angular_velocity,
+    );
     let axis = p.axis.unit_vector();
 
     // (18) and its derivatives.
@@ -196,7 +186,7 @@ pub fn rotation_law(p: &RotatorParameters, time: f64, input: &RotatorInputs) -> 
     let desired_acceleration = theta_d_acceleration * axis;
     // τ_c of (4) from the measured force and torque.
     let measured_tool_torque = p.force_sensor_gain
-        * (d.cross(&(r.transpose() * input.contact_force)) + r.transpose() * input.contact_torque);
+        * (d.cross(&(r.transpose() * input.contact.force)) + r.transpose() * input.contact.torque);
     let torque = w.cross(&(p.vehicle.inertia * w))
         + p.vehicle.inertia
             * (desired_acceleration - p.alpha * (w - desired_rate) - p.beta * attitude_error)
@@ -253,8 +243,10 @@ mod tests {
                     rng.uniform(-3.0, 3.0),
                 );
                 let input = RotatorInputs {
-                    rotation: axis.rotation(theta),
-                    angular_velocity: rate * a,
+                    rotational: RotationalState {
+                        rotation: axis.rotation(theta),
+                        angular_velocity: rate * a,
+                    },
                     ..RotatorInputs::default()
                 };
                 let out = rotation_law(&p, time, &input);
@@ -310,20 +302,24 @@ mod tests {
         };
         for _ in 0..100 {
             let free = RotatorInputs {
-                rotation: rng.attitude().to_rotation_matrix().into_inner(),
-                angular_velocity: rng.vector(2.0),
+                rotational: RotationalState {
+                    rotation: rng.attitude().to_rotation_matrix().into_inner(),
+                    angular_velocity: rng.vector(2.0),
+                },
                 ..RotatorInputs::default()
             };
             let loaded = RotatorInputs {
-                contact_force: rng.vector(10.0),
-                contact_torque: rng.vector(1.0),
+                contact: Contact {
+                    force: rng.vector(10.0),
+                    torque: rng.vector(1.0),
+                },
                 ..free
             };
             let time = rng.uniform(0.0, 5.0);
-            let rt = free.rotation.transpose();
+            let rt = free.rotational.rotation.transpose();
             let tool_torque = 1.05
-                * (p.vehicle.tool_offset.cross(&(rt * loaded.contact_force))
-                    + rt * loaded.contact_torque);
+                * (p.vehicle.tool_offset.cross(&(rt * loaded.contact.force))
+                    + rt * loaded.contact.torque);
             let difference =
                 rotation_law(&p, time, &free).torque - rotation_law(&p, time, &loaded).torque;
             assert_close(&difference, &tool_torque, 1e-14);

@@ -3,10 +3,12 @@
 
 use std::fmt;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::ParameterError;
+use crate::plant::RotationalState;
+use crate::trajectory::Reference;
 use crate::validate;
 use crate::vehicle::VehicleModel;
 
@@ -136,40 +138,19 @@ impl TrackerParameters {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// By default level (`R = I`), everything else zero.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TrackerInputs {
     /// `y`, m, in {O}.
     pub tool_tip_position: Vector3<f64>,
     /// `ẏ`, m/s, in {O}.
     pub tool_tip_velocity: Vector3<f64>,
-    /// `R`, body to inertial.
-    pub rotation: Matrix3<f64>,
-    /// `w`, rad/s, in {B}.
-    pub angular_velocity: Vector3<f64>,
-    /// `y_d`, m.
-    pub reference_position: Vector3<f64>,
-    /// `ẏ_d`, m/s.
-    pub reference_velocity: Vector3<f64>,
-    /// `ÿ_d`, m/s².
-    pub reference_acceleration: Vector3<f64>,
+    /// `R` and `w`.
+    pub rotational: RotationalState,
+    /// `y_d`, `ẏ_d`, `ÿ_d`.
+    pub reference: Reference,
     /// `f_e`, N, in {O}, as the force sensor sees it before its gain.
     pub contact_force: Vector3<f64>,
-}
-
-impl Default for TrackerInputs {
-    /// Level (`R = I`), everything else zero.
-    fn default() -> Self {
-        Self {
-            tool_tip_position: Vector3::zeros(),
-            tool_tip_velocity: Vector3::zeros(),
-            rotation: Matrix3::identity(),
-            angular_velocity: Vector3::zeros(),
-            reference_position: Vector3::zeros(),
-            reference_velocity: Vector3::zeros(),
-            reference_acceleration: Vector3::zeros(),
-            contact_force: Vector3::zeros(),
-        }
-    }
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -194,16 +175,19 @@ pub fn tracking_law(
     desired_rate_integral: &Vector3<f64>,
 ) -> TrackerOutputs {
     let (m, d) = (p.vehicle.mass, p.vehicle.tool_offset);
-    let (r, w) = (&input.rotation, &input.angular_velocity);
+    let (r, w) = (
+        &input.rotational.rotation,
+        &input.rotational.angular_velocity,
+    );
     let e3 = Vector3::z();
 
     // The force sensor's reading f̂_e, cancelled in u so that m ÿ = u when the estimate is exact.
     let measured_force = p.force_sensor_gain * input.contact_force;
 
     // (14)
-    let tracking_error = input.tool_tip_position - input.reference_position;
-    let mut desired_force = m * input.reference_acceleration
-        - p.velocity_gain * (input.tool_tip_velocity - input.reference_velocity)
+    let tracking_error = input.tool_tip_position - input.reference.position;
+    let mut desired_force = m * input.reference.acceleration
+        - p.velocity_gain * (input.tool_tip_velocity - input.reference.velocity)
         - p.position_gain * tracking_error
         - measured_force;
     // Beyond the paper: move the tool tip (the pivot) with the swing of the centre of mass
@@ -263,11 +247,15 @@ mod tests {
         TrackerInputs {
             tool_tip_position: rng.vector(2.0),
             tool_tip_velocity: rng.vector(1.0),
-            rotation: rng.attitude().to_rotation_matrix().into_inner(),
-            angular_velocity: rng.vector(3.0),
-            reference_position: rng.vector(2.0),
-            reference_velocity: rng.vector(1.0),
-            reference_acceleration: rng.vector(2.0),
+            rotational: RotationalState {
+                rotation: rng.attitude().to_rotation_matrix().into_inner(),
+                angular_velocity: rng.vector(3.0),
+            },
+            reference: Reference {
+                position: rng.vector(2.0),
+                velocity: rng.vector(1.0),
+                acceleration: rng.vector(2.0),
+            },
             contact_force: rng.vector(5.0),
         }
     }
@@ -300,8 +288,8 @@ mod tests {
             let input = random_inputs(rng);
             let out = tracking_law(&p, &input, &rng.vector(1.0));
             let (r, w, d) = (
-                input.rotation,
-                input.angular_velocity,
+                input.rotational.rotation,
+                input.rotational.angular_velocity,
                 p.vehicle.tool_offset,
             );
             let w_dot = out.desired_angular_acceleration;
@@ -335,18 +323,18 @@ mod tests {
             let input = random_inputs(&mut rng);
             let integral = rng.vector(1.0);
             let out = tracking_law(&p, &input, &integral);
-            let e = input.tool_tip_position - input.reference_position;
-            let u = p.vehicle.mass * input.reference_acceleration
-                - p.velocity_gain * (input.tool_tip_velocity - input.reference_velocity)
+            let e = input.tool_tip_position - input.reference.position;
+            let u = p.vehicle.mass * input.reference.acceleration
+                - p.velocity_gain * (input.tool_tip_velocity - input.reference.velocity)
                 - p.position_gain * e
                 - p.force_sensor_gain * input.contact_force;
             assert_eq!(out.tracking_error, e);
             assert_close(&out.desired_force, &u, 1e-15);
-            let (w, j) = (input.angular_velocity, p.vehicle.inertia);
+            let (w, j) = (input.rotational.angular_velocity, p.vehicle.inertia);
             let tool_torque = p
                 .vehicle
                 .tool_offset
-                .cross(&(input.rotation.transpose() * (1.05 * input.contact_force)));
+                .cross(&(input.rotational.rotation.transpose() * (1.05 * input.contact_force)));
             let torque = w.cross(&(j * w))
                 + j * (out.desired_angular_acceleration - p.rate_gain * (w - integral))
                 - p.angular_damping * w

@@ -92,10 +92,10 @@ impl Model for ToolRotator {
                  compensated from the readings";
         );
         inputs!(table, Self;
-            ROTATION => inputs.rotation,
-            ANGULAR_VELOCITY => inputs.angular_velocity,
-            CONTACT_FORCE => inputs.contact_force,
-            CONTACT_TORQUE => inputs.contact_torque,
+            ROTATION => inputs.rotational.rotation,
+            ANGULAR_VELOCITY => inputs.rotational.angular_velocity,
+            CONTACT_FORCE => inputs.contact.force,
+            CONTACT_TORQUE => inputs.contact.torque,
         );
         table
             .add(

@@ -12,7 +12,7 @@ use crate::common::{
     calculated, refusal,
 };
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct ToolTipTracker {
     parameters: TrackerParameters,
     inputs: TrackerInputs,
@@ -30,13 +30,7 @@ impl Model for ToolTipTracker {
     const INFO: ModelInfo = model_info!("ToolTipTracker", 20.0, DESCRIPTION);
 
     fn new() -> Self {
-        calculated(ToolTipTracker {
-            parameters: TrackerParameters::default(),
-            inputs: TrackerInputs::default(),
-            rate_integral: Vector3::zeros(),
-            validated: false,
-            outputs: TrackerOutputs::default(),
-        })
+        calculated(ToolTipTracker::default())
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
@@ -65,11 +59,11 @@ impl Model for ToolTipTracker {
         inputs!(table, Self;
             TOOL_TIP_POSITION => inputs.tool_tip_position,
             TOOL_TIP_VELOCITY => inputs.tool_tip_velocity,
-            ROTATION => inputs.rotation,
-            ANGULAR_VELOCITY => inputs.angular_velocity,
-            REFERENCE_POSITION => inputs.reference_position,
-            REFERENCE_VELOCITY => inputs.reference_velocity,
-            REFERENCE_ACCELERATION => inputs.reference_acceleration,
+            ROTATION => inputs.rotational.rotation,
+            ANGULAR_VELOCITY => inputs.rotational.angular_velocity,
+            REFERENCE_POSITION => inputs.reference.position,
+            REFERENCE_VELOCITY => inputs.reference.velocity,
+            REFERENCE_ACCELERATION => inputs.reference.acceleration,
             CONTACT_FORCE => inputs.contact_force,
         );
         table

@@ -2,7 +2,8 @@
 
 use fmi2_export::variables::Input;
 use fmi2_export::{Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
+use quadtool_core::plant::RotationalState;
 use quadtool_core::worksite::{self, Contact, WorksiteParameters};
 use serde::{Deserialize, Serialize};
 
@@ -17,15 +18,14 @@ const FORCE_INPUTS: &[Input] = &[Input::SameElement("y"), Input::SameElement("y_
 /// `tau_e[i] = -B_rot (R w)[i]`: row `i` of `R` and all of `w`.
 const TORQUE_INPUTS: &[Input] = &[Input::SameRow("R"), Input::All("w")];
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Inputs {
     tool_tip_position: Vector3<f64>,
     tool_tip_velocity: Vector3<f64>,
-    rotation: Matrix3<f64>,
-    angular_velocity: Vector3<f64>,
+    rotational: RotationalState,
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Worksite {
     parameters: WorksiteParameters,
     inputs: Inputs,
@@ -41,20 +41,7 @@ impl Model for Worksite {
     const INFO: ModelInfo = model_info!("Worksite", 10.0, DESCRIPTION);
 
     fn new() -> Self {
-        calculated(Worksite {
-            parameters: WorksiteParameters::default(),
-            inputs: Inputs {
-                tool_tip_position: Vector3::zeros(),
-                tool_tip_velocity: Vector3::zeros(),
-                rotation: Matrix3::identity(),
-                angular_velocity: Vector3::zeros(),
-            },
-            validated: false,
-            contact: Contact {
-                force: Vector3::zeros(),
-                torque: Vector3::zeros(),
-            },
-        })
+        calculated(Worksite::default())
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
@@ -68,8 +55,8 @@ impl Model for Worksite {
         inputs!(table, Self;
             TOOL_TIP_POSITION => inputs.tool_tip_position,
             TOOL_TIP_VELOCITY => inputs.tool_tip_velocity,
-            ROTATION => inputs.rotation,
-            ANGULAR_VELOCITY => inputs.angular_velocity,
+            ROTATION => inputs.rotational.rotation,
+            ANGULAR_VELOCITY => inputs.rotational.angular_velocity,
         );
         table
             .add(
@@ -99,8 +86,8 @@ impl Model for Worksite {
             &self.parameters,
             &inputs.tool_tip_position,
             &inputs.tool_tip_velocity,
-            &inputs.rotation,
-            &inputs.angular_velocity,
+            &inputs.rotational.rotation,
+            &inputs.rotational.angular_velocity,
         );
         Ok(())
     }
