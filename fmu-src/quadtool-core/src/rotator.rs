@@ -9,7 +9,6 @@ use serde::{Deserialize, Serialize};
 use crate::ParameterError;
 use crate::plant::RotationalState;
 use crate::so3;
-use crate::tracker::MIN_ABS_D3;
 use crate::validate;
 use crate::vehicle::VehicleModel;
 use crate::worksite::Contact;
@@ -114,17 +113,8 @@ impl RotatorParameters {
             self.vehicle.gravity,
             "gravitational acceleration along +D, in m/s^2",
         )?;
-        let d3 = self.vehicle.tool_offset.z;
-        if d3.abs() < MIN_ABS_D3 {
-            return Err(validate::refuse(
-                "d[3]",
-                format!(
-                    "d[3] = {d3} m is too close to 0 (|d3| must be >= {MIN_ABS_D3} m): the natural \
-                     frequency w_n = sqrt(g/|d3|) of (18) is undefined; mount the tool with a vertical \
-                     offset from the centre of mass (d3 < 0, above it, as Prop. 2 recommends)"
-                ),
-            ));
-        }
+        self.vehicle
+            .refuse_level_tool("the natural frequency w_n = sqrt(g/|d3|) of (18) is undefined")?;
         validate::positive("alpha", self.alpha, "the angular rate gain of (19) in 1/s")?;
         validate::positive("beta", self.beta, "the attitude gain of (19) in 1/s^2")?;
         validate::finite(

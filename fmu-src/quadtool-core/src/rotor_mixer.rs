@@ -218,9 +218,10 @@ fn largest_fraction(base: &Vector4<f64>, part: &Vector4<f64>, low: f64, high: f6
 }
 
 /// What an allocation had to give up of the command.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub enum GiveUp {
     /// The command is inside the limits: nothing.
+    #[default]
     Nothing,
     /// Part of the yaw torque: the fraction `kept` of it remains.
     Yaw { kept: f64 },
@@ -242,8 +243,8 @@ impl GiveUp {
     }
 }
 
-/// The rotor thrusts commanded for one `(λ_d, τ_d)`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// The rotor thrusts commanded for one `(λ_d, τ_d)`; by default all zero, nothing given up.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Allocation {
     /// `f_c`, N, each in `[f_min, f_max]`.
     pub rotor_thrust: Vector4<f64>,

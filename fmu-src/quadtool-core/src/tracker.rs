@@ -12,9 +12,6 @@ use crate::trajectory::Reference;
 use crate::validate;
 use crate::vehicle::VehicleModel;
 
-/// Smallest `|d3|`, m, that the allocation divides by; below it Prop. 1 refuses.
-pub const MIN_ABS_D3: f64 = 1e-3;
-
 /// The controller's model of the vehicle (its estimates) and its gains.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrackerParameters {
@@ -113,18 +110,11 @@ impl TrackerParameters {
             "the swing damping c of the desired force, in 1/s",
         )?;
 
+        self.vehicle.refuse_level_tool(
+            "by Prop. 1, with d3 = 0 the thrust and the angular accelerations cannot produce an \
+             arbitrary tool-tip force u",
+        )?;
         let d3 = self.vehicle.tool_offset.z;
-        if d3.abs() < MIN_ABS_D3 {
-            return Err(validate::refuse(
-                "d[3]",
-                format!(
-                    "d[3] = {d3} m is too close to 0 (|d3| must be >= {MIN_ABS_D3} m): by Prop. 1, \
-                     with d3 = 0 the thrust and the angular accelerations cannot produce an arbitrary \
-                     tool-tip force u; mount the tool with a vertical offset from the centre of mass \
-                     (d3 < 0, above it, is recommended by Prop. 2)"
-                ),
-            ));
-        }
         let mut warnings = Vec::new();
         if d3 > 0.0 {
             warnings.push(TrackerWarning::ToolBelowCentreOfMass { d3 });

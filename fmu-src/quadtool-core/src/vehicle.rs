@@ -8,6 +8,9 @@ use serde::{Deserialize, Serialize};
 use crate::ParameterError;
 use crate::validate;
 
+/// Smallest `|d3|`, m, that the laws divide by (the allocation (8), `w_n` of (18)).
+pub const MIN_ABS_D3: f64 = 1e-3;
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VehicleModel {
     /// `m`, kg.
@@ -41,6 +44,23 @@ impl VehicleModel {
             self.gravity,
             "gravitational acceleration along +D, in m/s^2",
         )
+    }
+
+    /// Refuses `|d3| < MIN_ABS_D3`, a tool level with the centre of mass, saying `why` the
+    /// law cannot run so.
+    pub fn refuse_level_tool(&self, why: &str) -> Result<(), ParameterError> {
+        let d3 = self.tool_offset.z;
+        if d3.abs() < MIN_ABS_D3 {
+            return Err(validate::refuse(
+                "d[3]",
+                format!(
+                    "d[3] = {d3} m is too close to 0 (|d3| must be >= {MIN_ABS_D3} m): {why}; mount \
+                     the tool with a vertical offset from the centre of mass (d3 < 0, above it, as \
+                     Prop. 2 recommends)"
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// `w_n = √(g/|d3|)` of (18): the frequency of the centre of mass swinging as a pendulum

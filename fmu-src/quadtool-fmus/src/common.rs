@@ -153,6 +153,19 @@ signals! {
     REFERENCE_ACCELERATION = "y_d_ddot", VECTOR, "Desired tool-tip acceleration, in {O}", Some("m/s2");
 }
 
+/// The Real variable `name` (its shape left out for a scalar) read from the field at
+/// `$($field).+` of `$model` (`f64`, `Vector3` or `Matrix3`); the caller gives it a causality.
+macro_rules! field {
+    ($model:ty, $name:ident $([$shape:expr])?, $($field:ident).+, $description:expr) => {
+        fmi2_export::Declaration::real(
+            stringify!($name),
+            $crate::common::given_or_scalar(&[$($shape)?]),
+            $description,
+            |s: &$model, i| $crate::common::Elements::at(&s.$($field).+, i),
+        )
+    };
+}
+
 /// Declares Real parameters held in fields of `$model` (`f64`, `Vector3` or `Matrix3`),
 /// one per line: `name[SHAPE] => field.path, "description" [, unit "u"] [, display "du"]
 /// [, min x] [, max x];`, the shape left out for a scalar.
@@ -162,18 +175,31 @@ macro_rules! parameters {
         $(, unit $unit:literal)? $(, display $display:expr)? $(, min $min:expr)? $(, max $max:expr)?;
     )*) => {{
         $(
-            let declaration = fmi2_export::Declaration::real(
-                stringify!($name),
-                $crate::common::given_or_scalar(&[$($shape)?]),
-                $description,
-                |s: &$model, i| $crate::common::Elements::at(&s.$($field).+, i),
-            )
-            .parameter()
-            .set_real(|s, i, v| $crate::common::Elements::set_at(&mut s.$($field).+, i, v));
+            let declaration = field!($model, $name $([$shape])?, $($field).+, $description)
+                .parameter()
+                .set_real(|s, i, v| $crate::common::Elements::set_at(&mut s.$($field).+, i, v));
             $(let declaration = declaration.unit($unit);)?
             $(let declaration = declaration.display_unit($display);)?
             $(let declaration = declaration.min($min);)?
             $(let declaration = declaration.max($max);)?
+            $table.add(declaration);
+        )*
+    }};
+}
+
+/// Declares Real outputs held in fields of `$model` (`f64` or `Vector3`), one per line:
+/// `name[SHAPE] => field.path, "description", dependencies [, unit "u"] [, display "du"];`,
+/// the shape left out for a scalar.
+macro_rules! outputs {
+    ($table:expr, $model:ty; $(
+        $name:ident $([$shape:expr])? => $($field:ident).+, $description:expr, $dependencies:expr
+        $(, unit $unit:literal)? $(, display $display:expr)?;
+    )*) => {{
+        $(
+            let declaration = field!($model, $name $([$shape])?, $($field).+, $description)
+                .output($dependencies);
+            $(let declaration = declaration.unit($unit);)?
+            $(let declaration = declaration.display_unit($display);)?
             $table.add(declaration);
         )*
     }};

@@ -14,25 +14,25 @@ use crate::common::{
     calculated, choice, refusal,
 };
 
-/// The elements of `R` that the measured angle reads: `R[3,2]`, `R[3,3]` about N,
-/// `R[1,3]`, `R[1,1]` about E (`RotationAxis::angle`).
-const ANGLE_INPUTS: &[Input] = &[
-    Input::Element("R[1,1]"),
-    Input::Element("R[1,3]"),
-    Input::Element("R[3,2]"),
-    Input::Element("R[3,3]"),
-];
+/// The elements of `R` that the measured angle reads, `R[3,2]`, `R[3,3]` about N and
+/// `R[1,3]`, `R[1,1]` about E (`RotationAxis::angle`), followed by `$more`.
+macro_rules! angle_inputs {
+    ($($more:literal),*) => {
+        &[
+            Input::Element("R[1,1]"),
+            Input::Element("R[1,3]"),
+            Input::Element("R[3,2]"),
+            Input::Element("R[3,3]"),
+            $(Input::Element($more),)*
+        ]
+    };
+}
+
+const ANGLE_INPUTS: &[Input] = angle_inputs!();
 
 /// The thrust of (17) and (20): the measured angle and the rate about the axis, `w[1]`
 /// about N, `w[2]` about E.
-const THRUST_INPUTS: &[Input] = &[
-    Input::Element("R[1,1]"),
-    Input::Element("R[1,3]"),
-    Input::Element("R[3,2]"),
-    Input::Element("R[3,3]"),
-    Input::Element("w[1]"),
-    Input::Element("w[2]"),
-];
+const THRUST_INPUTS: &[Input] = angle_inputs!("w[1]", "w[2]");
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ToolRotator {
@@ -97,59 +97,25 @@ impl Model for ToolRotator {
             CONTACT_FORCE => inputs.contact.force,
             CONTACT_TORQUE => inputs.contact.torque,
         );
-        table
-            .add(
-                Declaration::real(
-                    "lambda",
-                    Shape::Scalar,
-                    "Thrust command: row 3 of (17) or of (20)",
-                    |s: &Self, _| s.outputs.thrust,
-                )
-                .output(Dependencies::Inputs(THRUST_INPUTS))
-                .unit("N"),
+        outputs!(table, Self;
+            lambda => outputs.thrust, "Thrust command: row 3 of (17) or of (20)",
+                Dependencies::Inputs(THRUST_INPUTS), unit "N";
+            tau[VECTOR] => outputs.torque, "Torque command (19), in {B}", Dependencies::AllInputs, unit "N.m";
+            theta => outputs.theta, "Measured tool angle about the chosen axis, from R",
+                Dependencies::Inputs(ANGLE_INPUTS), unit "rad", display DEGREES;
+            theta_d => outputs.theta_d, "Desired tool angle theta_max sin(omega t) (18)", Dependencies::None,
+                unit "rad", display DEGREES;
+        );
+        table.add(
+            Declaration::real(
+                "omega_n",
+                Shape::Scalar,
+                "Natural frequency sqrt(g/|d3|) of the internal pendulum mode",
+                |s: &Self, _| s.parameters.vehicle.natural_frequency(),
             )
-            .add(
-                Declaration::real(
-                    "tau",
-                    VECTOR,
-                    "Torque command (19), in {B}",
-                    |s: &Self, i| s.outputs.torque[i],
-                )
-                .output(Dependencies::AllInputs)
-                .unit("N.m"),
-            )
-            .add(
-                Declaration::real(
-                    "theta",
-                    Shape::Scalar,
-                    "Measured tool angle about the chosen axis, from R",
-                    |s: &Self, _| s.outputs.theta,
-                )
-                .output(Dependencies::Inputs(ANGLE_INPUTS))
-                .unit("rad")
-                .display_unit(DEGREES),
-            )
-            .add(
-                Declaration::real(
-                    "theta_d",
-                    Shape::Scalar,
-                    "Desired tool angle theta_max sin(omega t) (18)",
-                    |s: &Self, _| s.outputs.theta_d,
-                )
-                .output(Dependencies::None)
-                .unit("rad")
-                .display_unit(DEGREES),
-            )
-            .add(
-                Declaration::real(
-                    "omega_n",
-                    Shape::Scalar,
-                    "Natural frequency sqrt(g/|d3|) of the internal pendulum mode",
-                    |s: &Self, _| s.parameters.vehicle.natural_frequency(),
-                )
-                .calculated_parameter()
-                .unit("rad/s"),
-            );
+            .calculated_parameter()
+            .unit("rad/s"),
+        );
     }
 
     fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {

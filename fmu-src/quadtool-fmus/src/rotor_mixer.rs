@@ -4,12 +4,12 @@
 use fmi2_export::variables::Input;
 use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, StepOutcome, VariableTable};
 use nalgebra::{Vector3, Vector4};
-use quadtool_core::rotor_mixer::{Allocation, GiveUp, MixerParameters};
+use quadtool_core::rotor_mixer::{Allocation, MixerParameters};
 use serde::{Deserialize, Serialize};
 
 use crate::common::{Signal, VECTOR, calculated, refusal};
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct RotorMixer {
     parameters: MixerParameters,
     /// `λ_d`, N.
@@ -63,21 +63,7 @@ impl Model for RotorMixer {
     const INFO: ModelInfo = model_info!("RotorMixer", 10.0, DESCRIPTION);
 
     fn new() -> Self {
-        calculated(RotorMixer {
-            parameters: MixerParameters::default(),
-            thrust_command: 0.0,
-            torque_command: Vector3::zeros(),
-            started: false,
-            rotor_thrust: Vector4::zeros(),
-            allocation: Allocation {
-                rotor_thrust: Vector4::zeros(),
-                give_up: GiveUp::Nothing,
-                thrust_kept: 0.0,
-                torque_kept: Vector3::zeros(),
-            },
-            thrust: 0.0,
-            torque: Vector3::zeros(),
-        })
+        calculated(RotorMixer::default())
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
@@ -99,25 +85,21 @@ impl Model for RotorMixer {
             THRUST_COMMAND => thrust_command,
             TORQUE_COMMAND => torque_command,
         );
+        // With T_m > 0 the outputs follow the rotor state only; with T_m = 0 they are the
+        // allocation of the inputs: declared so, as ModelStructure holds for every parameter
+        // value. The give-up order never trades thrust for torque, nor roll and pitch for yaw.
+        outputs!(table, Self;
+            lambda => thrust, "Thrust the rotors deliver, sum of f_rotor",
+                Dependencies::Inputs(&[Input::All("lambda_d")]), unit "N";
+            tau[VECTOR] => torque, "Torque the rotors deliver (M f), in {B}",
+                Dependencies::PerElement(&[
+                    Dependencies::Inputs(ROLL_PITCH_INPUTS),
+                    Dependencies::Inputs(ROLL_PITCH_INPUTS),
+                    Dependencies::AllInputs,
+                ]),
+                unit "N.m";
+        );
         table
-            // With T_m > 0 the outputs follow the rotor state only; with T_m = 0 they are the
-            // allocation of the inputs: declared so, as ModelStructure holds for every
-            // parameter value. The give-up order never trades thrust for torque, nor roll and
-            // pitch for yaw.
-            .add(
-                Declaration::real("lambda", Shape::Scalar, "Thrust the rotors deliver, sum of f_rotor", |s: &Self, _| s.thrust)
-                    .output(Dependencies::Inputs(&[Input::All("lambda_d")]))
-                    .unit("N"),
-            )
-            .add(
-                Declaration::real("tau", VECTOR, "Torque the rotors deliver (M f), in {B}", |s: &Self, i| s.torque[i])
-                    .output(Dependencies::PerElement(&[
-                        Dependencies::Inputs(ROLL_PITCH_INPUTS),
-                        Dependencies::Inputs(ROLL_PITCH_INPUTS),
-                        Dependencies::AllInputs,
-                    ]))
-                    .unit("N.m"),
-            )
             .add(
                 Declaration::real("f_rotor", Shape::Vector(4), "Thrust of each rotor", |s: &Self, i| s.rotor_thrust[i])
                     .output(Dependencies::AllInputs)

@@ -1,7 +1,7 @@
 //! `ToolTipTracker`: the tool-tip tracking law of Sec. 4.1, (14), (8), (15).
 
 use fmi2_export::variables::Input;
-use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, StepOutcome, VariableTable};
+use fmi2_export::{Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
 use nalgebra::Vector3;
 use quadtool_core::tracker::{self, TrackerInputs, TrackerOutputs, TrackerParameters};
 use serde::{Deserialize, Serialize};
@@ -11,6 +11,19 @@ use crate::common::{
     REFERENCE_POSITION, REFERENCE_VELOCITY, ROTATION, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR,
     calculated, refusal,
 };
+
+/// What element `i` of `u` of (14) depends on.
+const DESIRED_FORCE_INPUTS: &[Input] = &[
+    Input::SameElement("y"),
+    Input::SameElement("y_dot"),
+    Input::SameElement("y_d"),
+    Input::SameElement("y_d_dot"),
+    Input::SameElement("y_d_ddot"),
+    Input::SameElement("f_e"),
+    // The swing term c m R (w x d), present when swing_damping != 0.
+    Input::SameRow("R"),
+    Input::All("w"),
+];
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct ToolTipTracker {
@@ -66,57 +79,20 @@ impl Model for ToolTipTracker {
             REFERENCE_ACCELERATION => inputs.reference.acceleration,
             CONTACT_FORCE => inputs.contact_force,
         );
-        table
-            .add(
-                Declaration::real("lambda", Shape::Scalar, "Thrust command, from (8)", |s: &Self, _| s.outputs.thrust)
-                    .output(Dependencies::AllInputs)
-                    .unit("N"),
-            )
-            .add(
-                Declaration::real("tau", VECTOR, "Torque command (15), in {B}", |s: &Self, i| s.outputs.torque[i])
-                    .output(Dependencies::AllInputs)
-                    .unit("N.m"),
-            )
-            .add(
-                Declaration::real(
-                    "w_dot_d",
-                    VECTOR,
-                    "Desired angular acceleration, from (8), in {B}; w_dot_d[3] = yaw_acceleration",
-                    |s: &Self, i| s.outputs.desired_angular_acceleration[i],
-                )
-                .output(Dependencies::PerElement(&[
-                    Dependencies::AllInputs,
-                    Dependencies::AllInputs,
-                    Dependencies::None,
-                ]))
-                .unit("rad/s2"),
-            )
-            .add(
-                Declaration::real(
-                    "u",
-                    VECTOR,
-                    "Tool-tip force the allocation (8) commands, in {O}: m y_d_ddot - b (y_dot - y_d_dot) - k e of (14), \
-                     minus the sensed force force_sensor_gain * f_e, plus the swing term c m (x_dot - y_dot)",
-                    |s: &Self, i| s.outputs.desired_force[i],
-                )
-                .output(Dependencies::Inputs(&[
-                    Input::SameElement("y"),
-                    Input::SameElement("y_dot"),
-                    Input::SameElement("y_d"),
-                    Input::SameElement("y_d_dot"),
-                    Input::SameElement("y_d_ddot"),
-                    Input::SameElement("f_e"),
-                    // The swing term c m R (w x d), present when swing_damping != 0.
-                    Input::SameRow("R"),
-                    Input::All("w"),
-                ]))
-                .unit("N"),
-            )
-            .add(
-                Declaration::real("e", VECTOR, "Tracking error e = y - y_d, in {O}", |s: &Self, i| s.outputs.tracking_error[i])
-                    .output(Dependencies::Inputs(&[Input::SameElement("y"), Input::SameElement("y_d")]))
-                    .unit("m"),
-            );
+        outputs!(table, Self;
+            lambda => outputs.thrust, "Thrust command, from (8)", Dependencies::AllInputs, unit "N";
+            tau[VECTOR] => outputs.torque, "Torque command (15), in {B}", Dependencies::AllInputs, unit "N.m";
+            w_dot_d[VECTOR] => outputs.desired_angular_acceleration,
+                "Desired angular acceleration, from (8), in {B}; w_dot_d[3] = yaw_acceleration",
+                Dependencies::PerElement(&[Dependencies::AllInputs, Dependencies::AllInputs, Dependencies::None]),
+                unit "rad/s2";
+            u[VECTOR] => outputs.desired_force,
+                "Tool-tip force the allocation (8) commands, in {O}: m y_d_ddot - b (y_dot - y_d_dot) - k e of (14), \
+                 minus the sensed force force_sensor_gain * f_e, plus the swing term c m (x_dot - y_dot)",
+                Dependencies::Inputs(DESIRED_FORCE_INPUTS), unit "N";
+            e[VECTOR] => outputs.tracking_error, "Tracking error e = y - y_d, in {O}",
+                Dependencies::Inputs(&[Input::SameElement("y"), Input::SameElement("y_d")]), unit "m";
+        );
     }
 
     fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
