@@ -151,6 +151,12 @@ signals! {
     REFERENCE_POSITION = "y_d", VECTOR, "Desired tool-tip position, in {O}", Some("m");
     REFERENCE_VELOCITY = "y_d_dot", VECTOR, "Desired tool-tip velocity, in {O}", Some("m/s");
     REFERENCE_ACCELERATION = "y_d_ddot", VECTOR, "Desired tool-tip acceleration, in {O}", Some("m/s2");
+    // The plant's thrust and torque inputs, from the controller or the rotor mixer.
+    THRUST = "lambda", Shape::Scalar, "Thrust, along -D of {B}", Some("N");
+    TORQUE = "tau", VECTOR, "Control torque, in {B}", Some("N.m");
+    // The controller's commands, the rotor mixer's inputs.
+    THRUST_COMMAND = "lambda_d", Shape::Scalar, "Commanded thrust, along -D of {B}", Some("N");
+    TORQUE_COMMAND = "tau_d", VECTOR, "Commanded torque, in {B}", Some("N.m");
 }
 
 /// The Real variable `name` (its shape left out for a scalar) read from the field at

@@ -13,21 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::common::{
     ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, DEGREES, Elements, PLANT_VEHICLE, ROTATION,
-    Signal, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, VECTOR, calculated, parameter, refusal,
-};
-
-/// The plant's thrust and torque inputs, from the controller or the rotor mixer.
-const THRUST: Signal = Signal {
-    name: "lambda",
-    shape: Shape::Scalar,
-    description: "Thrust, along -D of {B}",
-    unit: Some("N"),
-};
-const TORQUE: Signal = Signal {
-    name: "tau",
-    shape: VECTOR,
-    description: "Control torque, in {B}",
-    unit: Some("N.m"),
+    THRUST, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, TORQUE, VECTOR, calculated, parameter, refusal,
 };
 
 /// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
@@ -145,28 +131,36 @@ impl Model for QuadrotorTool {
             CONTACT_FORCE => inputs.contact_force,
             CONTACT_TORQUE => inputs.contact_torque,
         );
+        // A state as an output, written at initialization: under Model Exchange element i
+        // depends on element i of the state itself.
+        macro_rules! state {
+            ($declaration:expr, $name:literal, $field:ident) => {
+                $declaration
+                    .state_output()
+                    .dependencies(Dependencies::Inputs(&[SameElement($name)]))
+                    .set_real(|s, i, v| s.state.$field[i] = v)
+            };
+        }
+        let position = Declaration::real(
+            "x",
+            VECTOR,
+            "Centre-of-mass position, in {O} (NED)",
+            |s: &Self, i| s.state.position[i],
+        );
+        let velocity = Declaration::real(
+            "v",
+            VECTOR,
+            "Centre-of-mass velocity, in {O}",
+            |s: &Self, i| s.state.velocity[i],
+        );
         table
-            .add(
-                Declaration::real("x", VECTOR, "Centre-of-mass position, in {O} (NED)", |s: &Self, i| s.state.position[i])
-                    .state_output()
-                    .dependencies(Dependencies::Inputs(&[SameElement("x")]))
-                    .unit("m")
-                    .set_real(|s, i, v| s.state.position[i] = v),
-            )
-            .add(
-                Declaration::real("v", VECTOR, "Centre-of-mass velocity, in {O}", |s: &Self, i| s.state.velocity[i])
-                    .state_output()
-                    .dependencies(Dependencies::Inputs(&[SameElement("v")]))
-                    .unit("m/s")
-                    .set_real(|s, i, v| s.state.velocity[i] = v),
-            )
-            .add(
-                ANGULAR_VELOCITY
-                    .declaration(|s: &Self, i| s.state.angular_velocity[i])
-                    .state_output()
-                    .dependencies(Dependencies::Inputs(&[SameElement("w")]))
-                    .set_real(|s, i, v| s.state.angular_velocity[i] = v),
-            )
+            .add(state!(position.unit("m"), "x", position))
+            .add(state!(velocity.unit("m/s"), "v", velocity))
+            .add(state!(
+                ANGULAR_VELOCITY.declaration(|s: &Self, i| s.state.angular_velocity[i]),
+                "w",
+                angular_velocity
+            ))
             .add(
                 ROTATION
                     .declaration(|s: &Self, i| s.outputs.rotation.at(i))

@@ -7,7 +7,7 @@ use nalgebra::{Vector3, Vector4};
 use quadtool_core::rotor_mixer::{Allocation, MixerParameters};
 use serde::{Deserialize, Serialize};
 
-use crate::common::{Signal, VECTOR, calculated, refusal};
+use crate::common::{THRUST_COMMAND, TORQUE_COMMAND, VECTOR, calculated, refusal};
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct RotorMixer {
@@ -33,20 +33,6 @@ impl RotorMixer {
             .allocate(self.thrust_command, &self.torque_command)
     }
 }
-
-/// The controller's commands, the mixer's inputs.
-const THRUST_COMMAND: Signal = Signal {
-    name: "lambda_d",
-    shape: Shape::Scalar,
-    description: "Commanded thrust, along -D of {B}",
-    unit: Some("N"),
-};
-const TORQUE_COMMAND: Signal = Signal {
-    name: "tau_d",
-    shape: VECTOR,
-    description: "Commanded torque, in {B}",
-    unit: Some("N.m"),
-};
 
 /// What the roll and pitch torque the rotors deliver depends on with `T_m = 0`: the
 /// fraction kept of them (the give-up order's second stage) depends on the thrust too.
