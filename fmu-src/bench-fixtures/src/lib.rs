@@ -13,7 +13,7 @@
 //! `target/bench/fmus/`, never into `dist/`.
 
 use fmi2_export::variables::{Access, Causality, Initial, Variability, Variable};
-use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
+use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, VariableTable};
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;
 use quadtool_fmus::tracker::ToolTipTracker;
@@ -269,18 +269,6 @@ macro_rules! fixture {
 
             fn declare_variables(table: &mut VariableTable<Self>) {
                 mirror::<Self>(table);
-            }
-
-            fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
-                Ok(Vec::new())
-            }
-
-            fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
-                Ok(())
-            }
-
-            fn do_step(&mut self, _time: f64, _h: f64) -> StepOutcome {
-                StepOutcome::Complete
             }
         }
     };

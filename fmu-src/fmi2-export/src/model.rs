@@ -52,15 +52,23 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// Checks the parameters and sets up what depends on them, at
     /// `fmi2ExitInitializationMode`. `Ok` carries warnings for the log (the call then
     /// returns `fmi2Warning`); `Err` refuses initialization with a message that says what
-    /// is wrong and what to change.
-    fn exit_initialization_mode(&mut self, start_time: f64) -> Result<Vec<String>, String>;
+    /// is wrong and what to change. By default there is nothing to check.
+    fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
+        Ok(Vec::new())
+    }
 
     /// Brings every calculated variable up to date with the inputs at `time`. Called
     /// before any value is read after inputs or the state changed (direct feedthrough).
-    fn calculate_values(&mut self, time: f64) -> Result<(), String>;
+    /// By default there is none.
+    fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
+        Ok(())
+    }
 
-    /// Advances the model from `time` over `h > 0` with the inputs held.
-    fn do_step(&mut self, time: f64, h: f64) -> StepOutcome;
+    /// Advances the model from `time` over `h > 0` with the inputs held. By default the
+    /// model is memoryless: it depends on time and the inputs only, and the step is complete.
+    fn do_step(&mut self, _time: f64, _h: f64) -> StepOutcome {
+        StepOutcome::Complete
+    }
 
     /// Model Exchange, for the models that offer it (`<ModelExchange>` in the XML,
     /// `fmi2ModelExchange` accepted by `fmi2Instantiate`); Co-Simulation only by default.

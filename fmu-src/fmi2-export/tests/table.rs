@@ -4,8 +4,7 @@
 use fmi2_export::model_description::{check_table, model_description};
 use fmi2_export::variables::{Causality, Input};
 use fmi2_export::{
-    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
-    VariableTable,
+    Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, VariableTable,
 };
 use serde::{Deserialize, Serialize};
 
@@ -108,18 +107,6 @@ impl Model for Rows {
                 Declaration::real("half", Shape::Scalar, "k / 2", |s: &Self, _| s.k / 2.0)
                     .calculated_parameter(),
             );
-    }
-
-    fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
-        Ok(Vec::new())
-    }
-
-    fn calculate_values(&mut self, _time: f64) -> Result<(), String> {
-        Ok(())
-    }
-
-    fn do_step(&mut self, _time: f64, _h: f64) -> StepOutcome {
-        StepOutcome::Complete
     }
 }
 

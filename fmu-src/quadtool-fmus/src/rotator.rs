@@ -3,7 +3,7 @@
 use std::f64::consts::FRAC_PI_2;
 
 use fmi2_export::variables::Input;
-use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, StepOutcome, VariableTable};
+use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, VariableTable};
 use quadtool_core::rotator::{
     self, RotationAxis, RotatorInputs, RotatorOutputs, RotatorParameters,
 };
@@ -130,10 +130,5 @@ impl Model for ToolRotator {
         }
         self.outputs = rotator::rotation_law(&self.parameters, time, &self.inputs);
         Ok(())
-    }
-
-    fn do_step(&mut self, _time: f64, _h: f64) -> StepOutcome {
-        // Memoryless: the law depends on time and the inputs only.
-        StepOutcome::Complete
     }
 }

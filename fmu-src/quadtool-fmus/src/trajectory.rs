@@ -1,6 +1,6 @@
 //! `ToolTipTrajectory`: the desired tool-tip path (Fig. 5's saddle, hold, approach).
 
-use fmi2_export::{Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
+use fmi2_export::{Dependencies, Model, ModelInfo, VariableTable};
 use quadtool_core::trajectory::{self, Reference, TrajectoryParameters, TrajectoryShape};
 use serde::{Deserialize, Serialize};
 
@@ -89,9 +89,5 @@ impl Model for ToolTipTrajectory {
         }
         self.reference = trajectory::reference(&self.parameters, time);
         Ok(())
-    }
-
-    fn do_step(&mut self, _time: f64, _h: f64) -> StepOutcome {
-        StepOutcome::Complete
     }
 }

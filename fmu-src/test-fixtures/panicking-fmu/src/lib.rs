@@ -57,14 +57,6 @@ impl Model for Panicking {
             );
     }
 
-    fn exit_initialization_mode(&mut self, _: f64) -> Result<Vec<String>, String> {
-        Ok(Vec::new())
-    }
-
-    fn calculate_values(&mut self, _: f64) -> Result<(), String> {
-        Ok(())
-    }
-
     fn do_step(&mut self, _: f64, _: f64) -> StepOutcome {
         if self.trigger > 0.0 {
             panic!("the fixture's trigger is {}", self.trigger);
