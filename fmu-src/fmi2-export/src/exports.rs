@@ -25,10 +25,6 @@ mod model_exchange;
 mod status;
 
 pub use fmu_state::{
-    deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
-    serialized_fmu_state_size, set_fmu_state,
-};
-pub(crate) use fmu_state::{
     deserialize_fmu_state_of, free_fmu_state_of, get_fmu_state_of, serialize_fmu_state_of,
     serialized_fmu_state_size_of, set_fmu_state_of,
 };
@@ -472,20 +468,7 @@ simple_call!(cancel_step, "fmi2CancelStep", cancel_step);
 
 /// # Safety
 /// Arguments as an importer passes them.
-pub unsafe fn set_debug_logging<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    logging_on: Boolean,
-    count: usize,
-    categories: *const FmiString,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe { set_debug_logging_of(fmu, FrontEnd::Fmi2, c, logging_on, count, categories) }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub(crate) unsafe fn set_debug_logging_of<M: Model>(
+pub unsafe fn set_debug_logging_of<M: Model>(
     fmu: &StaticFmu<M>,
     front_end: FrontEnd,
     c: Component,

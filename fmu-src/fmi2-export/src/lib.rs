@@ -107,7 +107,7 @@ macro_rules! export_fmu {
             }
 
             $crate::forward_fmi2_functions! {
-                fmi2SetDebugLogging => set_debug_logging(logging_on: Boolean, n_categories: usize, categories: *const FmiString);
+                fmi2SetDebugLogging => set_debug_logging_of[Fmi2](logging_on: Boolean, n_categories: usize, categories: *const FmiString);
                 fmi2EnterInitializationMode => enter_initialization_mode();
                 fmi2ExitInitializationMode => exit_initialization_mode();
                 fmi2Terminate => terminate();
@@ -120,12 +120,12 @@ macro_rules! export_fmu {
                 fmi2SetInteger => set_integer(vr: *const ValueReference, nvr: usize, value: *const Integer);
                 fmi2SetBoolean => set_boolean(vr: *const ValueReference, nvr: usize, value: *const Boolean);
                 fmi2SetString => set_string(vr: *const ValueReference, nvr: usize, value: *const FmiString);
-                fmi2GetFMUstate => get_fmu_state(state: *mut FmuStateHandle);
-                fmi2SetFMUstate => set_fmu_state(state: FmuStateHandle);
-                fmi2FreeFMUstate => free_fmu_state(state: *mut FmuStateHandle);
-                fmi2SerializedFMUstateSize => serialized_fmu_state_size(state: FmuStateHandle, size: *mut usize);
-                fmi2SerializeFMUstate => serialize_fmu_state(state: FmuStateHandle, serialized_state: *mut Byte, size: usize);
-                fmi2DeSerializeFMUstate => deserialize_fmu_state(serialized_state: *const Byte, size: usize, state: *mut FmuStateHandle);
+                fmi2GetFMUstate => get_fmu_state_of[Fmi2](state: *mut FmuStateHandle);
+                fmi2SetFMUstate => set_fmu_state_of[Fmi2](state: FmuStateHandle);
+                fmi2FreeFMUstate => free_fmu_state_of[Fmi2](state: *mut FmuStateHandle);
+                fmi2SerializedFMUstateSize => serialized_fmu_state_size_of[Fmi2](state: FmuStateHandle, size: *mut usize);
+                fmi2SerializeFMUstate => serialize_fmu_state_of[Fmi2](state: FmuStateHandle, serialized_state: *mut Byte, size: usize);
+                fmi2DeSerializeFMUstate => deserialize_fmu_state_of[Fmi2](serialized_state: *const Byte, size: usize, state: *mut FmuStateHandle);
                 fmi2DoStep => do_step(current_communication_point: Real, communication_step_size: Real, no_set_fmu_state_prior_to_current_point: Boolean);
                 fmi2CancelStep => cancel_step();
                 fmi2GetStatus => get_status(kind: c_int, value: *mut Status);
@@ -202,15 +202,17 @@ macro_rules! export_fmu {
 }
 
 /// For [`export_fmu!`]: the FMI functions that take a component and pass all of their
-/// arguments on, one a line, `fmi2Name => exports_function(arguments after the component);`.
+/// arguments on, one a line, `fmi2Name => exports_function(arguments after the component);`,
+/// or `fmi2Name => exports_function_of[Fmi2](...)` for a function that serves both front
+/// ends and is told which one calls.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! forward_fmi2_functions {
-    ($($c_name:ident => $function:ident($($argument:ident: $type:ty),*);)*) => {$(
+    ($($c_name:ident => $function:ident $([$front_end:ident])? ($($argument:ident: $type:ty),*);)*) => {$(
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $c_name(c: Component, $($argument: $type),*) -> Status {
             // SAFETY: the importer's arguments, checked inside.
-            unsafe { x::$function::<M>(&FMU, c, $($argument),*) }
+            unsafe { x::$function::<M>(&FMU, $(x::FrontEnd::$front_end,)? c, $($argument),*) }
         }
     )*};
 }

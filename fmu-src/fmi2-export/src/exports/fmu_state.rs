@@ -1,4 +1,5 @@
-//! fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate and the serialization functions.
+//! fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate and the serialization functions, for
+//! either front end (`export_fmu!` passes `FrontEnd::Fmi2`, the FMI 3.0 functions `Fmi3`).
 
 use std::ffi::c_char;
 
@@ -11,18 +12,7 @@ use crate::state::Snapshot;
 
 /// # Safety
 /// Arguments as an importer passes them.
-pub unsafe fn get_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: *mut FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe { get_fmu_state_of(fmu, FrontEnd::Fmi2, c, state) }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub(crate) unsafe fn get_fmu_state_of<M: Model>(
+pub unsafe fn get_fmu_state_of<M: Model>(
     fmu: &StaticFmu<M>,
     front_end: FrontEnd,
     c: Component,
@@ -46,18 +36,7 @@ pub(crate) unsafe fn get_fmu_state_of<M: Model>(
 
 /// # Safety
 /// Arguments as an importer passes them.
-pub unsafe fn set_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe { set_fmu_state_of(fmu, FrontEnd::Fmi2, c, state) }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub(crate) unsafe fn set_fmu_state_of<M: Model>(
+pub unsafe fn set_fmu_state_of<M: Model>(
     fmu: &StaticFmu<M>,
     front_end: FrontEnd,
     c: Component,
@@ -73,18 +52,7 @@ pub(crate) unsafe fn set_fmu_state_of<M: Model>(
 
 /// # Safety
 /// Arguments as an importer passes them.
-pub unsafe fn free_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: *mut FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe { free_fmu_state_of(fmu, FrontEnd::Fmi2, c, state) }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub(crate) unsafe fn free_fmu_state_of<M: Model>(
+pub unsafe fn free_fmu_state_of<M: Model>(
     fmu: &StaticFmu<M>,
     front_end: FrontEnd,
     c: Component,
@@ -107,19 +75,7 @@ pub(crate) unsafe fn free_fmu_state_of<M: Model>(
 
 /// # Safety
 /// Arguments as an importer passes them.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: FmuStateHandle,
-    size: *mut usize,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe { serialized_fmu_state_size_of(fmu, FrontEnd::Fmi2, c, state, size) }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub(crate) unsafe fn serialized_fmu_state_size_of<M: Model>(
+pub unsafe fn serialized_fmu_state_size_of<M: Model>(
     fmu: &StaticFmu<M>,
     front_end: FrontEnd,
     c: Component,
@@ -148,20 +104,7 @@ pub(crate) unsafe fn serialized_fmu_state_size_of<M: Model>(
 
 /// # Safety
 /// Arguments as an importer passes them: `size` writable bytes behind `bytes`.
-pub unsafe fn serialize_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    state: FmuStateHandle,
-    bytes: *mut c_char,
-    size: usize,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe { serialize_fmu_state_of(fmu, FrontEnd::Fmi2, c, state, bytes, size) }
-}
-
-/// # Safety
-/// Arguments as an importer passes them: `size` writable bytes behind `bytes`.
-pub(crate) unsafe fn serialize_fmu_state_of<M: Model>(
+pub unsafe fn serialize_fmu_state_of<M: Model>(
     fmu: &StaticFmu<M>,
     front_end: FrontEnd,
     c: Component,
@@ -185,20 +128,7 @@ pub(crate) unsafe fn serialize_fmu_state_of<M: Model>(
 
 /// # Safety
 /// Arguments as an importer passes them: `size` readable bytes behind `bytes`.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    bytes: *const c_char,
-    size: usize,
-    state: *mut FmuStateHandle,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe { deserialize_fmu_state_of(fmu, FrontEnd::Fmi2, c, bytes, size, state) }
-}
-
-/// # Safety
-/// Arguments as an importer passes them: `size` readable bytes behind `bytes`.
-pub(crate) unsafe fn deserialize_fmu_state_of<M: Model>(
+pub unsafe fn deserialize_fmu_state_of<M: Model>(
     fmu: &StaticFmu<M>,
     front_end: FrontEnd,
     c: Component,
