@@ -14,7 +14,7 @@ use std::ffi::{CString, c_char};
 use fmi2_export::Model;
 use fmi2_export::exports::{self, StaticFmu};
 use fmi2_export::ffi::{
-    CallbackFunctions, CallbackLogger, Component, FMI2_CO_SIMULATION, FMI2_TRUE, Status,
+    CallbackFunctions, CallbackLogger, Component, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE, Status,
 };
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;
@@ -130,7 +130,7 @@ impl<M: Model> Driven<M> {
         // SAFETY: a live component.
         unsafe {
             assert_eq!(
-                exports::setup_experiment::<M>(fmu, c, None, 0.0, None),
+                exports::setup_experiment::<M>(fmu, c, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0),
                 Status::Ok
             );
             assert_eq!(exports::enter_initialization_mode::<M>(fmu, c), Status::Ok);

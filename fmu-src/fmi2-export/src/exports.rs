@@ -502,21 +502,24 @@ pub unsafe fn set_debug_logging_of<M: Model>(
 pub unsafe fn setup_experiment<M: Model>(
     fmu: &StaticFmu<M>,
     c: Component,
-    tolerance: Option<Real>,
+    tolerance_defined: Boolean,
+    tolerance: Real,
     start_time: Real,
-    stop_time: Option<Real>,
+    stop_time_defined: Boolean,
+    stop_time: Real,
 ) -> Status {
+    // An optional argument of the C call: `value` if `defined` is true.
+    let defined = |defined: Boolean, value: Real| (defined != FMI2_FALSE).then_some(value);
     // SAFETY: forwarded contract.
     unsafe {
         with_instance(fmu, c, "fmi2SetupExperiment", |instance| {
-            instance.setup_experiment(tolerance, start_time, stop_time)
+            instance.setup_experiment(
+                defined(tolerance_defined, tolerance),
+                start_time,
+                defined(stop_time_defined, stop_time),
+            )
         })
     }
-}
-
-/// An optional argument of a C call: `value` if `defined` is true.
-pub fn defined(defined: Boolean, value: Real) -> Option<Real> {
-    (defined != FMI2_FALSE).then_some(value)
 }
 
 /// The fmi2Get/fmi2Set functions: `nvr` value references and values become slices, handed

@@ -85,28 +85,8 @@ macro_rules! export_fmu {
                 unsafe { x::free_instance::<M>(&FMU, c) }
             }
 
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: Component,
-                tolerance_defined: Boolean,
-                tolerance: Real,
-                start_time: Real,
-                stop_time_defined: Boolean,
-                stop_time: Real,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe {
-                    x::setup_experiment::<M>(
-                        &FMU,
-                        c,
-                        x::defined(tolerance_defined, tolerance),
-                        start_time,
-                        x::defined(stop_time_defined, stop_time),
-                    )
-                }
-            }
-
             $crate::forward_fmi2_functions! {
+                fmi2SetupExperiment => setup_experiment(tolerance_defined: Boolean, tolerance: Real, start_time: Real, stop_time_defined: Boolean, stop_time: Real);
                 fmi2SetDebugLogging => set_debug_logging_of[Fmi2](logging_on: Boolean, n_categories: usize, categories: *const FmiString);
                 fmi2EnterInitializationMode => enter_initialization_mode();
                 fmi2ExitInitializationMode => exit_initialization_mode();
@@ -133,31 +113,7 @@ macro_rules! export_fmu {
                 fmi2GetIntegerStatus => get_integer_status(kind: c_int, value: *mut Integer);
                 fmi2GetBooleanStatus => get_boolean_status(kind: c_int, value: *mut Boolean);
                 fmi2GetStringStatus => get_string_status(kind: c_int, value: *mut FmiString);
-            }
-
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-                c: Component,
-                unknowns: *const ValueReference,
-                n_unknowns: usize,
-                knowns: *const ValueReference,
-                n_knowns: usize,
-                known_seed: *const Real,
-                unknown_sensitivity: *mut Real,
-            ) -> Status {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe {
-                    x::get_directional_derivative::<M>(
-                        &FMU,
-                        c,
-                        unknowns,
-                        n_unknowns,
-                        knowns,
-                        n_knowns,
-                        known_seed,
-                        unknown_sensitivity,
-                    )
-                }
+                fmi2GetDirectionalDerivative => get_directional_derivative(unknowns: *const ValueReference, n_unknowns: usize, knowns: *const ValueReference, n_knowns: usize, known_seed: *const Real, unknown_sensitivity: *mut Real);
             }
 
             // Model Exchange (FMI 2.0, 3.2): refused unless the model offers it.
