@@ -361,18 +361,23 @@ mod tests {
         assert!(on_limit, "{allocation:?}");
     }
 
-    /// The allocation of `(thrust, torque)`, which must give up the fraction `kept_of` reads
-    /// (strictly between 0 and 1) with some rotor on a limit and the thrust delivered:
-    /// that fraction and the torque delivered.
+    /// The allocation of `(thrust, torque)`, which must reach give-up `stage` (1 yaw, 2 roll
+    /// and pitch) keeping a fraction strictly between 0 and 1 of it, with some rotor on a
+    /// limit and the thrust delivered: that fraction and the torque delivered.
     fn partly_given_up(
         p: &MixerParameters,
         thrust: f64,
         torque: &Vector3<f64>,
-        kept_of: fn(GiveUp) -> Option<f64>,
+        stage: i32,
     ) -> (f64, Vector3<f64>) {
         let allocation = p.allocate(thrust, torque);
-        let Some(kept) = kept_of(allocation.give_up) else {
-            panic!("{allocation:?}");
+        let kept = match allocation.give_up {
+            GiveUp::Yaw { kept } | GiveUp::RollPitch { kept }
+                if allocation.give_up.stage() == stage =>
+            {
+                kept
+            }
+            _ => panic!("not give-up stage {stage}: {allocation:?}"),
         };
         assert!(kept > 0.0 && kept < 1.0);
         assert_on_limit(p, &allocation);
@@ -385,10 +390,7 @@ mod tests {
     fn yaw_is_given_up_first() {
         let p = MixerParameters::default();
         let (thrust, torque) = (9.81, Vector3::new(0.3, -0.2, 0.2));
-        let (kept, tau) = partly_given_up(&p, thrust, &torque, |give_up| match give_up {
-            GiveUp::Yaw { kept } => Some(kept),
-            _ => None,
-        });
+        let (kept, tau) = partly_given_up(&p, thrust, &torque, 1);
         assert!((tau.xy() - torque.xy()).amax() <= 1e-14);
         assert!((tau[2] - kept * torque[2]).abs() <= 1e-14);
         // The largest fraction: a little more yaw leaves the limits.
@@ -400,10 +402,7 @@ mod tests {
     fn roll_and_pitch_are_scaled_together_with_no_yaw_left() {
         let p = MixerParameters::default();
         let (thrust, torque) = (9.81, Vector3::new(3.0, -2.0, 0.05));
-        let (kept, tau) = partly_given_up(&p, thrust, &torque, |give_up| match give_up {
-            GiveUp::RollPitch { kept } => Some(kept),
-            _ => None,
-        });
+        let (kept, tau) = partly_given_up(&p, thrust, &torque, 2);
         assert!((tau.xy() - kept * torque.xy()).amax() <= 1e-14);
         assert!(tau[2].abs() <= 1e-15);
         // Hover thrust 2.45 N per rotor, 0 N below: the direction of (τ1, τ2) is kept.
