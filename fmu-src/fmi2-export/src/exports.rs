@@ -25,10 +25,6 @@ mod model_exchange;
 mod status;
 
 pub use fmu_state::{
-    deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
-    serialized_fmu_state_size, set_fmu_state,
-};
-pub(crate) use fmu_state::{
     deserialize_fmu_state_of, free_fmu_state_of, get_fmu_state_of, serialize_fmu_state_of,
     serialized_fmu_state_size_of, set_fmu_state_of,
 };
@@ -473,20 +469,7 @@ simple_call!(cancel_step, "fmi2CancelStep", cancel_step);
 
 /// # Safety
 /// Arguments as an importer passes them.
-pub unsafe fn set_debug_logging<M: Model>(
-    fmu: &StaticFmu<M>,
-    c: Component,
-    logging_on: Boolean,
-    count: usize,
-    categories: *const FmiString,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe { set_debug_logging_of(fmu, FrontEnd::Fmi2, c, logging_on, count, categories) }
-}
-
-/// # Safety
-/// Arguments as an importer passes them.
-pub(crate) unsafe fn set_debug_logging_of<M: Model>(
+pub unsafe fn set_debug_logging_of<M: Model>(
     fmu: &StaticFmu<M>,
     front_end: FrontEnd,
     c: Component,
@@ -520,21 +503,24 @@ pub(crate) unsafe fn set_debug_logging_of<M: Model>(
 pub unsafe fn setup_experiment<M: Model>(
     fmu: &StaticFmu<M>,
     c: Component,
-    tolerance: Option<Real>,
+    tolerance_defined: Boolean,
+    tolerance: Real,
     start_time: Real,
-    stop_time: Option<Real>,
+    stop_time_defined: Boolean,
+    stop_time: Real,
 ) -> Status {
+    // An optional argument of the C call: `value` if `defined` is true.
+    let defined = |defined: Boolean, value: Real| (defined != FMI2_FALSE).then_some(value);
     // SAFETY: forwarded contract.
     unsafe {
         with_instance(fmu, c, "fmi2SetupExperiment", |instance| {
-            instance.setup_experiment(tolerance, start_time, stop_time)
+            instance.setup_experiment(
+                defined(tolerance_defined, tolerance),
+                start_time,
+                defined(stop_time_defined, stop_time),
+            )
         })
     }
-}
-
-/// An optional argument of a C call: `value` if `defined` is true.
-pub fn defined(defined: Boolean, value: Real) -> Option<Real> {
-    (defined != FMI2_FALSE).then_some(value)
 }
 
 /// The fmi2Get/fmi2Set functions: `nvr` value references and values become slices, handed

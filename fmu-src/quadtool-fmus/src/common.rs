@@ -151,6 +151,25 @@ signals! {
     REFERENCE_POSITION = "y_d", VECTOR, "Desired tool-tip position, in {O}", Some("m");
     REFERENCE_VELOCITY = "y_d_dot", VECTOR, "Desired tool-tip velocity, in {O}", Some("m/s");
     REFERENCE_ACCELERATION = "y_d_ddot", VECTOR, "Desired tool-tip acceleration, in {O}", Some("m/s2");
+    // The plant's thrust and torque inputs, from the controller or the rotor mixer.
+    THRUST = "lambda", Shape::Scalar, "Thrust, along -D of {B}", Some("N");
+    TORQUE = "tau", VECTOR, "Control torque, in {B}", Some("N.m");
+    // The controller's commands, the rotor mixer's inputs.
+    THRUST_COMMAND = "lambda_d", Shape::Scalar, "Commanded thrust, along -D of {B}", Some("N");
+    TORQUE_COMMAND = "tau_d", VECTOR, "Commanded torque, in {B}", Some("N.m");
+}
+
+/// The Real variable `name` (its shape left out for a scalar) read from the field at
+/// `$($field).+` of `$model` (`f64`, `Vector3` or `Matrix3`); the caller gives it a causality.
+macro_rules! field {
+    ($model:ty, $name:ident $([$shape:expr])?, $($field:ident).+, $description:expr) => {
+        fmi2_export::Declaration::real(
+            stringify!($name),
+            $crate::common::given_or_scalar(&[$($shape)?]),
+            $description,
+            |s: &$model, i| $crate::common::Elements::at(&s.$($field).+, i),
+        )
+    };
 }
 
 /// Declares Real parameters held in fields of `$model` (`f64`, `Vector3` or `Matrix3`),
@@ -162,18 +181,31 @@ macro_rules! parameters {
         $(, unit $unit:literal)? $(, display $display:expr)? $(, min $min:expr)? $(, max $max:expr)?;
     )*) => {{
         $(
-            let declaration = fmi2_export::Declaration::real(
-                stringify!($name),
-                $crate::common::given_or_scalar(&[$($shape)?]),
-                $description,
-                |s: &$model, i| $crate::common::Elements::at(&s.$($field).+, i),
-            )
-            .parameter()
-            .set_real(|s, i, v| $crate::common::Elements::set_at(&mut s.$($field).+, i, v));
+            let declaration = field!($model, $name $([$shape])?, $($field).+, $description)
+                .parameter()
+                .set_real(|s, i, v| $crate::common::Elements::set_at(&mut s.$($field).+, i, v));
             $(let declaration = declaration.unit($unit);)?
             $(let declaration = declaration.display_unit($display);)?
             $(let declaration = declaration.min($min);)?
             $(let declaration = declaration.max($max);)?
+            $table.add(declaration);
+        )*
+    }};
+}
+
+/// Declares Real outputs held in fields of `$model` (`f64` or `Vector3`), one per line:
+/// `name[SHAPE] => field.path, "description", dependencies [, unit "u"] [, display "du"];`,
+/// the shape left out for a scalar.
+macro_rules! outputs {
+    ($table:expr, $model:ty; $(
+        $name:ident $([$shape:expr])? => $($field:ident).+, $description:expr, $dependencies:expr
+        $(, unit $unit:literal)? $(, display $display:expr)?;
+    )*) => {{
+        $(
+            let declaration = field!($model, $name $([$shape])?, $($field).+, $description)
+                .output($dependencies);
+            $(let declaration = declaration.unit($unit);)?
+            $(let declaration = declaration.display_unit($display);)?
             $table.add(declaration);
         )*
     }};
@@ -211,8 +243,8 @@ pub const CONTROLLER_VEHICLE: [&str; 4] = [
     "The controller's value of the gravitational acceleration",
 ];
 
-/// Declares the vehicle parameters `m`, `J[i,j]`, `d[i]`, `g` of a model whose parameter
-/// struct (at `$($field).+`) has `mass`, `inertia`, `tool_offset` and `gravity`. Each
+/// Declares the vehicle parameters `m`, `J[i,j]`, `d[i]`, `g` of a model from its
+/// [`VehicleModel`](quadtool_core::vehicle::VehicleModel) at `$($field).+`. Each
 /// controller carries its own estimates (no FMU reads another's parameters). `m` must be
 /// positive and `g` not negative in every model (their checks refuse `m = 0` too).
 macro_rules! declare_vehicle {

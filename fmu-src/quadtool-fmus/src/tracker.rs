@@ -1,7 +1,7 @@
 //! `ToolTipTracker`: the tool-tip tracking law of Sec. 4.1, (14), (8), (15).
 
 use fmi2_export::variables::Input;
-use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, StepOutcome, VariableTable};
+use fmi2_export::{Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
 use nalgebra::Vector3;
 use quadtool_core::tracker::{self, TrackerInputs, TrackerOutputs, TrackerParameters};
 use serde::{Deserialize, Serialize};
@@ -12,7 +12,20 @@ use crate::common::{
     calculated, refusal,
 };
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+/// What element `i` of `u` of (14) depends on.
+const DESIRED_FORCE_INPUTS: &[Input] = &[
+    Input::SameElement("y"),
+    Input::SameElement("y_dot"),
+    Input::SameElement("y_d"),
+    Input::SameElement("y_d_dot"),
+    Input::SameElement("y_d_ddot"),
+    Input::SameElement("f_e"),
+    // The swing term c m R (w x d), present when swing_damping != 0.
+    Input::SameRow("R"),
+    Input::All("w"),
+];
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct ToolTipTracker {
     parameters: TrackerParameters,
     inputs: TrackerInputs,
@@ -30,17 +43,16 @@ impl Model for ToolTipTracker {
     const INFO: ModelInfo = model_info!("ToolTipTracker", 20.0, DESCRIPTION);
 
     fn new() -> Self {
-        calculated(ToolTipTracker {
-            parameters: TrackerParameters::default(),
-            inputs: TrackerInputs::default(),
-            rate_integral: Vector3::zeros(),
-            validated: false,
-            outputs: TrackerOutputs::default(),
-        })
+        calculated(ToolTipTracker::default())
     }
 
     fn declare_variables(table: &mut VariableTable<Self>) {
-        declare_vehicle!(table, ToolTipTracker, parameters, CONTROLLER_VEHICLE);
+        declare_vehicle!(
+            table,
+            ToolTipTracker,
+            parameters.vehicle,
+            CONTROLLER_VEHICLE
+        );
         parameters!(table, Self;
             k => parameters.position_gain, "Position gain of the desired force (14)", unit "N/m", min 0.0;
             b => parameters.velocity_gain, "Velocity gain of the desired force (14)", unit "N.s/m", min 0.0;
@@ -60,64 +72,27 @@ impl Model for ToolTipTracker {
         inputs!(table, Self;
             TOOL_TIP_POSITION => inputs.tool_tip_position,
             TOOL_TIP_VELOCITY => inputs.tool_tip_velocity,
-            ROTATION => inputs.rotation,
-            ANGULAR_VELOCITY => inputs.angular_velocity,
-            REFERENCE_POSITION => inputs.reference_position,
-            REFERENCE_VELOCITY => inputs.reference_velocity,
-            REFERENCE_ACCELERATION => inputs.reference_acceleration,
+            ROTATION => inputs.rotational.rotation,
+            ANGULAR_VELOCITY => inputs.rotational.angular_velocity,
+            REFERENCE_POSITION => inputs.reference.position,
+            REFERENCE_VELOCITY => inputs.reference.velocity,
+            REFERENCE_ACCELERATION => inputs.reference.acceleration,
             CONTACT_FORCE => inputs.contact_force,
         );
-        table
-            .add(
-                Declaration::real("lambda", Shape::Scalar, "Thrust command, from (8)", |s: &Self, _| s.outputs.thrust)
-                    .output(Dependencies::AllInputs)
-                    .unit("N"),
-            )
-            .add(
-                Declaration::real("tau", VECTOR, "Torque command (15), in {B}", |s: &Self, i| s.outputs.torque[i])
-                    .output(Dependencies::AllInputs)
-                    .unit("N.m"),
-            )
-            .add(
-                Declaration::real(
-                    "w_dot_d",
-                    VECTOR,
-                    "Desired angular acceleration, from (8), in {B}; w_dot_d[3] = yaw_acceleration",
-                    |s: &Self, i| s.outputs.desired_angular_acceleration[i],
-                )
-                .output(Dependencies::PerElement(&[
-                    Dependencies::AllInputs,
-                    Dependencies::AllInputs,
-                    Dependencies::None,
-                ]))
-                .unit("rad/s2"),
-            )
-            .add(
-                Declaration::real(
-                    "u",
-                    VECTOR,
-                    "Tool-tip force the allocation (8) commands, in {O}: m y_d_ddot - b (y_dot - y_d_dot) - k e of (14), \
-                     minus the sensed force force_sensor_gain * f_e, plus the swing term c m (x_dot - y_dot)",
-                    |s: &Self, i| s.outputs.desired_force[i],
-                )
-                .output(Dependencies::Inputs(&[
-                    Input::SameElement("y"),
-                    Input::SameElement("y_dot"),
-                    Input::SameElement("y_d"),
-                    Input::SameElement("y_d_dot"),
-                    Input::SameElement("y_d_ddot"),
-                    Input::SameElement("f_e"),
-                    // The swing term c m R (w x d), present when swing_damping != 0.
-                    Input::SameRow("R"),
-                    Input::All("w"),
-                ]))
-                .unit("N"),
-            )
-            .add(
-                Declaration::real("e", VECTOR, "Tracking error e = y - y_d, in {O}", |s: &Self, i| s.outputs.tracking_error[i])
-                    .output(Dependencies::Inputs(&[Input::SameElement("y"), Input::SameElement("y_d")]))
-                    .unit("m"),
-            );
+        outputs!(table, Self;
+            lambda => outputs.thrust, "Thrust command, from (8)", Dependencies::AllInputs, unit "N";
+            tau[VECTOR] => outputs.torque, "Torque command (15), in {B}", Dependencies::AllInputs, unit "N.m";
+            w_dot_d[VECTOR] => outputs.desired_angular_acceleration,
+                "Desired angular acceleration, from (8), in {B}; w_dot_d[3] = yaw_acceleration",
+                Dependencies::PerElement(&[Dependencies::AllInputs, Dependencies::AllInputs, Dependencies::None]),
+                unit "rad/s2";
+            u[VECTOR] => outputs.desired_force,
+                "Tool-tip force the allocation (8) commands, in {O}: m y_d_ddot - b (y_dot - y_d_dot) - k e of (14), \
+                 minus the sensed force force_sensor_gain * f_e, plus the swing term c m (x_dot - y_dot)",
+                Dependencies::Inputs(DESIRED_FORCE_INPUTS), unit "N";
+            e[VECTOR] => outputs.tracking_error, "Tracking error e = y - y_d, in {O}",
+                Dependencies::Inputs(&[Input::SameElement("y"), Input::SameElement("y_d")]), unit "m";
+        );
     }
 
     fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
