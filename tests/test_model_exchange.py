@@ -12,7 +12,7 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model
 
-from fmi2_harness import DISCARD, DRIVEN_INPUTS, DRIVEN_START, LAST_SUCCESSFUL_TIME, OK, VEC, Y_DOT, R, V, W, X, Y
+from fmi2_harness import LogCapture, DISCARD, DRIVEN_INPUTS, DRIVEN_START, LAST_SUCCESSFUL_TIME, OK, VEC, Y_DOT, R, V, W, X, Y
 
 G = 9.81
 MASS = 1.0
@@ -49,18 +49,25 @@ def orthonormality(result) -> float:
 
 
 class MeInstance:
-    """An FMPy FMU2Model of the plant, initialized and in ContinuousTimeMode."""
+    """An FMPy FMU2Model of the plant, initialized and in ContinuousTimeMode (or left in
+    InitializationMode), its log lines captured."""
 
-    def __init__(self, plant, start_values=None, name="me"):
+    def __init__(self, plant, start_values=None, name="me", initialize=True):
         self.plant = plant
         self.model = FMU2Model(guid=plant.guid, unzipDirectory=plant.unzipdir,
                                modelIdentifier=plant.md.modelExchange.modelIdentifier,
                                instanceName=name)
-        self.model.instantiate()
+        self.log = LogCapture()
+        self.callbacks = self.log.callbacks()
+        self.model.instantiate(callbacks=self.callbacks)
         self.model.setupExperiment(startTime=0.0)
         if start_values:
             self.set(start_values)
         self.model.enterInitializationMode()
+        if initialize:
+            self.initialize()
+
+    def initialize(self):
         self.model.exitInitializationMode()
         info = self.model.newDiscreteStates()
         assert not info[1], "no escape at the start"
@@ -93,8 +100,8 @@ class MeInstance:
 def me_instance(plant):
     made = []
 
-    def make(start_values=None, name="me"):
-        made.append(MeInstance(plant, start_values, name))
+    def make(start_values=None, name="me", initialize=True):
+        made.append(MeInstance(plant, start_values, name, initialize))
         return made[-1]
 
     yield make
@@ -310,6 +317,31 @@ def test_model_exchange_calls_are_refused_where_the_state_machine_forbids_them(m
     get_derivatives.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_double), ctypes.c_size_t]
     assert get_derivatives(cs.component, out, nx) != OK
     assert cs.log.matching("logStatusError", "fmi2GetDerivatives", "fmi2CoSimulation")
+
+
+def test_derivatives_that_are_not_numbers_are_refused_not_handed_out(me_instance):
+    # m = 0 is refused by fmi2ExitInitializationMode, but fmi2GetDerivatives may be called
+    # in InitializationMode, before that check: a = F/m is then not a number.
+    instance = me_instance({"m": 0.0}, initialize=False)
+    with pytest.raises(FMICallException):
+        instance.vector("getDerivatives")
+    line = instance.log.expect("logStatusError", "fmi2GetDerivatives", "der(v[1]) evaluated to NaN")
+    assert "check them" in line.message, line
+    instance.set({"m": 1.0})
+    instance.initialize()
+    assert np.all(np.isfinite(instance.vector("getDerivatives")))
+
+
+def test_a_zero_quaternion_is_refused_and_the_states_are_kept(me_instance):
+    instance = me_instance()
+    x = instance.vector("getContinuousStates")
+    zero_q = x.copy()
+    zero_q[6:10] = 0.0
+    with pytest.raises(FMICallException):
+        instance.set_states(zero_q)
+    instance.log.expect("logStatusError", "fmi2SetContinuousStates", "q = (0.0, 0.0, 0.0, 0.0) has norm 0")
+    assert np.array_equal(instance.vector("getContinuousStates"), x)
+    assert np.all(np.isfinite(instance.vector("getDerivatives")))
 
 
 # -- the closed loop with the ME plant ----------------------------------------------------

@@ -97,7 +97,8 @@ pub struct ModelExchange<M> {
     /// 3.0 lists it in `<ModelStructure>` as `<EventIndicator>`).
     pub event_indicators: &'static str,
     pub get_states: fn(&M, &mut [f64]),
-    pub set_states: fn(&mut M, &[f64]),
+    /// Takes the states, or refuses them (`Err` with the reason) leaving the model as it was.
+    pub set_states: fn(&mut M, &[f64]) -> Result<(), String>,
     pub derivatives: fn(&M, &mut [f64]),
     pub nominals: fn(&M, &mut [f64]),
     /// At `fmi2NewDiscreteStates` (`fmi3UpdateDiscreteStates`): `Some(reason)` ends the

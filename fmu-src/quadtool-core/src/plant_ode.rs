@@ -68,6 +68,21 @@ pub fn from_vector(x: &OdeState) -> (PlantState, Quaternion<f64>) {
     (state, q)
 }
 
+/// Refuses a state vector whose quaternion cannot be normalised into an attitude (`R` is
+/// computed from `q/|q|`): one whose norm is zero (or underflows to zero, |q| < ~1e-154).
+pub fn check_attitude_coordinates(x: &OdeState) -> Result<(), String> {
+    let q = quaternion(x);
+    if q.norm() > 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "q = ({:?}, {:?}, {:?}, {:?}) has norm 0: the attitude is q/|q|, so q must not be zero; \
+             set the states fmi2GetContinuousStates reads, or the solver's values of them",
+            q.w, q.i, q.j, q.k
+        ))
+    }
+}
+
 /// `ẋ` of (1), (2), (4): [`Dynamics::rate`] at the state vector.
 pub fn derivatives(p: &PlantParameters, u: &PlantInputs, x: &OdeState) -> OdeState {
     let point = Point::new(
@@ -208,6 +223,24 @@ mod tests {
     use super::*;
     use crate::plant::PlantState;
     use crate::test_support::Rng;
+
+    #[test]
+    fn only_a_quaternion_that_normalises_is_taken() {
+        let mut x = to_vector(&PlantState::default(), &Quaternion::identity());
+        assert_eq!(check_attitude_coordinates(&x), Ok(()));
+        x[ATTITUDE] = 1e-150; // tiny, but q/|q| is still the identity
+        assert_eq!(check_attitude_coordinates(&x), Ok(()));
+        assert_eq!(from_vector(&x).0.attitude, UnitQuaternion::identity());
+        x[ATTITUDE] = 1e-300; // |q|² underflows: |q| = 0 and q/|q| is not a number
+        assert!(!from_vector(&x).0.attitude.w.is_finite());
+        assert!(check_attitude_coordinates(&x).is_err());
+        x[ATTITUDE] = 0.0;
+        let refusal = check_attitude_coordinates(&x).unwrap_err();
+        assert!(
+            refusal.contains("q = (0.0, 0.0, 0.0, 0.0) has norm 0"),
+            "{refusal}"
+        );
+    }
 
     fn random_point(rng: &mut Rng) -> (PlantParameters, PlantInputs, OdeState) {
         let p = crate::test_support::asymmetric_plant();

@@ -36,7 +36,12 @@ pub const MODEL_EXCHANGE: ModelExchange<QuadrotorTool> = ModelExchange {
     states: STATES,
     event_indicators: "escape_indicator",
     get_states: |m, out| out.copy_from_slice(&m.ode_state()),
-    set_states: |m, x| m.set_ode_state(&to_array(x)),
+    set_states: |m, x| {
+        let x = to_array(x);
+        plant_ode::check_attitude_coordinates(&x)?;
+        m.set_ode_state(&x);
+        Ok(())
+    },
     derivatives: |m, out| {
         out.copy_from_slice(&plant_ode::derivatives(
             &m.parameters,

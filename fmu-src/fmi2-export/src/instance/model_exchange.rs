@@ -59,6 +59,44 @@ fn event_indicators<M: Model>(table: &VariableTable<M>, model: &M, out: &mut [f6
     }
 }
 
+/// The name of element `i` of one of the model's vectors, for a log line.
+fn vector_element_name<M: Model>(
+    table: &VariableTable<M>,
+    ode: &ModelExchange<M>,
+    vector: OdeVector,
+    i: usize,
+) -> String {
+    let name = |declared: &mut dyn Iterator<Item = &Variable<M>>| {
+        declared
+            .nth(i)
+            .map_or_else(|| format!("element {i}"), |v| v.name.clone())
+    };
+    match vector {
+        OdeVector::States => name(&mut ode.states.iter().flat_map(|s| elements(table, s.state))),
+        OdeVector::Derivatives => name(
+            &mut ode
+                .states
+                .iter()
+                .flat_map(|s| elements(table, s.derivative)),
+        ),
+        OdeVector::Nominals => format!(
+            "the nominal of {}",
+            name(&mut ode.states.iter().flat_map(|s| elements(table, s.state)))
+        ),
+        OdeVector::EventIndicators => name(&mut elements(table, ode.event_indicators)),
+    }
+}
+
+/// The refusal of a vector element that is not a number: never handed out with OK.
+#[cold]
+fn not_finite(what: &str, value: f64) -> Refusal {
+    format!(
+        "{what} evaluated to {}: the model is not defined at these parameters, inputs and states; \
+         check them (fmi2ExitInitializationMode names a parameter that is out of range)",
+        describe_real(value)
+    )
+}
+
 impl<M: Model> Instance<M> {
     /// Makes a new instance a Model Exchange one (`fmi2Instantiate` with `fmi2ModelExchange`).
     pub fn set_model_exchange(&mut self) {
@@ -211,7 +249,7 @@ impl<M: Model> Instance<M> {
                         describe_real(states[i])
                     ));
                 }
-                (ode.set_states)(&mut s.model, states);
+                (ode.set_states)(&mut s.model, states)?;
                 s.values_dirty = true;
                 Ok(Status::Ok)
             },
@@ -240,7 +278,13 @@ impl<M: Model> Instance<M> {
                 OdeVector::Nominals => (ode.nominals)(&s.model, out),
                 OdeVector::EventIndicators => event_indicators(s.table, &s.model, out),
             }
-            Ok(Status::Ok)
+            match out.iter().position(|x| !x.is_finite()) {
+                None => Ok(Status::Ok),
+                Some(i) => Err(not_finite(
+                    &vector_element_name(s.table, ode, vector, i),
+                    out[i],
+                )),
+            }
         })
     }
 
@@ -281,7 +325,10 @@ impl<M: Model> Instance<M> {
             }
             s.update_values()?;
             directional_derivative(&s.model, s.table, unknowns, knowns, seed, sensitivity)?;
-            Ok(Status::Ok)
+            match sensitivity.iter().position(|x| !x.is_finite()) {
+                None => Ok(Status::Ok),
+                Some(i) => Err(not_finite(&format!("dvUnknown[{i}]"), sensitivity[i])),
+            }
         })
     }
 }
