@@ -27,9 +27,9 @@ TOLERANCE = 1e-10  # CVode's relative tolerance in every ME run here
 DRIVEN = {**DRIVEN_START, **DRIVEN_INPUTS}  # every term of (1), (2), (4), from the start
 
 
-def me_run(plant, start_values, stop_time, output=None, **options):
+def me_run(plant, start_values, stop_time, output=None, relative_tolerance=TOLERANCE, **options):
     return simulate_fmu(plant.unzipdir, fmi_type="ModelExchange", solver="CVode",
-                        relative_tolerance=TOLERANCE, start_values=start_values,
+                        relative_tolerance=relative_tolerance, start_values=start_values,
                         stop_time=stop_time, output_interval=1e-3, output=output, **options)
 
 
@@ -167,28 +167,37 @@ def test_free_fall_follows_the_parabola_to_the_solver_tolerance(plant):
     assert np.all(result["x[1]"] == 0.0) and np.all(result["x[2]"] == 0.0)
 
 
-def test_torque_free_tumbling_keeps_energy_momentum_and_so3(plant):
-    inertia = np.array([[0.02, 0.001, -0.002], [0.001, 0.03, 0.0015], [-0.002, 0.0015, 0.05]])
-    start = {f"J[{i + 1},{j + 1}]": inertia[i, j] for i in range(3) for j in range(3)}
-    start |= {"w[1]": 1.0, "w[2]": 2.0, "w[3]": 3.0,
-              "roll_start": 0.1, "pitch_start": 0.2, "yaw_start": 0.3}
-    result = me_run(plant, start, 10.0, output=W + R)
+def _tumbling_drift(plant, start, inertia, tolerance):
+    """Energy, |Jw| and R J w drifts (relative) of 10 s of torque-free tumbling."""
+    result = me_run(plant, start, 10.0, output=W + R, relative_tolerance=tolerance)
     w = np.stack([result[n] for n in W], axis=-1)
     jw = w @ inertia.T
     energy = 0.5 * np.einsum("ij,ij->i", w, jw)
     momentum = np.linalg.norm(jw, axis=1)
     inertial = np.einsum("nij,nj->ni", matrices(result), jw)
-    energy_drift = np.max(np.abs(energy / energy[0] - 1))
-    momentum_drift = np.max(np.abs(momentum / momentum[0] - 1))
-    inertial_drift = np.max(np.linalg.norm(inertial - inertial[0], axis=1)) / momentum[0]
+    return (np.max(np.abs(energy / energy[0] - 1)), np.max(np.abs(momentum / momentum[0] - 1)),
+            np.max(np.linalg.norm(inertial - inertial[0], axis=1)) / momentum[0], orthonormality(result))
+
+
+def test_torque_free_tumbling_keeps_energy_momentum_and_so3(plant):
+    inertia = np.array([[0.02, 0.001, -0.002], [0.001, 0.03, 0.0015], [-0.002, 0.0015, 0.05]])
+    start = {f"J[{i + 1},{j + 1}]": inertia[i, j] for i in range(3) for j in range(3)}
+    start |= {"w[1]": 1.0, "w[2]": 2.0, "w[3]": 3.0,
+              "roll_start": 0.1, "pitch_start": 0.2, "yaw_start": 0.3}
+    energy_drift, momentum_drift, inertial_drift, so3 = _tumbling_drift(plant, start, inertia, TOLERANCE)
+    finer = _tumbling_drift(plant, start, inertia, TOLERANCE / 100)
     print(f"ME tumbling 10 s: relative drift of energy {energy_drift:.2e}, |Jw| {momentum_drift:.2e}, "
-          f"R J w {inertial_drift:.2e}; ||R^T R - I|| <= {orthonormality(result):.1e}")
+          f"R J w {inertial_drift:.2e}; ||R^T R - I|| <= {so3:.1e}; at rtol {TOLERANCE / 100:.0e}: "
+          f"{finer[0]:.2e}, {finer[1]:.2e}, {finer[2]:.2e}")
     # At the solver's tolerance: CVode bounds the local error per step by the relative
-    # tolerance; over 10 s of tumbling (several hundred steps) the global drift measured
-    # here is 4e-8 and 1e-8, within 1000 times the tolerance.
+    # tolerance; over 10 s of tumbling (several hundred steps) the global drift is 4e-8 and
+    # 1e-8 at rtol 1e-10, within 1000 times the tolerance.
     assert energy_drift <= 1e3 * TOLERANCE and momentum_drift <= 1e3 * TOLERANCE
     assert inertial_drift <= 1e-7
-    assert orthonormality(result) <= 1e-8
+    assert so3 <= 1e-8
+    # And it is the solver's: a hundred times tighter, every drift is at least ten times
+    # smaller (measured: 50 times), where an error of the model's equations would stay.
+    assert all(fine <= coarse / 10 for fine, coarse in zip(finer[:3], (energy_drift, momentum_drift, inertial_drift)))
 
 
 # -- directional derivatives --------------------------------------------------------------
