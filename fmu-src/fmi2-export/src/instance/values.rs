@@ -33,32 +33,24 @@ impl<M> Reader<M> for &RealReader<M> {
     }
 }
 
-/// An Integer getter with [`Variable::is_computed`].
-struct IntegerReader<M>(fn(&M) -> i32, bool);
-
-impl<M> Reader<M> for IntegerReader<M> {
-    type Value = i32;
-    fn is_computed(&self) -> bool {
-        self.1
-    }
-    fn read(&self, model: &M) -> Result<i32, f64> {
-        Ok(self.0(model))
-    }
+/// The getter of an Integer or a Boolean variable, with [`Variable::is_computed`]. Both are
+/// read as C `int`: a Boolean as `fmi2Boolean`, 1 or 0 (`i32::from(bool)`).
+enum DiscreteReader<M> {
+    Integer(fn(&M) -> i32, bool),
+    Boolean(fn(&M) -> bool, bool),
 }
 
-/// A Boolean getter with [`Variable::is_computed`]; reads `fmi2Boolean` (1 or 0).
-struct BooleanReader<M>(fn(&M) -> bool, bool);
-
-impl<M> Reader<M> for BooleanReader<M> {
-    type Value = ffi::Boolean;
+impl<M> Reader<M> for DiscreteReader<M> {
+    type Value = i32;
     fn is_computed(&self) -> bool {
-        self.1
+        match *self {
+            DiscreteReader::Integer(_, computed) | DiscreteReader::Boolean(_, computed) => computed,
+        }
     }
-    fn read(&self, model: &M) -> Result<ffi::Boolean, f64> {
-        Ok(if self.0(model) {
-            ffi::FMI2_TRUE
-        } else {
-            ffi::FMI2_FALSE
+    fn read(&self, model: &M) -> Result<i32, f64> {
+        Ok(match *self {
+            DiscreteReader::Integer(get, _) => get(model),
+            DiscreteReader::Boolean(get, _) => i32::from(get(model)),
         })
     }
 }
@@ -240,38 +232,48 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn get_integer(&mut self, value_references: &[u32], values: &mut [i32]) -> Status {
-        let variables = self.table.variables();
-        self.get_values(
+        self.get_discrete(
             "fmi2GetInteger",
             BaseType::Integer,
             value_references,
             values,
-            move |value_reference| {
-                let variable = variables.get(value_reference as usize)?;
-                match variable.access {
-                    Access::Integer { get, .. } => Some(IntegerReader(get, variable.is_computed())),
-                    _ => None,
-                }
-            },
         )
     }
 
     /// Reads Booleans as `fmi2Boolean` (1 or 0).
     pub fn get_boolean(&mut self, value_references: &[u32], values: &mut [ffi::Boolean]) -> Status {
-        let variables = self.table.variables();
-        self.get_values(
+        self.get_discrete(
             "fmi2GetBoolean",
             BaseType::Boolean,
             value_references,
             values,
-            move |value_reference| {
-                let variable = variables.get(value_reference as usize)?;
-                match variable.access {
-                    Access::Boolean { get, .. } => Some(BooleanReader(get, variable.is_computed())),
-                    _ => None,
-                }
-            },
         )
+    }
+
+    /// [`Instance::get_values`] of the Integer or the Boolean variables (`expected`).
+    #[inline(always)]
+    fn get_discrete(
+        &mut self,
+        function: &str,
+        expected: BaseType,
+        value_references: &[u32],
+        values: &mut [i32],
+    ) -> Status {
+        let variables = self.table.variables();
+        let find = move |value_reference: u32| {
+            let variable = variables.get(value_reference as usize)?;
+            let computed = variable.is_computed();
+            match variable.access {
+                Access::Integer { get, .. } if expected == BaseType::Integer => {
+                    Some(DiscreteReader::Integer(get, computed))
+                }
+                Access::Boolean { get, .. } if expected == BaseType::Boolean => {
+                    Some(DiscreteReader::Boolean(get, computed))
+                }
+                _ => None,
+            }
+        };
+        self.get_values(function, expected, value_references, values, find)
     }
 
     /// This layer's FMUs have no String variables: every value reference is refused.
