@@ -54,6 +54,9 @@ pub struct Instance<M: Model> {
     saved_states: Vec<Box<Snapshot<M>>>,
     /// Instantiated as `fmi2ModelExchange` (else Co-Simulation).
     model_exchange: bool,
+    /// The FMI 3.0 view of the table for an instance of the FMI 3.0 front end, whose log
+    /// lines name FMI 3.0 value references ([`Instance::describe_variable`]); `None` for FMI 2.0.
+    fmi3: Option<&'static crate::fmi3::Interface>,
 }
 
 /// A hash of the GUID (64-bit FNV-1a), stored in the header.
@@ -96,7 +99,13 @@ impl<M: Model> Instance<M> {
             model: M::new(),
             saved_states: Vec::new(),
             model_exchange: false,
+            fmi3: None,
         }
+    }
+
+    /// Makes a new instance one of the FMI 3.0 front end, whose view of the table is `interface`.
+    pub fn set_fmi3(&mut self, interface: &'static crate::fmi3::Interface) {
+        self.fmi3 = Some(interface);
     }
 
     pub fn logger(&self) -> &Logger {

@@ -260,6 +260,50 @@ fn arrays_are_read_and_written_whole_and_n_values_is_checked() {
 }
 
 #[test]
+fn refusals_of_the_shared_instance_name_fmi3_value_references() {
+    let lines = Lines::default();
+    let i = initialized(&lines);
+    let fmi2_reference = |name: &str| FMU.table.value_reference(name).unwrap();
+    let (p2, x1_2) = (fmi2_reference("p"), fmi2_reference("x[1]"));
+    assert_ne!(
+        (p2, x1_2),
+        (P, X),
+        "the test needs the two numberings to differ"
+    );
+    assert_eq!(set(i, &[P], &[1.0], 1), ERROR);
+    assert!(
+        logged(
+            &lines,
+            "fmi3SetFloat64: p (value reference 1) is a fixed parameter"
+        ),
+        "{lines:?}"
+    );
+    assert_eq!(set(i, &[X], &[f64::NAN, 0.0], 2), ERROR);
+    assert!(
+        logged(
+            &lines,
+            "value[0]: x[1] (value reference 4, element 1 of 2) = NaN: values must be finite numbers"
+        ),
+        "{lines:?}"
+    );
+    assert_eq!(set(i, &[U, X], &[0.0, 0.5, 0.5], 3), ERROR);
+    assert!(
+        logged(
+            &lines,
+            "x[1] (value reference 4, element 1 of 2) is an output"
+        ),
+        "{lines:?}"
+    );
+    for fmi2_named in [
+        format!("p (value reference {p2})"),
+        format!("x[1] (value reference {x1_2})"),
+    ] {
+        assert!(!logged(&lines, &fmi2_named), "{fmi2_named}: {lines:?}");
+    }
+    free(i);
+}
+
+#[test]
 fn the_end_of_the_motion_is_terminate_simulation_with_the_last_good_time() {
     let lines = Lines::default();
     let i = initialized(&lines);

@@ -197,6 +197,7 @@ unsafe fn instantiate<M: Model>(
             expected,
             logger(log_message, environment, name, logging_on),
         ));
+        instance.set_fmi3(&fmu.fmi3);
         if model_exchange {
             instance.set_model_exchange();
         }

@@ -93,6 +93,15 @@ impl Interface {
             .map(Resolved::Array)
     }
 
+    /// The FMI 3.0 variable that holds the table entry `table_index` (its FMI 2.0 value
+    /// reference): its value reference, the variable and the element's index in it.
+    pub fn locate(&self, table_index: u32) -> Option<(u32, &ArrayVariable, usize)> {
+        let index = table_index as usize;
+        let position = self.arrays.partition_point(|a| a.first + a.count <= index);
+        let array = self.arrays.get(position)?;
+        Some((Self::value_reference(position), array, index - array.first))
+    }
+
     /// The FMI 3.0 value reference of the variable `name`.
     pub fn value_reference_of(&self, name: &str) -> Option<u32> {
         if name == "time" {

@@ -102,6 +102,29 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// `variable`, the table entry `value_reference`, for a log line: its name and its value
+    /// reference as the importer knows it, e.g. `y[1] (value reference 17)` for FMI 2.0 and
+    /// `y[1] (value reference 5, element 1 of 3)` for FMI 3.0, whose `y` is one array variable.
+    #[cold]
+    #[inline(never)]
+    pub(crate) fn describe_variable(&self, value_reference: u32, variable: &Variable<M>) -> String {
+        let name = &variable.name;
+        match self
+            .fmi3
+            .and_then(|interface| interface.locate(value_reference))
+        {
+            None => format!("{name} (value reference {value_reference})"),
+            Some((fmi3_reference, array, _)) if array.count == 1 => {
+                format!("{name} (value reference {fmi3_reference})")
+            }
+            Some((fmi3_reference, array, element)) => format!(
+                "{name} (value reference {fmi3_reference}, element {} of {})",
+                element + 1,
+                array.count
+            ),
+        }
+    }
+
     /// Brings the computed variables up to date; `Err` carries the model's reason.
     #[inline(always)]
     pub(super) fn update_values(&mut self) -> Result<(), String> {
@@ -332,7 +355,7 @@ impl<M: Model> Instance<M> {
         variable: &Variable<M>,
         reason: NotSettable,
     ) -> Refusal {
-        let named = format!("{} (value reference {value_reference})", variable.name);
+        let named = self.describe_variable(value_reference, variable);
         match reason {
             NotSettable::FixedParameter => format!(
                 "{named} is a fixed parameter: it can be set only before fmi2ExitInitializationMode, and the instance is in {}; \
@@ -368,10 +391,8 @@ impl<M: Model> Instance<M> {
             for (i, (&value_reference, &value)) in value_references.iter().zip(values).enumerate() {
                 let variable = s.lookup(value_reference, expected)?;
                 check(variable, value).map_err(|message| {
-                    format!(
-                        "value[{i}]: {} (value reference {value_reference}) {message}",
-                        variable.name
-                    )
+                    let named = s.describe_variable(value_reference, variable);
+                    format!("value[{i}]: {named} {message}")
                 })?;
                 if let Some(reason) = s.not_settable(variable) {
                     return Err(s.refuse_setting(value_reference, variable, reason));
