@@ -395,21 +395,33 @@ pub(super) fn state_allows<M: Model>(
     instance.call(function, mask, |_| Ok(Status::Ok))
 }
 
-/// Runs `body` on the instance after what every fmi3Get* and fmi3Set* (`function`, writing or
-/// not, of type `expected`) checks first, in this order: the state, the value references, the values (`values` slices them) and the table
-/// entries the references name. `body` gets those entries (`None` for `time`), the table
-/// value references among them and the values.
+/// The arguments of one fmi3Get* or fmi3Set* call after the instance: `function`, of type
+/// `expected`, `nvr` value references behind `vr` and `n_values` values behind `values`
+/// (`*mut` for a getter, `*const` for a setter).
+struct ValuesCall<P> {
+    function: &'static str,
+    expected: BaseType,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: P,
+    n_values: usize,
+}
+
+/// Runs `body` on the instance after what every fmi3Get* and fmi3Set* (writing or not)
+/// checks first, in this order: the state, the value references, the values (`slice` makes
+/// them a slice) and the table entries the references name. `body` gets those entries
+/// (`None` for `time`), the table value references among them and the values.
 ///
 /// # Safety
-/// `c` as an importer passes it, `nvr` value references behind `vr`.
-unsafe fn with_elements<M: Model, V>(
+/// `c` as an importer passes it, `call.nvr` value references behind `call.vr`.
+unsafe fn with_elements<M: Model, P: Copy, V>(
     fmu: &StaticFmu<M>,
     c: C,
-    (function, writing, expected): (&'static str, bool, BaseType),
-    (vr, nvr): (*const ValueReference, usize),
-    (values, n_values): (impl FnOnce() -> Result<V, ()>, usize),
+    (call, writing): (&ValuesCall<P>, bool),
+    slice_values: impl FnOnce(P, usize) -> Result<V, ()>,
     body: impl FnOnce(&mut Instance<M>, &[Option<u32>], &[u32], V) -> Status,
 ) -> CStatus {
+    let (function, n_values) = (call.function, call.n_values);
     let mask = if writing {
         masks::SET_VALUES
     } else {
@@ -421,14 +433,14 @@ unsafe fn with_elements<M: Model, V>(
             if state_allows(instance, function, mask) != Status::Ok {
                 return Status::Error;
             }
-            let Ok(vr) = slice(vr, nvr) else {
-                return null_argument(instance, function, "valueReferences", nvr);
+            let Ok(vr) = slice(call.vr, call.nvr) else {
+                return null_argument(instance, function, "valueReferences", call.nvr);
             };
-            let Ok(values) = values() else {
+            let Ok(values) = slice_values(call.values, n_values) else {
                 return null_argument(instance, function, "values", n_values);
             };
             let length = ("nValues", n_values);
-            match expand::<M>(&fmu.fmi3, function, vr, expected, length, writing) {
+            match expand::<M>(&fmu.fmi3, function, vr, call.expected, length, writing) {
                 Ok(elements) => {
                     let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
                     body(instance, &elements, &table_vrs, values)
@@ -443,16 +455,10 @@ unsafe fn with_elements<M: Model, V>(
 ///
 /// # Safety
 /// Arguments as an importer passes them.
-#[allow(clippy::too_many_arguments)]
 unsafe fn get_values<M: Model, T: Copy + Default, U>(
     fmu: &StaticFmu<M>,
     c: C,
-    function: &'static str,
-    expected: BaseType,
-    vr: *const ValueReference,
-    nvr: usize,
-    values: *mut U,
-    n_values: usize,
+    call: ValuesCall<*mut U>,
     time: impl Fn(f64) -> U,
     read: impl Fn(&mut Instance<M>, &[u32], &mut [T]) -> Status,
     convert: impl Fn(T) -> U,
@@ -476,31 +482,23 @@ unsafe fn get_values<M: Model, T: Copy + Default, U>(
         result
     };
     // SAFETY: forwarded contract (`n_values` writable values behind `values`).
-    let (call, slots) = (
-        (function, false, expected),
-        (|| unsafe { slice_mut(values, n_values) }, n_values),
-    );
+    let slots = |values, n_values| unsafe { slice_mut(values, n_values) };
     // SAFETY: forwarded contract.
-    unsafe { with_elements(fmu, c, call, (vr, nvr), slots, read_into) }
+    unsafe { with_elements(fmu, c, (&call, false), slots, read_into) }
 }
 
 /// Writes values of one type; `convert` refuses a C value before anything is written.
 ///
 /// # Safety
 /// Arguments as an importer passes them.
-#[allow(clippy::too_many_arguments)]
 unsafe fn set_values<M: Model, T: Copy, U: Copy>(
     fmu: &StaticFmu<M>,
     c: C,
-    function: &'static str,
-    expected: BaseType,
-    vr: *const ValueReference,
-    nvr: usize,
-    values: *const U,
-    n_values: usize,
+    call: ValuesCall<*const U>,
     convert: impl Fn(usize, U) -> Result<T, String>,
     write: impl Fn(&mut Instance<M>, &[u32], &[T]) -> Status,
 ) -> CStatus {
+    let function = call.function;
     let write_from =
         |instance: &mut Instance<M>, _: &[Option<u32>], table_vrs: &[u32], values: &[U]| {
             let mut converted = Vec::with_capacity(values.len());
@@ -513,12 +511,9 @@ unsafe fn set_values<M: Model, T: Copy, U: Copy>(
             write(instance, table_vrs, &converted)
         };
     // SAFETY: forwarded contract (`n_values` readable values behind `values`).
-    let (call, slots) = (
-        (function, true, expected),
-        (|| unsafe { slice(values, n_values) }, n_values),
-    );
+    let slots = |values, n_values| unsafe { slice(values, n_values) };
     // SAFETY: forwarded contract.
-    unsafe { with_elements(fmu, c, call, (vr, nvr), slots, write_from) }
+    unsafe { with_elements(fmu, c, (&call, true), slots, write_from) }
 }
 
 /// The typed fmi3Get* and fmi3Set*: each [`get_values`] or [`set_values`] for one type,
@@ -535,8 +530,9 @@ macro_rules! typed_values {
             values: $pointer,
             n_values: usize,
         ) -> CStatus {
+            let call = ValuesCall { function: $c_name, expected: $base_type, vr, nvr, values, n_values };
             // SAFETY: forwarded contract.
-            unsafe { $via(fmu, c, $c_name, $base_type, vr, nvr, values, n_values, $($how),+) }
+            unsafe { $via(fmu, c, call, $($how),+) }
         }
     )*};
 }
