@@ -20,6 +20,25 @@ use crate::model::Model;
 use crate::model_description::{ModelDescription, check_table, model_description};
 use crate::variables::VariableTable;
 
+/// The functions that serve both front ends, each told which one calls: `body` runs on the
+/// instance behind `c`, made by `front_end`, through [`with_instance_of`] under `c_name`.
+macro_rules! front_end_functions {
+    ($($(#[$doc:meta])* $name:ident($c_name:literal, $($argument:ident: $type:ty),*) => |$instance:ident| $body:block;)*) => {$(
+        /// # Safety
+        /// Arguments as an importer passes them.
+        $(#[doc = ""] #[$doc])*
+        pub unsafe fn $name<M: Model>(
+            fmu: &StaticFmu<M>,
+            front_end: FrontEnd,
+            c: Component,
+            $($argument: $type),*
+        ) -> Status {
+            // SAFETY: forwarded contract: the importer's pointers are valid or NULL (checked).
+            unsafe { with_instance_of(fmu, front_end, c, $c_name, |$instance| $body) }
+        }
+    )*};
+}
+
 mod fmu_state;
 mod model_exchange;
 mod status;
@@ -467,35 +486,23 @@ simple_call!(terminate, "fmi2Terminate", terminate);
 simple_call!(reset, "fmi2Reset", reset);
 simple_call!(cancel_step, "fmi2CancelStep", cancel_step);
 
-/// # Safety
-/// Arguments as an importer passes them.
-pub unsafe fn set_debug_logging_of<M: Model>(
-    fmu: &StaticFmu<M>,
-    front_end: FrontEnd,
-    c: Component,
-    logging_on: Boolean,
-    count: usize,
-    categories: *const FmiString,
-) -> Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        with_instance_of(fmu, front_end, c, "fmi2SetDebugLogging", |instance| {
-            let Ok(pointers) = slice(categories, count) else {
-                return null_argument(instance, "fmi2SetDebugLogging", "categories", count);
-            };
-            let mut names = Vec::with_capacity(count);
-            for (i, &pointer) in pointers.iter().enumerate() {
-                match string(pointer) {
-                    Some(name) => names.push(name),
-                    None => {
-                        let message = format!("categories[{i}] is NULL or not UTF-8");
-                        return refuse(instance, "fmi2SetDebugLogging", &message);
-                    }
+front_end_functions! {
+    set_debug_logging_of("fmi2SetDebugLogging", logging_on: Boolean, count: usize, categories: *const FmiString) => |instance| {
+        let Ok(pointers) = slice(categories, count) else {
+            return null_argument(instance, "fmi2SetDebugLogging", "categories", count);
+        };
+        let mut names = Vec::with_capacity(count);
+        for (i, &pointer) in pointers.iter().enumerate() {
+            match string(pointer) {
+                Some(name) => names.push(name),
+                None => {
+                    let message = format!("categories[{i}] is NULL or not UTF-8");
+                    return refuse(instance, "fmi2SetDebugLogging", &message);
                 }
             }
-            instance.set_debug_logging(logging_on != FMI2_FALSE, &names)
-        })
-    }
+        }
+        instance.set_debug_logging(logging_on != FMI2_FALSE, &names)
+    };
 }
 
 /// # Safety
