@@ -21,6 +21,7 @@ const ERROR: Status = 3;
 
 mod decay;
 use decay::Decay;
+use decay::fmi3::{MODE, P, STOPPED, U, X, Y};
 
 static FMU: StaticFmu<Decay> = StaticFmu::new();
 
@@ -129,14 +130,8 @@ fn logged(lines: &Lines, phrase: &str) -> bool {
         .any(|(_, m)| m.contains(phrase))
 }
 
-// FMI 3.0 value references: 0 time, then one per declaration.
+// FMI 3.0 value references: 0 time, then one per declaration (`decay::fmi3`).
 const TIME: u32 = 0;
-const P: u32 = 1;
-const MODE: u32 = 2;
-const U: u32 = 3;
-const X: u32 = 4;
-const Y: u32 = 5;
-const STOPPED: u32 = 6;
 
 #[test]
 fn each_declaration_is_one_fmi3_variable_and_the_token_fingerprints_the_xml() {
@@ -263,8 +258,7 @@ fn arrays_are_read_and_written_whole_and_n_values_is_checked() {
 fn refusals_of_the_shared_instance_name_fmi3_value_references() {
     let lines = Lines::default();
     let i = initialized(&lines);
-    let fmi2_reference = |name: &str| FMU.table.value_reference(name).unwrap();
-    let (p2, x1_2) = (fmi2_reference("p"), fmi2_reference("x[1]"));
+    let (p2, x1_2) = (decay::fmi2::P, decay::fmi2::X);
     assert_ne!(
         (p2, x1_2),
         (P, X),

@@ -14,15 +14,9 @@ mod common;
 
 mod decay;
 use decay::Decay;
+use decay::fmi2::{MODE, P, STOPPED, U, X as X1, Y};
 
 static FMU: LazyLock<Fmu<Decay>> = LazyLock::new(Fmu::new);
-
-const P: u32 = 0;
-const MODE: u32 = 1;
-const U: u32 = 2;
-const X1: u32 = 3;
-const Y: u32 = 5;
-const STOPPED: u32 = 6;
 
 fn instance() -> Instance<Decay> {
     Instance::new(

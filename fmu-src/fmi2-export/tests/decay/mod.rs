@@ -7,6 +7,31 @@ use fmi2_export::{
 };
 use serde::{Deserialize, Serialize};
 
+/// The value references of `Decay`'s variables, one line each: FMI 2.0 numbers the table's
+/// scalars from 0 (`x` is `x[1]` and `x[2]`; its line has `x[1]`'s), FMI 3.0 the declarations
+/// from 1 (0 is `time`). `decay::fmi2::P`, `decay::fmi3::P`, ...
+macro_rules! value_references {
+    ($($name:ident: $fmi2:literal, $fmi3:literal;)*) => {
+        #[allow(dead_code)] // each test binary uses one front end
+        pub mod fmi2 {
+            $(pub const $name: u32 = $fmi2;)*
+        }
+        #[allow(dead_code)]
+        pub mod fmi3 {
+            $(pub const $name: u32 = $fmi3;)*
+        }
+    };
+}
+
+value_references! {
+    P: 0, 1;
+    MODE: 1, 2;
+    U: 2, 3;
+    X: 3, 4;
+    Y: 5, 5;
+    STOPPED: 6, 6;
+}
+
 /// `x' = -p x + u`, integrated exactly over a step; `y = 2 x + u` has direct feedthrough.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Decay {
