@@ -324,6 +324,53 @@ pub(crate) fn null_argument(
     refuse(instance, function, &message)
 }
 
+/// What both front ends' instantiation functions log a refusal with: the function's name
+/// and the logger made of the importer's callback for an instance name.
+pub(crate) struct Instantiation<L: Fn(&str) -> Logger> {
+    pub function: &'static str,
+    pub logger: L,
+}
+
+impl<L: Fn(&str) -> Logger> Instantiation<L> {
+    /// Logs why the instance `name` is not made; the NULL instance.
+    pub fn refuse(&self, name: &str, message: String) -> Component {
+        let line = format!("{}: {message}", self.function);
+        (self.logger)(name).log(Status::Error, Category::StatusError, &line);
+        std::ptr::null_mut()
+    }
+
+    /// The NULL instance, after the refusal's log line, unless the importer passed this
+    /// binary's identity (`expected`, called `identity`) as the argument `argument` (`given`);
+    /// `other_causes` adds to the causes the line names.
+    pub fn other_build(
+        &self,
+        name: &str,
+        ((argument, given), (identity, expected)): ((&str, Option<&str>), (&str, &str)),
+        other_causes: &str,
+    ) -> Option<Component> {
+        (given != Some(expected)).then(|| {
+            self.refuse(
+                name,
+                format!(
+                    "{argument} {given:?} does not match this binary's {identity} {expected:?}: the modelDescription.xml \
+                     and the binary come from different builds{other_causes}; use the .fmu as built"
+                ),
+            )
+        })
+    }
+
+    /// The instance name, `None` (after the refusal's log line) unless it is a non-empty
+    /// UTF-8 string.
+    pub fn name<'a>(&self, name: Option<&'a str>) -> Option<&'a str> {
+        let name = name.filter(|n| instance_name(n).is_some());
+        if name.is_none() {
+            let message = "instanceName must be a non-empty UTF-8 string".to_owned();
+            self.refuse("", message);
+        }
+        name
+    }
+}
+
 pub fn get_types_platform() -> *const c_char {
     c"default".as_ptr()
 }
@@ -365,19 +412,12 @@ pub unsafe fn instantiate<M: Model>(
                 logging_on != FMI2_FALSE,
             )
         };
-        let refuse = |text: &str, message: String| {
-            logger_named(text).log(
-                Status::Error,
-                Category::StatusError,
-                &format!("fmi2Instantiate: {message}"),
-            );
-            std::ptr::null_mut()
+        let instantiation = Instantiation {
+            function: "fmi2Instantiate",
+            logger: logger_named,
         };
-        let Some(name) = name_text.filter(|n| instance_name(n).is_some()) else {
-            return refuse(
-                "",
-                "instanceName must be a non-empty UTF-8 string".to_owned(),
-            );
+        let Some(name) = instantiation.name(name_text) else {
+            return std::ptr::null_mut();
         };
         let model_exchange = fmu_type == FMI2_MODEL_EXCHANGE && M::MODEL_EXCHANGE.is_some();
         if fmu_type != FMI2_CO_SIMULATION && !model_exchange {
@@ -386,7 +426,7 @@ pub unsafe fn instantiate<M: Model>(
             } else {
                 format!("fmuType {fmu_type}")
             };
-            return refuse(
+            return instantiation.refuse(
                 name,
                 format!(
                     "{} is a Co-Simulation FMU only; {asked} was requested: instantiate it as fmi2CoSimulation",
@@ -396,17 +436,9 @@ pub unsafe fn instantiate<M: Model>(
         }
         let fmu: &'static Fmu<M> = fmu;
         let expected = fmu.description.guid.as_str();
-        match guid_text {
-            Some(given) if given == expected => {}
-            given => {
-                return refuse(
-                    name,
-                    format!(
-                        "fmuGUID {given:?} does not match this binary's GUID {expected:?}: the modelDescription.xml and the \
-                         binary come from different builds; use the .fmu as built"
-                    ),
-                );
-            }
+        let identity = (("fmuGUID", guid_text), ("GUID", expected));
+        if let Some(refused) = instantiation.other_build(name, identity, "") {
+            return refused;
         }
         let mut instance = Box::new(Instance::new(&fmu.table, expected, logger_named(name)));
         if model_exchange {

@@ -17,8 +17,8 @@ pub use super::model_exchange::{
 };
 use super::{Interface, Resolved};
 use crate::exports::{
-    self as x, FrontEnd, StaticFmu, catch_panic, install_panic_hook, null_argument, refuse, slice,
-    slice_mut, string, with_instance_of,
+    self as x, FrontEnd, Instantiation, StaticFmu, catch_panic, install_panic_hook, null_argument,
+    refuse, slice, slice_mut, string, with_instance_of,
 };
 use crate::ffi::Status;
 use crate::instance::{Instance, Mask, instance_name, masks};
@@ -160,37 +160,22 @@ unsafe fn instantiate<M: Model>(
     let (name_text, token_text) = unsafe { (string(name), string(token)) };
     let logging_on = logging_on != FMI3_FALSE;
     let outcome = catch_panic(|| {
-        let refuse = |text: &str, message: String| {
-            logger(log_message, environment, text, logging_on).log(
-                Status::Error,
-                Category::StatusError,
-                &format!("{function}: {message}"),
-            );
-            std::ptr::null_mut()
+        let instantiation = Instantiation {
+            function,
+            logger: |text: &str| logger(log_message, environment, text, logging_on),
         };
-        let Some(name) = name_text.filter(|n| instance_name(n).is_some()) else {
-            return refuse(
-                "",
-                "instanceName must be a non-empty UTF-8 string".to_owned(),
-            );
+        let Some(name) = instantiation.name(name_text) else {
+            return std::ptr::null_mut();
         };
         if let Some(message) = refusal {
-            return refuse(name, message);
+            return instantiation.refuse(name, message);
         }
         let fmu: &'static crate::exports::Fmu<M> = fmu;
         let expected = fmu.fmi3.token.as_str();
-        match token_text {
-            Some(given) if given == expected => {}
-            given => {
-                return refuse(
-                    name,
-                    format!(
-                        "instantiationToken {given:?} does not match this binary's {expected:?}: the modelDescription.xml and \
-                         the binary come from different builds, or the token of the FMI 2.0 modelDescription was passed; \
-                         use the .fmu as built"
-                    ),
-                );
-            }
+        let identity = (("instantiationToken", token_text), ("token", expected));
+        let fmi2_token = ", or the token of the FMI 2.0 modelDescription was passed";
+        if let Some(refused) = instantiation.other_build(name, identity, fmi2_token) {
+            return refused;
         }
         let mut instance = Box::new(Instance::new(
             &fmu.table,
