@@ -54,29 +54,8 @@ macro_rules! export_fmu {
                 x::get_version()
             }
 
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Instantiate(
-                instance_name: FmiString,
-                fmu_type: c_int,
-                fmu_guid: FmiString,
-                fmu_resource_location: FmiString,
-                functions: *const CallbackFunctions,
-                visible: Boolean,
-                logging_on: Boolean,
-            ) -> Component {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe {
-                    x::instantiate::<M>(
-                        &FMU,
-                        instance_name,
-                        fmu_type,
-                        fmu_guid,
-                        fmu_resource_location,
-                        functions,
-                        visible,
-                        logging_on,
-                    )
-                }
+            $crate::forward_instantiations! {
+                fmi2Instantiate => instantiate(instance_name: FmiString, fmu_type: c_int, fmu_guid: FmiString, fmu_resource_location: FmiString, functions: *const CallbackFunctions, visible: Boolean, logging_on: Boolean) -> Component;
             }
 
             #[unsafe(no_mangle)]
@@ -155,6 +134,20 @@ macro_rules! export_fmu {
             }
         }
     };
+}
+
+/// For [`export_fmu!`] and [`export_fmi3!`]: the instantiation functions, which pass all of
+/// their arguments on, after the `FMU`, one a line, `fmiName => exports_function(arguments) -> Return;`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! forward_instantiations {
+    ($($c_name:ident => $function:ident($($argument:ident: $type:ty),*) -> $return:ty;)*) => {$(
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $c_name($($argument: $type),*) -> $return {
+            // SAFETY: the importer's arguments, checked inside.
+            unsafe { x::$function::<M>(&FMU, $($argument),*) }
+        }
+    )*};
 }
 
 /// For [`export_fmu!`]: the FMI functions that take a component and pass all of their

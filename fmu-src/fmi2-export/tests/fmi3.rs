@@ -61,6 +61,7 @@ fn instantiate(lines: &Lines, token: &str) -> Instance {
             0,
             lines as *const Lines as *mut c_void,
             Some(record),
+            None,
         )
     }
 }

@@ -7,7 +7,8 @@ use std::ffi::{c_char, c_int};
 
 use super::ffi::{
     Boolean, FMI3_FALSE, FMI3_TRUE, Float64, FmiString, FmuState, Instance as C,
-    InstanceEnvironment, Int32, LogMessageCallback, Status as CStatus, ValueReference,
+    InstanceEnvironment, Int32, IntermediateUpdateCallback, LogMessageCallback, Status as CStatus,
+    ValueReference,
 };
 pub use super::model_exchange::{
     completed_integrator_step, enter_continuous_time_mode, enter_event_mode, get_continuous_states,
@@ -77,6 +78,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     n_required_intermediate_variables: usize,
     environment: InstanceEnvironment,
     log_message: LogMessageCallback,
+    _intermediate_update: IntermediateUpdateCallback,
 ) -> C {
     let refusal = if event_mode_used != FMI3_FALSE {
         Some("eventModeUsed = true, but this FMU has no Event Mode (hasEventMode=\"false\"): instantiate it with eventModeUsed = false".to_owned())

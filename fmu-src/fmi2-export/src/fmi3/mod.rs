@@ -135,38 +135,8 @@ macro_rules! export_fmi3 {
                 x::get_version()
             }
 
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
-                instance_name: FmiString,
-                instantiation_token: FmiString,
-                resource_path: FmiString,
-                visible: Boolean,
-                logging_on: Boolean,
-                event_mode_used: Boolean,
-                early_return_allowed: Boolean,
-                required_intermediate_variables: *const ValueReference,
-                n_required_intermediate_variables: usize,
-                instance_environment: InstanceEnvironment,
-                log_message: LogMessageCallback,
-                _intermediate_update: IntermediateUpdateCallback,
-            ) -> Instance {
-                // SAFETY: the importer's arguments, checked inside.
-                unsafe {
-                    x::instantiate_co_simulation::<M>(
-                        &FMU,
-                        instance_name,
-                        instantiation_token,
-                        resource_path,
-                        visible,
-                        logging_on,
-                        event_mode_used,
-                        early_return_allowed,
-                        required_intermediate_variables,
-                        n_required_intermediate_variables,
-                        instance_environment,
-                        log_message,
-                    )
-                }
+            $crate::forward_instantiations! {
+                fmi3InstantiateCoSimulation => instantiate_co_simulation(instance_name: FmiString, instantiation_token: FmiString, resource_path: FmiString, visible: Boolean, logging_on: Boolean, event_mode_used: Boolean, early_return_allowed: Boolean, required_intermediate_variables: *const ValueReference, n_required_intermediate_variables: usize, instance_environment: InstanceEnvironment, log_message: LogMessageCallback, intermediate_update: IntermediateUpdateCallback) -> Instance;
             }
 
             $crate::fmi3_instantiations! {
