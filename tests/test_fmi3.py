@@ -395,6 +395,17 @@ def test_misuse_is_refused_with_a_log_line(instances, fmus):
     # A fixed parameter after initialization.
     assert plant.set_float64(["m"], [2.0]) == ERROR
     plant.expect("fixed parameter")
+    # Refusals name the FMI 3.0 value reference (and the element of an array), never the
+    # FMI 2.0 one.
+    fmi2_references = {v.name: v.valueReference for v in fmi2_plant.md.modelVariables}
+    m, x = plant.fmu.variables["m"].valueReference, plant.fmu.variables["x"].valueReference
+    assert (m, x) != (fmi2_references["m"], fmi2_references["x[1]"])
+    plant.expect(f"fmi3SetFloat64: m (value reference {m}) is a fixed parameter")
+    assert plant.set_float64(["x"], [math.nan, 0.0, 0.0]) == ERROR
+    plant.expect(f"value[0]: x[1] (value reference {x}, element 1 of 3) = NaN")
+    for fmi2_named in (f"m (value reference {fmi2_references['m']})",
+                       f"x[1] (value reference {fmi2_references['x[1]']})"):
+        assert all(fmi2_named not in r.message for r in plant.records), plant.dump()
     assert plant.float64(["time"]) == [0.0]
     assert all("fmi2" not in r.message for r in plant.records), plant.dump()
     # The FMI 2.0 GUID is not the FMI 3.0 token; no Event Mode.
