@@ -21,6 +21,7 @@ const ERROR: Status = 3;
 
 mod decay;
 use decay::Decay;
+use decay::fmi3::{MODE, P, STOPPED, U, X, Y};
 
 static FMU: StaticFmu<Decay> = StaticFmu::new();
 
@@ -60,6 +61,7 @@ fn instantiate(lines: &Lines, token: &str) -> Instance {
             0,
             lines as *const Lines as *mut c_void,
             Some(record),
+            None,
         )
     }
 }
@@ -129,14 +131,8 @@ fn logged(lines: &Lines, phrase: &str) -> bool {
         .any(|(_, m)| m.contains(phrase))
 }
 
-// FMI 3.0 value references: 0 time, then one per declaration.
+// FMI 3.0 value references: 0 time, then one per declaration (`decay::fmi3`).
 const TIME: u32 = 0;
-const P: u32 = 1;
-const MODE: u32 = 2;
-const U: u32 = 3;
-const X: u32 = 4;
-const Y: u32 = 5;
-const STOPPED: u32 = 6;
 
 #[test]
 fn each_declaration_is_one_fmi3_variable_and_the_token_fingerprints_the_xml() {
@@ -256,6 +252,49 @@ fn arrays_are_read_and_written_whole_and_n_values_is_checked() {
         );
     }
     assert_eq!((mode, flag), ([1], [FMI3_FALSE]));
+    free(i);
+}
+
+#[test]
+fn refusals_of_the_shared_instance_name_fmi3_value_references() {
+    let lines = Lines::default();
+    let i = initialized(&lines);
+    let (p2, x1_2) = (decay::fmi2::P, decay::fmi2::X);
+    assert_ne!(
+        (p2, x1_2),
+        (P, X),
+        "the test needs the two numberings to differ"
+    );
+    assert_eq!(set(i, &[P], &[1.0], 1), ERROR);
+    assert!(
+        logged(
+            &lines,
+            "fmi3SetFloat64: p (value reference 1) is a fixed parameter"
+        ),
+        "{lines:?}"
+    );
+    assert_eq!(set(i, &[X], &[f64::NAN, 0.0], 2), ERROR);
+    assert!(
+        logged(
+            &lines,
+            "value[0]: x[1] (value reference 4, element 1 of 2) = NaN: values must be finite numbers"
+        ),
+        "{lines:?}"
+    );
+    assert_eq!(set(i, &[U, X], &[0.0, 0.5, 0.5], 3), ERROR);
+    assert!(
+        logged(
+            &lines,
+            "x[1] (value reference 4, element 1 of 2) is an output"
+        ),
+        "{lines:?}"
+    );
+    for fmi2_named in [
+        format!("p (value reference {p2})"),
+        format!("x[1] (value reference {x1_2})"),
+    ] {
+        assert!(!logged(&lines, &fmi2_named), "{fmi2_named}: {lines:?}");
+    }
     free(i);
 }
 

@@ -7,7 +7,8 @@ use std::ffi::{c_char, c_int};
 
 use super::ffi::{
     Boolean, FMI3_FALSE, FMI3_TRUE, Float64, FmiString, FmuState, Instance as C,
-    InstanceEnvironment, Int32, LogMessageCallback, Status as CStatus, ValueReference,
+    InstanceEnvironment, Int32, IntermediateUpdateCallback, LogMessageCallback, Status as CStatus,
+    ValueReference,
 };
 pub use super::model_exchange::{
     completed_integrator_step, enter_continuous_time_mode, enter_event_mode, get_continuous_states,
@@ -17,8 +18,8 @@ pub use super::model_exchange::{
 };
 use super::{Interface, Resolved};
 use crate::exports::{
-    self as x, FrontEnd, StaticFmu, catch_panic, install_panic_hook, null_argument, refuse, slice,
-    slice_mut, string, with_instance_of,
+    self as x, FrontEnd, Instantiation, StaticFmu, catch_panic, install_panic_hook, null_argument,
+    refuse, slice, slice_mut, string, with_instance_of,
 };
 use crate::ffi::Status;
 use crate::instance::{Instance, Mask, instance_name, masks};
@@ -77,6 +78,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     n_required_intermediate_variables: usize,
     environment: InstanceEnvironment,
     log_message: LogMessageCallback,
+    _intermediate_update: IntermediateUpdateCallback,
 ) -> C {
     let refusal = if event_mode_used != FMI3_FALSE {
         Some("eventModeUsed = true, but this FMU has no Event Mode (hasEventMode=\"false\"): instantiate it with eventModeUsed = false".to_owned())
@@ -160,43 +162,29 @@ unsafe fn instantiate<M: Model>(
     let (name_text, token_text) = unsafe { (string(name), string(token)) };
     let logging_on = logging_on != FMI3_FALSE;
     let outcome = catch_panic(|| {
-        let refuse = |text: &str, message: String| {
-            logger(log_message, environment, text, logging_on).log(
-                Status::Error,
-                Category::StatusError,
-                &format!("{function}: {message}"),
-            );
-            std::ptr::null_mut()
+        let instantiation = Instantiation {
+            function,
+            logger: |text: &str| logger(log_message, environment, text, logging_on),
         };
-        let Some(name) = name_text.filter(|n| instance_name(n).is_some()) else {
-            return refuse(
-                "",
-                "instanceName must be a non-empty UTF-8 string".to_owned(),
-            );
+        let Some(name) = instantiation.name(name_text) else {
+            return std::ptr::null_mut();
         };
         if let Some(message) = refusal {
-            return refuse(name, message);
+            return instantiation.refuse(name, message);
         }
         let fmu: &'static crate::exports::Fmu<M> = fmu;
         let expected = fmu.fmi3.token.as_str();
-        match token_text {
-            Some(given) if given == expected => {}
-            given => {
-                return refuse(
-                    name,
-                    format!(
-                        "instantiationToken {given:?} does not match this binary's {expected:?}: the modelDescription.xml and \
-                         the binary come from different builds, or the token of the FMI 2.0 modelDescription was passed; \
-                         use the .fmu as built"
-                    ),
-                );
-            }
+        let identity = (("instantiationToken", token_text), ("token", expected));
+        let fmi2_token = ", or the token of the FMI 2.0 modelDescription was passed";
+        if let Some(refused) = instantiation.other_build(name, identity, fmi2_token) {
+            return refused;
         }
         let mut instance = Box::new(Instance::new(
             &fmu.table,
             expected,
             logger(log_message, environment, name, logging_on),
         ));
+        instance.set_fmi3(&fmu.fmi3);
         if model_exchange {
             instance.set_model_exchange();
         }
@@ -394,21 +382,33 @@ pub(super) fn state_allows<M: Model>(
     instance.call(function, mask, |_| Ok(Status::Ok))
 }
 
-/// Runs `body` on the instance after what every fmi3Get* and fmi3Set* (`function`, writing or
-/// not, of type `expected`) checks first, in this order: the state, the value references, the values (`values` slices them) and the table
-/// entries the references name. `body` gets those entries (`None` for `time`), the table
-/// value references among them and the values.
+/// The arguments of one fmi3Get* or fmi3Set* call after the instance: `function`, of type
+/// `expected`, `nvr` value references behind `vr` and `n_values` values behind `values`
+/// (`*mut` for a getter, `*const` for a setter).
+struct ValuesCall<P> {
+    function: &'static str,
+    expected: BaseType,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: P,
+    n_values: usize,
+}
+
+/// Runs `body` on the instance after what every fmi3Get* and fmi3Set* (writing or not)
+/// checks first, in this order: the state, the value references, the values (`slice` makes
+/// them a slice) and the table entries the references name. `body` gets those entries
+/// (`None` for `time`), the table value references among them and the values.
 ///
 /// # Safety
-/// `c` as an importer passes it, `nvr` value references behind `vr`.
-unsafe fn with_elements<M: Model, V>(
+/// `c` as an importer passes it, `call.nvr` value references behind `call.vr`.
+unsafe fn with_elements<M: Model, P: Copy, V>(
     fmu: &StaticFmu<M>,
     c: C,
-    (function, writing, expected): (&'static str, bool, BaseType),
-    (vr, nvr): (*const ValueReference, usize),
-    (values, n_values): (impl FnOnce() -> Result<V, ()>, usize),
+    (call, writing): (&ValuesCall<P>, bool),
+    slice_values: impl FnOnce(P, usize) -> Result<V, ()>,
     body: impl FnOnce(&mut Instance<M>, &[Option<u32>], &[u32], V) -> Status,
 ) -> CStatus {
+    let (function, n_values) = (call.function, call.n_values);
     let mask = if writing {
         masks::SET_VALUES
     } else {
@@ -420,14 +420,14 @@ unsafe fn with_elements<M: Model, V>(
             if state_allows(instance, function, mask) != Status::Ok {
                 return Status::Error;
             }
-            let Ok(vr) = slice(vr, nvr) else {
-                return null_argument(instance, function, "valueReferences", nvr);
+            let Ok(vr) = slice(call.vr, call.nvr) else {
+                return null_argument(instance, function, "valueReferences", call.nvr);
             };
-            let Ok(values) = values() else {
+            let Ok(values) = slice_values(call.values, n_values) else {
                 return null_argument(instance, function, "values", n_values);
             };
             let length = ("nValues", n_values);
-            match expand::<M>(&fmu.fmi3, function, vr, expected, length, writing) {
+            match expand::<M>(&fmu.fmi3, function, vr, call.expected, length, writing) {
                 Ok(elements) => {
                     let table_vrs: Vec<u32> = elements.iter().flatten().copied().collect();
                     body(instance, &elements, &table_vrs, values)
@@ -442,16 +442,10 @@ unsafe fn with_elements<M: Model, V>(
 ///
 /// # Safety
 /// Arguments as an importer passes them.
-#[allow(clippy::too_many_arguments)]
 unsafe fn get_values<M: Model, T: Copy + Default, U>(
     fmu: &StaticFmu<M>,
     c: C,
-    function: &'static str,
-    expected: BaseType,
-    vr: *const ValueReference,
-    nvr: usize,
-    values: *mut U,
-    n_values: usize,
+    call: ValuesCall<*mut U>,
     time: impl Fn(f64) -> U,
     read: impl Fn(&mut Instance<M>, &[u32], &mut [T]) -> Status,
     convert: impl Fn(T) -> U,
@@ -475,31 +469,23 @@ unsafe fn get_values<M: Model, T: Copy + Default, U>(
         result
     };
     // SAFETY: forwarded contract (`n_values` writable values behind `values`).
-    let (call, slots) = (
-        (function, false, expected),
-        (|| unsafe { slice_mut(values, n_values) }, n_values),
-    );
+    let slots = |values, n_values| unsafe { slice_mut(values, n_values) };
     // SAFETY: forwarded contract.
-    unsafe { with_elements(fmu, c, call, (vr, nvr), slots, read_into) }
+    unsafe { with_elements(fmu, c, (&call, false), slots, read_into) }
 }
 
 /// Writes values of one type; `convert` refuses a C value before anything is written.
 ///
 /// # Safety
 /// Arguments as an importer passes them.
-#[allow(clippy::too_many_arguments)]
 unsafe fn set_values<M: Model, T: Copy, U: Copy>(
     fmu: &StaticFmu<M>,
     c: C,
-    function: &'static str,
-    expected: BaseType,
-    vr: *const ValueReference,
-    nvr: usize,
-    values: *const U,
-    n_values: usize,
+    call: ValuesCall<*const U>,
     convert: impl Fn(usize, U) -> Result<T, String>,
     write: impl Fn(&mut Instance<M>, &[u32], &[T]) -> Status,
 ) -> CStatus {
+    let function = call.function;
     let write_from =
         |instance: &mut Instance<M>, _: &[Option<u32>], table_vrs: &[u32], values: &[U]| {
             let mut converted = Vec::with_capacity(values.len());
@@ -512,12 +498,9 @@ unsafe fn set_values<M: Model, T: Copy, U: Copy>(
             write(instance, table_vrs, &converted)
         };
     // SAFETY: forwarded contract (`n_values` readable values behind `values`).
-    let (call, slots) = (
-        (function, true, expected),
-        (|| unsafe { slice(values, n_values) }, n_values),
-    );
+    let slots = |values, n_values| unsafe { slice(values, n_values) };
     // SAFETY: forwarded contract.
-    unsafe { with_elements(fmu, c, call, (vr, nvr), slots, write_from) }
+    unsafe { with_elements(fmu, c, (&call, true), slots, write_from) }
 }
 
 /// The typed fmi3Get* and fmi3Set*: each [`get_values`] or [`set_values`] for one type,
@@ -534,8 +517,9 @@ macro_rules! typed_values {
             values: $pointer,
             n_values: usize,
         ) -> CStatus {
+            let call = ValuesCall { function: $c_name, expected: $base_type, vr, nvr, values, n_values };
             // SAFETY: forwarded contract.
-            unsafe { $via(fmu, c, $c_name, $base_type, vr, nvr, values, n_values, $($how),+) }
+            unsafe { $via(fmu, c, call, $($how),+) }
         }
     )*};
 }
