@@ -975,13 +975,7 @@ impl Fuzzer<'_> {
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
-            let snap = live
-                .handles
-                .iter()
-                .find(|h| h.0 == handle)
-                .expect("own")
-                .1
-                .clone();
+            let snap = live.snap_of(handle);
             live.snap = snap;
             live.x = None;
             self.stats.states_restored += 1;
@@ -1111,13 +1105,7 @@ impl Fuzzer<'_> {
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
-            let snap = live
-                .handles
-                .iter()
-                .find(|h| h.0 == handle)
-                .expect("own")
-                .1
-                .clone();
+            let snap = live.snap_of(handle);
             if !state_bytes::checksum_ok(&bytes) {
                 return Err(format!("{function} wrote bytes without a valid checksum"));
             }

@@ -146,6 +146,18 @@ struct Live {
     x: Option<Vec<f64>>,
 }
 
+impl Live {
+    /// The model's snapshot saved under one of this instance's own state handles.
+    fn snap_of(&self, handle: usize) -> Snap {
+        self.handles
+            .iter()
+            .find(|h| h.0 == handle)
+            .expect("own")
+            .1
+            .clone()
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Target {
     Live(usize),

@@ -631,47 +631,23 @@ impl Fuzzer<'_> {
     fn vector(&mut self, vector: Vector) -> Result<&'static str, String> {
         let description = &self.fmu.fmi2.description;
         let fmi3 = self.interface.is_fmi3();
-        let (function, argument, expected, call) = match vector {
-            Vector::Derivatives => (
-                if fmi3 {
-                    "fmi3GetContinuousStateDerivatives"
-                } else {
-                    "fmi2GetDerivatives"
-                },
-                "nx = ",
-                description.states.len(),
-                Call::GetOdeVector,
-            ),
-            Vector::EventIndicators => (
-                if fmi3 {
-                    "fmi3GetEventIndicators"
-                } else {
-                    "fmi2GetEventIndicators"
-                },
-                "ni = ",
-                description.event_indicators,
-                Call::GetOdeVector,
-            ),
-            Vector::States => (
-                if fmi3 {
-                    "fmi3GetContinuousStates"
-                } else {
-                    "fmi2GetContinuousStates"
-                },
-                "nx = ",
-                description.states.len(),
-                Call::GetOdeVector,
-            ),
-            Vector::Nominals => (
-                if fmi3 {
-                    "fmi3GetNominalsOfContinuousStates"
-                } else {
-                    "fmi2GetNominalsOfContinuousStates"
-                },
-                "nx = ",
-                description.states.len(),
-                Call::GetNominals,
-            ),
+        let function = match (vector, fmi3) {
+            (Vector::Derivatives, false) => "fmi2GetDerivatives",
+            (Vector::Derivatives, true) => "fmi3GetContinuousStateDerivatives",
+            (Vector::EventIndicators, false) => "fmi2GetEventIndicators",
+            (Vector::EventIndicators, true) => "fmi3GetEventIndicators",
+            (Vector::States, false) => "fmi2GetContinuousStates",
+            (Vector::States, true) => "fmi3GetContinuousStates",
+            (Vector::Nominals, false) => "fmi2GetNominalsOfContinuousStates",
+            (Vector::Nominals, true) => "fmi3GetNominalsOfContinuousStates",
+        };
+        let (argument, expected) = match vector {
+            Vector::EventIndicators => ("ni = ", description.event_indicators),
+            _ => ("nx = ", description.states.len()),
+        };
+        let call = match vector {
+            Vector::Nominals => Call::GetNominals,
+            _ => Call::GetOdeVector,
         };
         let target = self.pick_target();
         let n = match self.choose(&[88, 6, 6]) {
