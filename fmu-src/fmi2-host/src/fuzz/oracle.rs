@@ -6,7 +6,23 @@ use std::ffi::c_int;
 use super::Fuzzer;
 use super::model::*;
 use crate::ffi::*;
-use crate::log::LogLine;
+use crate::log::{LogLine, LogSink};
+
+/// No instance of `others` (those not called) may have logged during a call on `target`.
+pub(super) fn no_lines_elsewhere<'s>(
+    target: impl std::fmt::Debug,
+    others: impl IntoIterator<Item = (&'s str, &'s LogSink)>,
+) -> Result<(), String> {
+    for (name, sink) in others {
+        if !sink.is_empty() {
+            return Err(format!(
+                "{name} logged during a call on {target:?}: {:?}",
+                sink.take()
+            ));
+        }
+    }
+    Ok(())
+}
 
 const PANIC_TEXT: &str = "a Rust panic, caught at the FMI boundary";
 
@@ -105,25 +121,12 @@ impl Fuzzer<'_> {
 
     /// No instance other than `target` may have logged anything during the call.
     pub(super) fn check_lines_elsewhere(&self, target: Target) -> Result<(), String> {
-        for (i, live) in self.lives.iter().enumerate() {
-            if Target::Live(i) != target
-                && let Some(sink) = &live.sink
-                && !sink.is_empty()
-            {
-                return Err(format!(
-                    "instance {} logged during a call on another target: {:?}",
-                    live.name,
-                    sink.take()
-                ));
-            }
-        }
-        if target != Target::Foreign && !self.foreign_sink.is_empty() {
-            return Err(format!(
-                "the foreign instance logged during a call on another target: {:?}",
-                self.foreign_sink.take()
-            ));
-        }
-        Ok(())
+        let lives = self.lives.iter().enumerate().filter_map(|(i, live)| {
+            Some((live.name.as_str(), live.sink.as_deref()?)).filter(|_| Target::Live(i) != target)
+        });
+        let foreign =
+            (target != Target::Foreign).then_some(("the foreign instance", &*self.foreign_sink));
+        no_lines_elsewhere(target, lives.chain(foreign))
     }
 
     pub(super) fn count_phase(&mut self, function: Function, target: Target) {

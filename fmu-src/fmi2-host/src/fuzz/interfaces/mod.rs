@@ -24,7 +24,7 @@ use std::sync::atomic::Ordering;
 
 use super::machine::{Call, Interface, State, allowed};
 use super::model::initial_categories;
-use super::oracle::{line_checks, status_lines};
+use super::oracle::{line_checks, no_lines_elsewhere, status_lines};
 use super::{FuzzConfig, FuzzFailure, Progress};
 use crate::ffi::*;
 use crate::fmi3::Fmu3;
@@ -661,31 +661,17 @@ impl Fuzzer<'_> {
 
     /// No instance other than `target` may have logged during the call.
     fn check_lines_elsewhere(&self, target: Target) -> Result<(), String> {
-        for (i, live) in self.lives.iter().enumerate() {
-            if Target::Live(i) != target
-                && let Some(sink) = &live.sink
-                && !sink.is_empty()
-            {
-                return Err(format!(
-                    "instance {} logged during a call on {target:?}: {:?}",
-                    live.name,
-                    sink.take()
-                ));
-            }
-        }
-        for (outsider, t) in [
+        let lives = self.lives.iter().enumerate().filter_map(|(i, live)| {
+            Some((live.name.as_str(), live.sink.as_deref()?)).filter(|_| Target::Live(i) != target)
+        });
+        let outsiders = [
             (&self.foreign, Target::Foreign),
             (&self.other_kind, Target::OtherKind),
-        ] {
-            if t != target && !outsider.sink.is_empty() {
-                return Err(format!(
-                    "{} logged during a call on {target:?}: {:?}",
-                    outsider.name,
-                    outsider.sink.take()
-                ));
-            }
-        }
-        Ok(())
+        ]
+        .into_iter()
+        .filter(|(_, t)| *t != target)
+        .map(|(outsider, _)| (outsider.name.as_str(), &*outsider.sink));
+        no_lines_elsewhere(target, lives.chain(outsiders))
     }
 
     /// After fmiFreeInstance of a live instance: its lines and its handles.
