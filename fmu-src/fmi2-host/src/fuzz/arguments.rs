@@ -8,6 +8,19 @@ use super::model::*;
 use crate::ffi::*;
 use crate::model_description::{BaseType, ScalarVariable};
 
+/// The state handles of the instances whose index `keep` accepts, in order: one's own, or all
+/// the others'. `handles` has each instance's handles with the model's snapshot of each.
+pub(super) fn handles_where<'a, S: 'a>(
+    handles: impl Iterator<Item = &'a [(usize, S)]>,
+    keep: impl Fn(usize) -> bool,
+) -> Vec<usize> {
+    handles
+        .enumerate()
+        .filter(|(j, _)| keep(*j))
+        .flat_map(|(_, h)| h.iter().map(|h| h.0))
+        .collect()
+}
+
 impl Fuzzer<'_> {
     /// True with probability `p` in an adversarial call, never in a well-formed one.
     pub(super) fn odd(&mut self, p: f64) -> bool {
@@ -184,21 +197,16 @@ impl Fuzzer<'_> {
     /// A state handle for `target`: mostly one of its own, else NULL, freed, another
     /// instance's, or made up.
     pub(super) fn handle_for(&mut self, target: Target) -> FmuState {
-        let own: Vec<usize> = match target {
-            Target::Live(i) => self.lives[i].handles.iter().map(|h| h.0).collect(),
-            _ => Vec::new(),
-        };
+        let own = handles_where(self.lives.iter().map(|l| &l.handles[..]), |j| {
+            Target::Live(j) == target
+        });
         match self.choose(&[70, 6, 10, 8, 6]) {
             0 if !own.is_empty() => *self.rng.pick(&own) as FmuState,
             2 if !self.stale.is_empty() => *self.rng.pick(&self.stale) as FmuState,
             3 => {
-                let others: Vec<usize> = self
-                    .lives
-                    .iter()
-                    .enumerate()
-                    .filter(|(j, _)| Target::Live(*j) != target)
-                    .flat_map(|(_, l)| l.handles.iter().map(|h| h.0))
-                    .collect();
+                let others = handles_where(self.lives.iter().map(|l| &l.handles[..]), |j| {
+                    Target::Live(j) != target
+                });
                 if others.is_empty() {
                     ptr::null_mut()
                 } else {

@@ -22,6 +22,7 @@ use std::ffi::c_int;
 use std::fmt;
 use std::sync::atomic::Ordering;
 
+use super::arguments::handles_where;
 use super::machine::{Call, Interface, State, allowed};
 use super::model::initial_categories;
 use super::oracle::{line_checks, no_lines_elsewhere, status_lines};
@@ -504,10 +505,9 @@ impl Fuzzer<'_> {
 
     /// A handle: own (valid), NULL, stale (freed), another instance's, or made up.
     fn pick_handle(&mut self, target: Target) -> (usize, &'static str) {
-        let own: Vec<usize> = match target {
-            Target::Live(i) => self.lives[i].handles.iter().map(|h| h.0).collect(),
-            _ => Vec::new(),
-        };
+        let own = handles_where(self.lives.iter().map(|l| &l.handles[..]), |j| {
+            Target::Live(j) == target
+        });
         if !own.is_empty() && (self.tame || self.rng.chance(0.6)) {
             return (*self.rng.pick(&own), "own");
         }
@@ -521,13 +521,9 @@ impl Fuzzer<'_> {
     }
 
     fn pick_other_handle(&mut self, target: Target) -> (usize, &'static str) {
-        let others: Vec<usize> = self
-            .lives
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| Target::Live(*i) != target)
-            .flat_map(|(_, l)| l.handles.iter().map(|h| h.0))
-            .collect();
+        let others = handles_where(self.lives.iter().map(|l| &l.handles[..]), |j| {
+            Target::Live(j) != target
+        });
         match self.rng.below(4) {
             0 => (0, "NULL"),
             1 if !self.stale.is_empty() => (*self.rng.pick(&self.stale.clone()), "stale"),
