@@ -6,6 +6,7 @@ use std::ptr;
 
 use super::Fuzzer;
 use super::model::*;
+use super::oracle::check_instantiation_lines;
 use crate::ffi::*;
 use crate::log::{CATEGORIES, LogSink};
 
@@ -204,23 +205,8 @@ impl Fuzzer<'_> {
         if captured {
             self.stats.log_lines += lines.len() as u64;
             self.check_lines(Function::Instantiate, &lines, &shown_name, &categories)?;
-            let errors = lines
-                .iter()
-                .filter(|l| l.status == Status::Error as c_int)
-                .count();
-            if c.is_null() && errors == 0 {
-                return Err(format!(
-                    "fmi2Instantiate returned NULL without an error line: {lines:?}"
-                ));
-            }
-            if !c.is_null() && errors > 0 {
-                return Err(format!("fmi2Instantiate succeeded but logged {lines:?}"));
-            }
-        } else if !lines.is_empty() {
-            return Err(format!(
-                "lines arrived through a logger that was not passed: {lines:?}"
-            ));
         }
+        check_instantiation_lines("fmi2Instantiate", c.is_null(), captured, &lines)?;
         if c.is_null() {
             self.stats.refused_instantiations += 1;
             return Ok(());

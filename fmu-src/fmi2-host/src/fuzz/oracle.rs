@@ -24,6 +24,33 @@ pub(super) fn no_lines_elsewhere<'s>(
     Ok(())
 }
 
+/// An instantiation's lines agree with its result: NULL exactly when an error line says why,
+/// and no line at all when no log callback was passed (`captured` false).
+pub(super) fn check_instantiation_lines(
+    function: &str,
+    refused: bool,
+    captured: bool,
+    lines: &[LogLine],
+) -> Result<(), String> {
+    let errors = lines
+        .iter()
+        .filter(|l| l.status == Status::Error as c_int)
+        .count();
+    if !captured && !lines.is_empty() {
+        Err(format!(
+            "lines arrived through a log callback that was not passed: {lines:?}"
+        ))
+    } else if refused && captured && errors == 0 {
+        Err(format!(
+            "{function} returned NULL without an error line: {lines:?}"
+        ))
+    } else if !refused && errors > 0 {
+        Err(format!("{function} succeeded but logged {lines:?}"))
+    } else {
+        Ok(())
+    }
+}
+
 const PANIC_TEXT: &str = "a Rust panic, caught at the FMI boundary";
 
 impl Fuzzer<'_> {

@@ -154,20 +154,8 @@ impl Fuzzer<'_> {
         if captured {
             let fmi3 = self.interface.is_fmi3();
             self.check_lines(function, &lines, Some(&shown), &categories, fmi3)?;
-            let errors = lines.iter().filter(|l| l.status == 3).count();
-            if instance.is_null() && errors == 0 {
-                return Err(format!(
-                    "{function} returned NULL without an error line: {lines:?}"
-                ));
-            }
-            if !instance.is_null() && errors > 0 {
-                return Err(format!("{function} succeeded but logged {lines:?}"));
-            }
-        } else if !lines.is_empty() {
-            return Err(format!(
-                "lines arrived through a callback not passed: {lines:?}"
-            ));
         }
+        check_instantiation_lines(function, instance.is_null(), captured, &lines)?;
         if instance.is_null() {
             self.stats.refused_instantiations += 1;
             return Ok(());

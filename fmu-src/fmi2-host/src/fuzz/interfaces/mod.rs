@@ -25,7 +25,7 @@ use std::sync::atomic::Ordering;
 use super::arguments::handles_where;
 use super::machine::{Call, Interface, State, allowed};
 use super::model::initial_categories;
-use super::oracle::{line_checks, no_lines_elsewhere, status_lines};
+use super::oracle::{check_instantiation_lines, line_checks, no_lines_elsewhere, status_lines};
 use super::{FuzzConfig, FuzzFailure, Progress};
 use crate::ffi::*;
 use crate::fmi3::Fmu3;
