@@ -30,3 +30,10 @@ pub use ffi::Status;
 pub use fmu::{FMU_IDS, Fmu};
 pub use instance::Instance;
 pub use log::{LogLine, LogSink};
+
+/// A command-line tool's exit on a usage or setup error: prints `message` to stderr and
+/// gives exit code 2 (the project's tools use 1 for a failed run).
+pub fn usage_error(message: impl std::fmt::Display) -> std::process::ExitCode {
+    eprintln!("{message}");
+    std::process::ExitCode::from(2)
+}

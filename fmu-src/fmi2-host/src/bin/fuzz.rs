@@ -19,10 +19,10 @@ use std::sync::Arc;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
-use fmi2_host::FMU_IDS;
 use fmi2_host::fmi3::Fmu3;
 use fmi2_host::fuzz::machine::Interface;
 use fmi2_host::fuzz::{self, FuzzConfig, Progress};
+use fmi2_host::{FMU_IDS, usage_error};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -64,15 +64,15 @@ fn main() -> ExitCode {
                 "fmi2me" => interfaces.push(Interface::Fmi2ModelExchange),
                 "fmi3me" => interfaces.push(Interface::Fmi3ModelExchange),
                 other => {
-                    eprintln!("fuzz: --interface {other:?}: fmi2cs, fmi3cs, fmi2me or fmi3me");
-                    return ExitCode::from(2);
+                    return usage_error(format!(
+                        "fuzz: --interface {other:?}: fmi2cs, fmi3cs, fmi2me or fmi3me"
+                    ));
                 }
             },
             other => {
-                eprintln!(
+                return usage_error(format!(
                     "fuzz: unknown argument {other:?}\nusage: fuzz [--calls N] [--seed S] [--fmu Id]... [--jobs N] [--hang-seconds S] [--print-trace]"
-                );
-                return ExitCode::from(2);
+                ));
             }
         }
         i += 2;
@@ -101,8 +101,7 @@ fn main() -> ExitCode {
     {
         Ok(f) => f,
         Err(e) => {
-            eprintln!("fuzz: {e}");
-            return ExitCode::from(2);
+            return usage_error(format!("fuzz: {e}"));
         }
     };
     println!(

@@ -9,8 +9,8 @@
 
 use std::process::ExitCode;
 
-use fmi2_host::Fmu;
 use fmi2_host::sim::{self, Scenario};
+use fmi2_host::{Fmu, usage_error};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -47,16 +47,12 @@ fn main() -> ExitCode {
                 let fmus: Vec<_> = scenario.fmu_ids().iter().map(|id| load(id)).collect();
                 sim::closed_loop(scenario, &sim::fmu_set(&fmus), steps, "sim")
             }
-            None => {
-                eprintln!("sim: unknown scenario {name:?}");
-                return ExitCode::from(2);
-            }
+            None => return usage_error(format!("sim: unknown scenario {name:?}")),
         },
         _ => {
-            eprintln!(
-                "usage: sim solo <ModelIdentifier> [--seed S] [--steps N] | sim tracking|escape|screwdriver [--steps N]"
+            return usage_error(
+                "usage: sim solo <ModelIdentifier> [--seed S] [--steps N] | sim tracking|escape|screwdriver [--steps N]",
             );
-            return ExitCode::from(2);
         }
     };
     println!(

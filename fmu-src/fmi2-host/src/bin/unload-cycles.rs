@@ -22,7 +22,7 @@ use std::sync::{Arc, mpsc};
 use fmi2_host::fmu::temp_dir;
 use fmi2_host::library::{Library, LoadMode};
 use fmi2_host::model_description::ModelDescription;
-use fmi2_host::{Fmu, Instance, Status};
+use fmi2_host::{Fmu, Instance, Status, usage_error};
 
 const WARM_UP_CYCLES: usize = 10;
 const STEPS: usize = 10;
@@ -53,8 +53,7 @@ fn main() -> ExitCode {
     let description = match ModelDescription::from_file(&xml) {
         Ok(d) => d,
         Err(e) => {
-            eprintln!("unload-cycles: {e}");
-            return ExitCode::from(2);
+            return usage_error(format!("unload-cycles: {e}"));
         }
     };
     let root = temp_dir(&format!("unload-{id}"));
@@ -87,10 +86,9 @@ fn main() -> ExitCode {
 }
 
 fn usage() -> ExitCode {
-    eprintln!(
-        "usage: unload-cycles <Id> <shared object> <modelDescription.xml> <cycles> [--helper-thread] [--panic-input NAME]"
-    );
-    ExitCode::from(2)
+    usage_error(
+        "usage: unload-cycles <Id> <shared object> <modelDescription.xml> <cycles> [--helper-thread] [--panic-input NAME]",
+    )
 }
 
 /// What the last step of a cycle runs on.
