@@ -268,11 +268,7 @@ impl Fuzzer<'_> {
                 (_, true) => error("unknown log category"),
                 _ => ok(),
             });
-        let array = if null_array {
-            ptr::null()
-        } else {
-            pointers.as_ptr()
-        };
+        let array = nulled_const(null_array, pointers.as_ptr());
         // SAFETY: the instance as picked; `pointers.len()` live strings or NULL.
         let raw = unsafe {
             self.fmu
@@ -595,7 +591,7 @@ impl Fuzzer<'_> {
             }
         ));
         let c = self.instance(target);
-        let vr_ptr = if null_vr { ptr::null() } else { vrs.as_ptr() };
+        let vr_ptr = nulled_const(null_vr, vrs.as_ptr());
         let b = &self.fmu.binding;
         // SAFETY: the instance as picked; `vrs.len()` references and `n_values` values behind
         // the non-NULL pointers (the Booleans as bytes, never read as Rust `bool`).
@@ -747,11 +743,7 @@ impl Fuzzer<'_> {
                 out(1, &raw mut event).cast(),
                 out(2, &raw mut terminate).cast(),
                 out(3, &raw mut early).cast(),
-                if null_output == 4 {
-                    ptr::null_mut()
-                } else {
-                    &mut last
-                },
+                nulled(null_output == 4, &mut last),
             )
         } as c_int;
         let status = self.check(F, target, raw, &p)?;
@@ -892,11 +884,7 @@ impl Fuzzer<'_> {
             });
         let mut handle = existing as *mut c_void;
         let c = self.instance(target);
-        let pointer = if null_pointer {
-            ptr::null_mut()
-        } else {
-            &raw mut handle
-        };
+        let pointer = nulled(null_pointer, &raw mut handle);
         // SAFETY: the instance as picked; a pointer to a local handle or NULL.
         let raw = unsafe {
             if self.interface.is_fmi3() {
@@ -985,11 +973,7 @@ impl Fuzzer<'_> {
                 }
             });
         let mut value = handle as *mut c_void;
-        let pointer = if null_pointer {
-            ptr::null_mut()
-        } else {
-            &raw mut value
-        };
+        let pointer = nulled(null_pointer, &raw mut value);
         let c = self.instance(target);
         // SAFETY: the instance as picked; a pointer to a local handle or NULL.
         let raw = unsafe {
@@ -1029,11 +1013,7 @@ impl Fuzzer<'_> {
                 }
             });
         let mut size = usize::MAX;
-        let pointer = if null_size {
-            ptr::null_mut()
-        } else {
-            &raw mut size
-        };
+        let pointer = nulled(null_size, &raw mut size);
         let raw = self.serialized_size_raw(self.instance(target), handle, pointer);
         if self.check(function, target, raw, &p)? == Status::Ok && (size == 0 || size > 1 << 20) {
             return Err(format!("{function} returned OK with size {size}"));
@@ -1068,11 +1048,7 @@ impl Fuzzer<'_> {
                 }
             });
         let mut bytes = vec![0u8; size];
-        let pointer = if null_buffer {
-            ptr::null_mut()
-        } else {
-            bytes.as_mut_ptr()
-        };
+        let pointer = nulled(null_buffer, bytes.as_mut_ptr());
         let c = self.instance(target);
         // SAFETY: the instance as picked; `size` writable bytes or NULL.
         let raw = unsafe {
@@ -1187,17 +1163,9 @@ impl Fuzzer<'_> {
                 }
             });
         let bytes = &self.blobs[k].bytes;
-        let data = if null_bytes {
-            ptr::null()
-        } else {
-            bytes.as_ptr()
-        };
+        let data = nulled_const(null_bytes, bytes.as_ptr());
         let mut handle = existing as *mut c_void;
-        let pointer = if null_pointer {
-            ptr::null_mut()
-        } else {
-            &raw mut handle
-        };
+        let pointer = nulled(null_pointer, &raw mut handle);
         let c = self.instance(target);
         // SAFETY: the instance as picked; `bytes.len()` readable bytes or NULL; a pointer to
         // a local handle or NULL.
@@ -1228,8 +1196,4 @@ impl Fuzzer<'_> {
         }
         Ok(function)
     }
-}
-
-fn nulled<T>(null: bool, pointer: *mut T) -> *mut T {
-    if null { ptr::null_mut() } else { pointer }
 }

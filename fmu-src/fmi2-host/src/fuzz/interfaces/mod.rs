@@ -725,3 +725,13 @@ impl Fuzzer<'_> {
         }
     }
 }
+
+/// `pointer`, or NULL where the call is to get a NULL argument.
+fn nulled<T>(null: bool, pointer: *mut T) -> *mut T {
+    if null { std::ptr::null_mut() } else { pointer }
+}
+
+/// [`nulled`] for a read-only argument.
+fn nulled_const<T>(null: bool, pointer: *const T) -> *const T {
+    if null { std::ptr::null() } else { pointer }
+}

@@ -238,7 +238,7 @@ impl Fuzzer<'_> {
             .by_target_or_state(Call::VectorLength, target)
             .unwrap_or_else(|| if null { error("is NULL") } else { ok() });
         let mut n = usize::MAX;
-        let pointer = if null { ptr::null_mut() } else { &raw mut n };
+        let pointer = nulled(null, &raw mut n);
         let (b, c) = (&self.fmu.binding, self.instance(target));
         // SAFETY: the instance as picked; a pointer to a local or NULL.
         let raw = unsafe {
@@ -437,7 +437,7 @@ impl Fuzzer<'_> {
         } else {
             let me = self.fmu.fmi2.library.me.expect("ME functions");
             // SAFETY: the instance as picked; a local EventInfo or NULL.
-            unsafe { (me.new_discrete_states)(c, if null { ptr::null_mut() } else { &mut info }) }
+            unsafe { (me.new_discrete_states)(c, nulled(null, &mut info)) }
         };
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
@@ -468,7 +468,7 @@ impl Fuzzer<'_> {
         let c = self.instance(target);
         let raw = if self.interface.is_fmi3() {
             let (mut e, mut t) = (7u8, 7u8);
-            let e_pointer: *mut u8 = if null { ptr::null_mut() } else { &raw mut e };
+            let e_pointer: *mut u8 = nulled(null, &raw mut e);
             // SAFETY: the instance as picked; local bytes (never read as Rust bools) or NULL.
             let raw = unsafe {
                 self.fmu.binding.fmi3CompletedIntegratorStep(
@@ -487,7 +487,7 @@ impl Fuzzer<'_> {
                 (me.completed_integrator_step)(
                     c,
                     FMI2_TRUE,
-                    if null { ptr::null_mut() } else { &mut enter },
+                    nulled(null, &mut enter),
                     &mut terminate,
                 )
             }
@@ -605,10 +605,7 @@ impl Fuzzer<'_> {
             ok()
         };
         let me = self.fmu.fmi2.library.me.expect("ME functions");
-        let (c, pointer) = (
-            self.instance(target),
-            if null { ptr::null() } else { x.as_ptr() },
-        );
+        let (c, pointer) = (self.instance(target), nulled_const(null, x.as_ptr()));
         // SAFETY: the instance as picked; `x.len()` values or NULL.
         let raw = unsafe {
             if self.interface.is_fmi3() {
@@ -681,11 +678,7 @@ impl Fuzzer<'_> {
             Vector::Nominals => me.get_nominals_of_continuous_states,
         };
         let c = self.instance(target);
-        let pointer = if null {
-            ptr::null_mut()
-        } else {
-            values.as_mut_ptr()
-        };
+        let pointer = nulled(null, values.as_mut_ptr());
         let b = &self.fmu.binding;
         // SAFETY: the instance as picked; `n` writable values or NULL.
         let raw = unsafe {
@@ -776,16 +769,8 @@ impl Fuzzer<'_> {
                 unknowns.len(),
                 n(2, knowns.as_ptr()),
                 knowns.len(),
-                if null == 3 {
-                    ptr::null()
-                } else {
-                    seed.as_ptr()
-                },
-                if null == 4 {
-                    ptr::null_mut()
-                } else {
-                    sensitivity.as_mut_ptr()
-                },
+                nulled_const(null == 3, seed.as_ptr()),
+                nulled(null == 4, sensitivity.as_mut_ptr()),
             )
         };
         if self.check(F, target, raw, &p)? == Status::Ok && self.snap(target).is_some() {
@@ -877,17 +862,9 @@ impl Fuzzer<'_> {
                 unknowns.len(),
                 n(2, knowns.as_ptr()),
                 knowns.len(),
-                if null == 3 {
-                    ptr::null()
-                } else {
-                    seed.as_ptr()
-                },
+                nulled_const(null == 3, seed.as_ptr()),
                 n_seed,
-                if null == 4 {
-                    ptr::null_mut()
-                } else {
-                    sensitivity.as_mut_ptr()
-                },
+                nulled(null == 4, sensitivity.as_mut_ptr()),
                 n_sensitivity,
             )
         } as c_int;
