@@ -259,7 +259,7 @@ impl Fuzzer<'_> {
         let null_array = !pointers.is_empty() && self.odd(0.05);
         self.describe(format!(
             "{F}({target:?}, on={on}, {names:?}{})",
-            if null_array { " as NULL" } else { "" }
+            noted(null_array, " as NULL")
         ));
         let p = self
             .by_target_or_state(Call::SetDebugLogging, target)
@@ -578,8 +578,8 @@ impl Fuzzer<'_> {
         });
         self.describe(format!(
             "{function}({target:?}, vr={vrs:?}, nValues={n_values} of {count}{}{}{})",
-            if null_vr { ", vr NULL" } else { "" },
-            if null_values { ", values NULL" } else { "" },
+            noted(null_vr, ", vr NULL"),
+            noted(null_values, ", values NULL"),
             if writing && !at_start {
                 match type_name {
                     "Float64" => format!(", values {float64:?}"),
@@ -865,11 +865,7 @@ impl Fuzzer<'_> {
         let null_pointer = self.odd(0.03);
         self.describe(format!(
             "{function}({target:?}, existing {kind} {existing:#x}{})",
-            if null_pointer {
-                ", state pointer NULL"
-            } else {
-                ""
-            }
+            noted(null_pointer, ", state pointer NULL")
         ));
         let p = self
             .by_target_or_state(Call::FmuState, target)
@@ -922,7 +918,7 @@ impl Fuzzer<'_> {
         let null = null_chance > 0.0 && self.odd(null_chance);
         self.describe(format!(
             "{function}({target:?}, {kind} {handle:#x}{})",
-            if null { label } else { "" }
+            noted(null, label)
         ));
         (target, handle, kind, null)
     }
@@ -1034,7 +1030,7 @@ impl Fuzzer<'_> {
         let null_buffer = size > 0 && self.odd(0.03);
         self.describe(format!(
             "{function}({target:?}, {kind} {handle:#x}, size {size} of {needed}{})",
-            if null_buffer { ", buffer NULL" } else { "" }
+            noted(null_buffer, ", buffer NULL")
         ));
         let p = self
             .by_target_or_state(Call::FmuState, target)
@@ -1144,12 +1140,8 @@ impl Fuzzer<'_> {
             } else {
                 "to refuse"
             },
-            if null_bytes { ", bytes NULL" } else { "" },
-            if null_pointer {
-                ", state pointer NULL"
-            } else {
-                ""
-            }
+            noted(null_bytes, ", bytes NULL"),
+            noted(null_pointer, ", state pointer NULL")
         ));
         let p = self
             .by_target_or_state(Call::FmuState, target)

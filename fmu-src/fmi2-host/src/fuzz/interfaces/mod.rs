@@ -735,3 +735,8 @@ fn nulled<T>(null: bool, pointer: *mut T) -> *mut T {
 fn nulled_const<T>(null: bool, pointer: *const T) -> *const T {
     if null { std::ptr::null() } else { pointer }
 }
+
+/// `note` where `on` (an argument made NULL or odd), for a call's description; else nothing.
+fn noted(on: bool, note: &str) -> &str {
+    if on { note } else { "" }
+}

@@ -230,10 +230,7 @@ impl Fuzzer<'_> {
         };
         let target = self.pick_target();
         let null = self.odd(0.05) && target != Target::OtherKind;
-        self.describe(format!(
-            "{function}({target:?}{})",
-            if null { ", NULL" } else { "" }
-        ));
+        self.describe(format!("{function}({target:?}{})", noted(null, ", NULL")));
         let p = self
             .by_target_or_state(Call::VectorLength, target)
             .unwrap_or_else(|| if null { error("is NULL") } else { ok() });
@@ -459,10 +456,7 @@ impl Fuzzer<'_> {
         let f = self.named("fmi2CompletedIntegratorStep", "fmi3CompletedIntegratorStep");
         let target = self.pick_target();
         let null = self.odd(0.05) && target != Target::OtherKind;
-        self.describe(format!(
-            "{f}({target:?}{})",
-            if null { ", a flag NULL" } else { "" }
-        ));
+        self.describe(format!("{f}({target:?}{})", noted(null, ", a flag NULL")));
         let p = self.null_first(target, null, "is NULL", Call::CompletedIntegratorStep);
         let (mut enter, mut terminate) = (7, 7);
         let c = self.instance(target);
@@ -586,7 +580,7 @@ impl Fuzzer<'_> {
         self.describe(format!(
             "{f}({target:?}, nx={} of {nx_model}{}{})",
             x.len(),
-            if null { ", x NULL" } else { "" },
+            noted(null, ", x NULL"),
             if known.is_none() {
                 ", ones: refused by state"
             } else {
@@ -655,7 +649,7 @@ impl Fuzzer<'_> {
         let null = self.odd(0.04) && target != Target::OtherKind;
         self.describe(format!(
             "{function}({target:?}, n={n} of {expected}{})",
-            if null { ", NULL" } else { "" }
+            noted(null, ", NULL")
         ));
         let wild = self.snap(target).is_some_and(|s| s.wild);
         let p = if self.snap(target).is_some() && null && n > 0 {
