@@ -853,6 +853,22 @@ impl Fuzzer<'_> {
 
     // ----- FMU state, both versions -----
 
+    /// The prediction of an FMU-state call: refused by target or state; else the error
+    /// `null` names (a NULL argument); else OK where the handle or bytes are `acceptable`.
+    fn predict_fmu_state(
+        &mut self,
+        target: Target,
+        null: Option<&'static str>,
+        acceptable: bool,
+    ) -> Prediction {
+        self.by_target_or_state(Call::FmuState, target)
+            .unwrap_or_else(|| match null {
+                Some(reason) => error(reason),
+                None if acceptable => ok(),
+                None => error_any(Vec::new()),
+            })
+    }
+
     pub(super) fn get_fmu_state(&mut self) -> Result<&'static str, String> {
         let function = self.named("fmi2GetFMUstate", "fmi3GetFMUState");
         let target = self.pick_target();
@@ -867,17 +883,11 @@ impl Fuzzer<'_> {
             "{function}({target:?}, existing {kind} {existing:#x}{})",
             noted(null_pointer, ", state pointer NULL")
         ));
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if null_pointer {
-                    error("is NULL")
-                } else if kind == "own" || kind == "NULL" {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(
+            target,
+            null_pointer.then_some("is NULL"),
+            kind == "own" || kind == "NULL",
+        );
         let mut handle = existing as *mut c_void;
         let c = self.instance(target);
         let pointer = nulled(null_pointer, &raw mut handle);
@@ -926,15 +936,7 @@ impl Fuzzer<'_> {
     pub(super) fn set_fmu_state(&mut self) -> Result<&'static str, String> {
         let function = self.named("fmi2SetFMUstate", "fmi3SetFMUState");
         let (target, handle, kind, _) = self.handle_arguments(function, 0.0, "");
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if kind == "own" {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(target, None, kind == "own");
         let c = self.instance(target);
         // SAFETY: the instance as picked; the handle is only looked up by the FMU.
         let raw = unsafe {
@@ -959,15 +961,11 @@ impl Fuzzer<'_> {
         let function = self.named("fmi2FreeFMUstate", "fmi3FreeFMUState");
         let (target, handle, kind, null_pointer) =
             self.handle_arguments(function, 0.03, ", pointer NULL");
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if null_pointer || kind == "own" || kind == "NULL" {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(
+            target,
+            None,
+            null_pointer || kind == "own" || kind == "NULL",
+        );
         let mut value = handle as *mut c_void;
         let pointer = nulled(null_pointer, &raw mut value);
         let c = self.instance(target);
@@ -997,17 +995,7 @@ impl Fuzzer<'_> {
         let function = self.named("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize");
         let (target, handle, kind, null_size) =
             self.handle_arguments(function, 0.05, ", size NULL");
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if null_size {
-                    error("size is NULL")
-                } else if kind == "own" {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(target, null_size.then_some("size is NULL"), kind == "own");
         let mut size = usize::MAX;
         let pointer = nulled(null_size, &raw mut size);
         let raw = self.serialized_size_raw(self.instance(target), handle, pointer);
@@ -1032,17 +1020,11 @@ impl Fuzzer<'_> {
             "{function}({target:?}, {kind} {handle:#x}, size {size} of {needed}{})",
             noted(null_buffer, ", buffer NULL")
         ));
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if null_buffer {
-                    error("is NULL")
-                } else if kind == "own" && size == needed {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(
+            target,
+            null_buffer.then_some("is NULL"),
+            kind == "own" && size == needed,
+        );
         let mut bytes = vec![0u8; size];
         let pointer = nulled(null_buffer, bytes.as_mut_ptr());
         let c = self.instance(target);
@@ -1143,17 +1125,11 @@ impl Fuzzer<'_> {
             noted(null_bytes, ", bytes NULL"),
             noted(null_pointer, ", state pointer NULL")
         ));
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if null_bytes || null_pointer {
-                    error("is NULL")
-                } else if accepted.is_some() && (kind == "own" || kind == "NULL") {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(
+            target,
+            (null_bytes || null_pointer).then_some("is NULL"),
+            accepted.is_some() && (kind == "own" || kind == "NULL"),
+        );
         let bytes = &self.blobs[k].bytes;
         let data = nulled_const(null_bytes, bytes.as_ptr());
         let mut handle = existing as *mut c_void;
