@@ -591,54 +591,21 @@ impl Fuzzer<'_> {
             }
         ));
         let c = self.instance(target);
-        let vr_ptr = nulled_const(null_vr, vrs.as_ptr());
+        let (vr_ptr, n_vr) = (nulled_const(null_vr, vrs.as_ptr()), vrs.len());
+        let float64_ptr = nulled(null_values, float64.as_mut_ptr());
+        let int32_ptr = nulled(null_values, int32.as_mut_ptr());
+        let boolean_ptr: *mut sys::fmi3Boolean = nulled(null_values, boolean.as_mut_ptr()).cast();
         let b = &self.fmu.binding;
         // SAFETY: the instance as picked; `vrs.len()` references and `n_values` values behind
         // the non-NULL pointers (the Booleans as bytes, never read as Rust `bool`).
         let raw = unsafe {
             match function {
-                "fmi3GetFloat64" => b.fmi3GetFloat64(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, float64.as_mut_ptr()),
-                    n_values,
-                ),
-                "fmi3GetInt32" => b.fmi3GetInt32(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, int32.as_mut_ptr()),
-                    n_values,
-                ),
-                "fmi3GetBoolean" => b.fmi3GetBoolean(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, boolean.as_mut_ptr()).cast(),
-                    n_values,
-                ),
-                "fmi3SetFloat64" => b.fmi3SetFloat64(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, float64.as_mut_ptr()),
-                    n_values,
-                ),
-                "fmi3SetInt32" => b.fmi3SetInt32(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, int32.as_mut_ptr()),
-                    n_values,
-                ),
-                _ => b.fmi3SetBoolean(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, boolean.as_mut_ptr()).cast(),
-                    n_values,
-                ),
+                "fmi3GetFloat64" => b.fmi3GetFloat64(c, vr_ptr, n_vr, float64_ptr, n_values),
+                "fmi3GetInt32" => b.fmi3GetInt32(c, vr_ptr, n_vr, int32_ptr, n_values),
+                "fmi3GetBoolean" => b.fmi3GetBoolean(c, vr_ptr, n_vr, boolean_ptr, n_values),
+                "fmi3SetFloat64" => b.fmi3SetFloat64(c, vr_ptr, n_vr, float64_ptr, n_values),
+                "fmi3SetInt32" => b.fmi3SetInt32(c, vr_ptr, n_vr, int32_ptr, n_values),
+                _ => b.fmi3SetBoolean(c, vr_ptr, n_vr, boolean_ptr, n_values),
             }
         } as c_int;
         let status = self.check(function, target, raw, &p)?;
