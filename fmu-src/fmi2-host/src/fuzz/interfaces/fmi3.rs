@@ -5,9 +5,11 @@ use std::ptr;
 
 use super::*;
 use crate::fmi3::{Variable, sys};
+use crate::library::Functions;
 use crate::log::CATEGORIES;
 use crate::model_description::Causality;
 use crate::state_bytes;
+use fmi_sys::fmi3::Fmi3Binding;
 
 /// Relative weights of the calls of [`Fuzzer::step_fmi3`], in its order.
 const WEIGHTS: [u32; 23] = [
@@ -820,6 +822,20 @@ impl Fuzzer<'_> {
 
     // ----- FMU state, both versions -----
 
+    /// The raw status of a call in the fuzzed interface's FMI version: `fmi3` through the
+    /// FMI 3.0 binding, else `fmi2` through the FMI 2.0 functions.
+    fn call_either(
+        &self,
+        fmi3: impl FnOnce(&Fmi3Binding) -> sys::fmi3Status,
+        fmi2: impl FnOnce(&Functions) -> c_int,
+    ) -> c_int {
+        if self.interface.is_fmi3() {
+            fmi3(&self.fmu.binding) as c_int
+        } else {
+            fmi2(&self.fmu.fmi2.library.f)
+        }
+    }
+
     /// The prediction of an FMU-state call: refused by target or state; else the error
     /// `null` names (a NULL argument); else OK where the handle or bytes are `acceptable`.
     fn predict_fmu_state(
@@ -859,13 +875,10 @@ impl Fuzzer<'_> {
         let c = self.instance(target);
         let pointer = nulled(null_pointer, &raw mut handle);
         // SAFETY: the instance as picked; a pointer to a local handle or NULL.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu.binding.fmi3GetFMUState(c, pointer) as c_int
-            } else {
-                (self.fmu.fmi2.library.f.get_fmu_state)(c, pointer)
-            }
-        };
+        let raw = self.call_either(
+            |b| unsafe { b.fmi3GetFMUState(c, pointer) },
+            |f| unsafe { (f.get_fmu_state)(c, pointer) },
+        );
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
@@ -906,13 +919,10 @@ impl Fuzzer<'_> {
         let p = self.predict_fmu_state(target, None, kind == "own");
         let c = self.instance(target);
         // SAFETY: the instance as picked; the handle is only looked up by the FMU.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu.binding.fmi3SetFMUState(c, handle as *mut c_void) as c_int
-            } else {
-                (self.fmu.fmi2.library.f.set_fmu_state)(c, handle as *mut c_void)
-            }
-        };
+        let raw = self.call_either(
+            |b| unsafe { b.fmi3SetFMUState(c, handle as *mut c_void) },
+            |f| unsafe { (f.set_fmu_state)(c, handle as *mut c_void) },
+        );
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
@@ -937,13 +947,10 @@ impl Fuzzer<'_> {
         let pointer = nulled(null_pointer, &raw mut value);
         let c = self.instance(target);
         // SAFETY: the instance as picked; a pointer to a local handle or NULL.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu.binding.fmi3FreeFMUState(c, pointer) as c_int
-            } else {
-                (self.fmu.fmi2.library.f.free_fmu_state)(c, pointer)
-            }
-        };
+        let raw = self.call_either(
+            |b| unsafe { b.fmi3FreeFMUState(c, pointer) },
+            |f| unsafe { (f.free_fmu_state)(c, pointer) },
+        );
         if self.check(function, target, raw, &p)? == Status::Ok
             && !null_pointer
             && kind == "own"
@@ -996,21 +1003,10 @@ impl Fuzzer<'_> {
         let pointer = nulled(null_buffer, bytes.as_mut_ptr());
         let c = self.instance(target);
         // SAFETY: the instance as picked; `size` writable bytes or NULL.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu
-                    .binding
-                    .fmi3SerializeFMUState(c, handle as *mut c_void, pointer, size)
-                    as c_int
-            } else {
-                (self.fmu.fmi2.library.f.serialize_fmu_state)(
-                    c,
-                    handle as *mut c_void,
-                    pointer.cast(),
-                    size,
-                )
-            }
-        };
+        let raw = self.call_either(
+            |b| unsafe { b.fmi3SerializeFMUState(c, handle as *mut c_void, pointer, size) },
+            |f| unsafe { (f.serialize_fmu_state)(c, handle as *mut c_void, pointer.cast(), size) },
+        );
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
@@ -1056,16 +1052,10 @@ impl Fuzzer<'_> {
     fn serialized_size_raw(&self, c: *mut c_void, handle: usize, size: *mut usize) -> c_int {
         // SAFETY: `c` as the fuzzer picked it; the handle is only looked up by the FMU;
         // `size` NULL or a pointer to the caller's local.
-        unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu
-                    .binding
-                    .fmi3SerializedFMUStateSize(c, handle as *mut c_void, size)
-                    as c_int
-            } else {
-                (self.fmu.fmi2.library.f.serialized_fmu_state_size)(c, handle as *mut c_void, size)
-            }
-        }
+        self.call_either(
+            |b| unsafe { b.fmi3SerializedFMUStateSize(c, handle as *mut c_void, size) },
+            |f| unsafe { (f.serialized_fmu_state_size)(c, handle as *mut c_void, size) },
+        )
     }
 
     pub(super) fn deserialize(&mut self) -> Result<&'static str, String> {
@@ -1104,20 +1094,10 @@ impl Fuzzer<'_> {
         let c = self.instance(target);
         // SAFETY: the instance as picked; `bytes.len()` readable bytes or NULL; a pointer to
         // a local handle or NULL.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu
-                    .binding
-                    .fmi3DeserializeFMUState(c, data, bytes.len(), pointer) as c_int
-            } else {
-                (self.fmu.fmi2.library.f.de_serialize_fmu_state)(
-                    c,
-                    data.cast(),
-                    bytes.len(),
-                    pointer,
-                )
-            }
-        };
+        let raw = self.call_either(
+            |b| unsafe { b.fmi3DeserializeFMUState(c, data, bytes.len(), pointer) },
+            |f| unsafe { (f.de_serialize_fmu_state)(c, data.cast(), bytes.len(), pointer) },
+        );
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
