@@ -140,11 +140,7 @@ impl Fuzzer<'_> {
         if instance.is_null() == expected_ok {
             return Err(format!(
                 "{function} returned {}, but the model expects {}; log: {lines:?}",
-                if instance.is_null() {
-                    "NULL"
-                } else {
-                    "an instance"
-                },
+                returned(instance),
                 if expected_ok { "an instance" } else { "NULL" }
             ));
         }
@@ -201,11 +197,7 @@ impl Fuzzer<'_> {
         if instance.is_null() == declared {
             return Err(format!(
                 "{F} returned {} for an FMU that {} <ModelExchange>: {lines:?}",
-                if instance.is_null() {
-                    "NULL"
-                } else {
-                    "an instance"
-                },
+                returned(instance),
                 if declared {
                     "declares"
                 } else {
@@ -1110,5 +1102,14 @@ impl Fuzzer<'_> {
             self.stats.deserialized += 1;
         }
         Ok(function)
+    }
+}
+
+/// What an instantiation returned, for a message.
+fn returned(instance: *mut c_void) -> &'static str {
+    if instance.is_null() {
+        "NULL"
+    } else {
+        "an instance"
     }
 }
