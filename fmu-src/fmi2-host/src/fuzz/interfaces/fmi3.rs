@@ -816,7 +816,7 @@ impl Fuzzer<'_> {
 
     /// The raw status of a call in the fuzzed interface's FMI version: `fmi3` through the
     /// FMI 3.0 binding, else `fmi2` through the FMI 2.0 functions.
-    fn call_either(
+    pub(super) fn call_either(
         &self,
         fmi3: impl FnOnce(&Fmi3Binding) -> sys::fmi3Status,
         fmi2: impl FnOnce(&Functions) -> c_int,

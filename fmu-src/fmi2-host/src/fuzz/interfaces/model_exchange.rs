@@ -25,6 +25,17 @@ enum Vector {
     Nominals,
 }
 
+/// The arguments of a directional-derivative call.
+struct DirectionalDerivative {
+    unknowns: Vec<u32>,
+    knowns: Vec<u32>,
+    seed: Vec<f64>,
+    n_seed: usize,
+    n_sensitivity: usize,
+    /// 0, or the array argument that is NULL: 1 unknowns, 2 knowns, 3 seed, 4 sensitivity.
+    null: usize,
+}
+
 impl Fuzzer<'_> {
     pub(super) fn step_model_exchange(&mut self) -> Result<&'static str, String> {
         let k = self.rng.weighted(&WEIGHTS);
@@ -732,11 +743,7 @@ impl Fuzzer<'_> {
         if derivatives.is_empty() {
             reason = Some("");
         }
-        let null = if self.odd(0.04) && target != Target::OtherKind {
-            1 + self.rng.below(4)
-        } else {
-            0
-        };
+        let null = self.null_argument_of_four(target);
         self.describe(format!(
             "{F}({target:?}, unknowns {unknowns:?}, knowns {knowns:?}, seed {seed:?}, NULL #{null})"
         ));
@@ -753,24 +760,15 @@ impl Fuzzer<'_> {
                 None => ok(),
             }
         };
-        let mut sensitivity = vec![f64::NAN; unknowns.len()];
-        let n = |k: usize, p: *const u32| if null == k { ptr::null() } else { p };
-        // SAFETY: the instance as picked; arrays of the lengths passed, or NULL.
-        let raw = unsafe {
-            (self.fmu.fmi2.library.f.get_directional_derivative)(
-                self.instance(target),
-                n(1, unknowns.as_ptr()),
-                unknowns.len(),
-                n(2, knowns.as_ptr()),
-                knowns.len(),
-                nulled_const(null == 3, seed.as_ptr()),
-                nulled(null == 4, sensitivity.as_mut_ptr()),
-            )
+        let arguments = DirectionalDerivative {
+            n_seed: knowns.len(),
+            n_sensitivity: unknowns.len(),
+            unknowns,
+            knowns,
+            seed,
+            null,
         };
-        if self.check(F, target, raw, &p)? == Status::Ok && self.snap(target).is_some() {
-            self.check_finite(F, &sensitivity)?;
-        }
-        Ok(F)
+        self.directional_derivative_call(F, target, &p, &arguments)
     }
 
     /// fmi3GetDirectionalDerivative: derivatives with respect to states, as FMI 3.0 arrays.
@@ -823,11 +821,7 @@ impl Fuzzer<'_> {
             }
             _ => {}
         }
-        let null = if self.odd(0.04) && target != Target::OtherKind {
-            1 + self.rng.below(4)
-        } else {
-            0
-        };
+        let null = self.null_argument_of_four(target);
         self.describe(format!("{F}({target:?}, unknowns {unknowns:?}, knowns {knowns:?}, nSeed {n_seed}, NULL #{null})"));
         let wild = self.snap(target).is_some_and(|s| s.wild);
         // The export layer's order: the state; the unknowns (NULL, references), the knowns
@@ -845,27 +839,63 @@ impl Fuzzer<'_> {
                 _ if wild => one_of(&[Status::Ok, Status::Error]),
                 _ => ok(),
             });
-        let mut sensitivity = vec![f64::NAN; n_sensitivity];
-        let n = |k: usize, p: *const u32| if null == k { ptr::null() } else { p };
-        // SAFETY: the instance as picked; arrays at least as long as the lengths passed
-        // (`seed` has one spare), or NULL.
-        let raw = unsafe {
-            self.fmu.binding.fmi3GetDirectionalDerivative(
-                self.instance(target),
-                n(1, unknowns.as_ptr()),
-                unknowns.len(),
-                n(2, knowns.as_ptr()),
-                knowns.len(),
-                nulled_const(null == 3, seed.as_ptr()),
-                n_seed,
-                nulled(null == 4, sensitivity.as_mut_ptr()),
-                n_sensitivity,
-            )
-        } as c_int;
-        if self.check(F, target, raw, &p)? == Status::Ok && self.snap(target).is_some() {
-            self.check_finite(F, &sensitivity)?;
+        let arguments = DirectionalDerivative {
+            unknowns,
+            knowns,
+            seed,
+            n_seed,
+            n_sensitivity,
+            null,
+        };
+        self.directional_derivative_call(F, target, &p, &arguments)
+    }
+
+    /// 0 (no NULL argument) mostly, else which of four array arguments is NULL.
+    fn null_argument_of_four(&mut self, target: Target) -> usize {
+        if self.odd(0.04) && target != Target::OtherKind {
+            1 + self.rng.below(4)
+        } else {
+            0
         }
-        Ok(F)
+    }
+
+    /// fmi2GetDirectionalDerivative or fmi3GetDirectionalDerivative (FMI 3.0 counts the seed
+    /// and sensitivity values) with `arguments`, and its check.
+    fn directional_derivative_call(
+        &mut self,
+        function: &'static str,
+        target: Target,
+        p: &Prediction,
+        arguments: &DirectionalDerivative,
+    ) -> Result<&'static str, String> {
+        let a = arguments;
+        let mut sensitivity = vec![f64::NAN; a.n_sensitivity];
+        let c = self.instance(target);
+        // The C argument names: vUnknown, nUnknown, vKnown, nKnown, seed, sensitivity.
+        let (v_unknown, n_unknown) = (
+            nulled_const(a.null == 1, a.unknowns.as_ptr()),
+            a.unknowns.len(),
+        );
+        let (v_known, n_known) = (nulled_const(a.null == 2, a.knowns.as_ptr()), a.knowns.len());
+        let seed = nulled_const(a.null == 3, a.seed.as_ptr());
+        let out = nulled(a.null == 4, sensitivity.as_mut_ptr());
+        let (n_seed, n_out) = (a.n_seed, a.n_sensitivity);
+        // SAFETY: the instance as picked; arrays at least as long as the lengths passed
+        // (FMI 3.0's `seed` has one spare), or NULL.
+        let raw = self.call_either(
+            |b| unsafe {
+                b.fmi3GetDirectionalDerivative(
+                    c, v_unknown, n_unknown, v_known, n_known, seed, n_seed, out, n_out,
+                )
+            },
+            |f| unsafe {
+                (f.get_directional_derivative)(c, v_unknown, n_unknown, v_known, n_known, seed, out)
+            },
+        );
+        if self.check(function, target, raw, p)? == Status::Ok && self.snap(target).is_some() {
+            self.check_finite(function, &sensitivity)?;
+        }
+        Ok(function)
     }
 
     fn do_step_me(&mut self) -> Result<&'static str, String> {
