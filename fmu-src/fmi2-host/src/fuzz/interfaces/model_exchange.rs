@@ -25,6 +25,14 @@ enum Vector {
     Nominals,
 }
 
+/// The vectors in the order of their calls in [`WEIGHTS`].
+const VECTORS: [Vector; 4] = [
+    Vector::Derivatives,
+    Vector::EventIndicators,
+    Vector::States,
+    Vector::Nominals,
+];
+
 /// The arguments of a directional-derivative call.
 struct DirectionalDerivative {
     unknowns: Vec<u32>,
@@ -61,20 +69,14 @@ impl Fuzzer<'_> {
             26 if fmi3 => self.vector_length()?,
             26 => self.get_real_me()?,
             2 => self.setup_experiment_me()?,
-            3 => self.simple_me(Call::EnterInitializationMode)?,
-            4 => self.simple_me(Call::ExitInitializationMode)?,
-            5 => self.simple_me(Call::Terminate)?,
-            6 => self.simple_me(Call::Reset)?,
+            3..=6 => self.simple_me(life_cycle[k - 3])?,
             7 => self.simple_me(Call::EnterEventMode)?,
             8 => self.new_discrete_states()?,
             9 => self.simple_me(Call::EnterContinuousTimeMode)?,
             10 => self.completed_integrator_step()?,
             11 => self.set_time()?,
             12 => self.set_continuous_states()?,
-            13 => self.vector(Vector::Derivatives)?,
-            14 => self.vector(Vector::EventIndicators)?,
-            15 => self.vector(Vector::States)?,
-            16 => self.vector(Vector::Nominals)?,
+            13..=16 => self.vector(VECTORS[k - 13])?,
             17 => self.directional_derivative()?,
             18 => self.do_step_me()?,
             19 => self.get_fmu_state()?,
