@@ -948,14 +948,8 @@ impl Fuzzer<'_> {
             });
         let mut values = vec![f64::NAN; vrs.len()];
         // SAFETY: the instance as picked; `vrs.len()` entries behind both arrays.
-        let raw = unsafe {
-            (self.fmu.fmi2.library.f.get_real)(
-                self.instance(target),
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_mut_ptr(),
-            )
-        };
+        let (f, c) = (&self.fmu.fmi2.library.f, self.instance(target));
+        let raw = unsafe { (f.get_real)(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         if self.check(F, target, raw, &p)? == Status::Ok && self.snap(target).is_some() {
             self.check_finite(F, &values)?;
         }
@@ -990,14 +984,8 @@ impl Fuzzer<'_> {
             .by_target_or_state(Call::SetValues, target)
             .unwrap_or_else(|| one_of(&[Status::Ok, Status::Warning, Status::Error]));
         // SAFETY: the instance as picked; `vrs.len()` entries behind both arrays.
-        let raw = unsafe {
-            (self.fmu.fmi2.library.f.set_real)(
-                self.instance(target),
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-            )
-        };
+        let (f, c) = (&self.fmu.fmi2.library.f, self.instance(target));
+        let raw = unsafe { (f.set_real)(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.check(F, target, raw, &p)?;
         Ok(F)
     }
