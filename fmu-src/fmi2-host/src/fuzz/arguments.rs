@@ -8,8 +8,8 @@ use super::model::*;
 use crate::ffi::*;
 use crate::model_description::{BaseType, ScalarVariable};
 
-/// The state handles of the instances whose index `keep` accepts, in order: one's own, or all
-/// the others'. `handles` has each instance's handles with the model's snapshot of each.
+/// The state handles of the instances whose index `keep` accepts, in order (all but the
+/// target's). `handles` has each instance's handles with the model's snapshot of each.
 pub(super) fn handles_where<'a, S: 'a>(
     handles: impl Iterator<Item = &'a [(usize, S)]>,
     keep: impl Fn(usize) -> bool,
@@ -197,9 +197,12 @@ impl Fuzzer<'_> {
     /// A state handle for `target`: mostly one of its own, else NULL, freed, another
     /// instance's, or made up.
     pub(super) fn handle_for(&mut self, target: Target) -> FmuState {
-        let own = handles_where(self.lives.iter().map(|l| &l.handles[..]), |j| {
-            Target::Live(j) == target
-        });
+        // Collected exactly as long (not through `handles_where`): the FMU's heap, and so
+        // which freed handle addresses come back, depends on the host's allocations too.
+        let own: Vec<usize> = match target {
+            Target::Live(i) => self.lives[i].handles.iter().map(|h| h.0).collect(),
+            _ => Vec::new(),
+        };
         match self.choose(&[70, 6, 10, 8, 6]) {
             0 if !own.is_empty() => *self.rng.pick(&own) as FmuState,
             2 if !self.stale.is_empty() => *self.rng.pick(&self.stale) as FmuState,

@@ -505,9 +505,12 @@ impl Fuzzer<'_> {
 
     /// A handle: own (valid), NULL, stale (freed), another instance's, or made up.
     fn pick_handle(&mut self, target: Target) -> (usize, &'static str) {
-        let own = handles_where(self.lives.iter().map(|l| &l.handles[..]), |j| {
-            Target::Live(j) == target
-        });
+        // Collected exactly as long (not through `handles_where`): the FMU's heap, and so
+        // which freed handle addresses come back, depends on the host's allocations too.
+        let own: Vec<usize> = match target {
+            Target::Live(i) => self.lives[i].handles.iter().map(|h| h.0).collect(),
+            _ => Vec::new(),
+        };
         if !own.is_empty() && (self.tame || self.rng.chance(0.6)) {
             return (*self.rng.pick(&own), "own");
         }

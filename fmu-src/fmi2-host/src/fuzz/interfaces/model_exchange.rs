@@ -34,10 +34,12 @@ const VECTORS: [Vector; 4] = [
 ];
 
 /// The arguments of a directional-derivative call.
-struct DirectionalDerivative {
-    unknowns: Vec<u32>,
-    knowns: Vec<u32>,
-    seed: Vec<f64>,
+/// Borrowed, so that the caller's arrays are freed in the order they always were (which
+/// addresses the FMU's heap hands out next decides what stale handles meet).
+struct DirectionalDerivative<'a> {
+    unknowns: &'a [u32],
+    knowns: &'a [u32],
+    seed: &'a [f64],
     n_seed: usize,
     n_sensitivity: usize,
     /// 0, or the array argument that is NULL: 1 unknowns, 2 knowns, 3 seed, 4 sensitivity.
@@ -765,9 +767,9 @@ impl Fuzzer<'_> {
         let arguments = DirectionalDerivative {
             n_seed: knowns.len(),
             n_sensitivity: unknowns.len(),
-            unknowns,
-            knowns,
-            seed,
+            unknowns: &unknowns,
+            knowns: &knowns,
+            seed: &seed,
             null,
         };
         self.directional_derivative_call(F, target, &p, &arguments)
@@ -842,9 +844,9 @@ impl Fuzzer<'_> {
                 _ => ok(),
             });
         let arguments = DirectionalDerivative {
-            unknowns,
-            knowns,
-            seed,
+            unknowns: &unknowns,
+            knowns: &knowns,
+            seed: &seed,
             n_seed,
             n_sensitivity,
             null,
