@@ -33,12 +33,7 @@ impl Fuzzer<'_> {
             k @ 8..=13 => {
                 self.values_fmi3(k >= 11, ["Float64", "Int32", "Boolean"][(k - 8) % 3])?
             }
-            14 => self.get_fmu_state()?,
-            15 => self.set_fmu_state()?,
-            16 => self.free_fmu_state()?,
-            17 => self.serialized_size()?,
-            18 => self.serialize()?,
-            19 => self.deserialize()?,
+            k @ 14..=19 => self.fmu_state_call(k - 14)?,
             20 => self.do_step_fmi3()?,
             21 => self.model_exchange_on_co_simulation()?,
             _ => self.unsupported_fmi3()?,
@@ -111,15 +106,8 @@ impl Fuzzer<'_> {
                 None,
             )
         };
-        self.instantiated(
-            F,
-            instance,
-            expected_ok,
-            sink,
-            callback_kind == 0,
-            name_c,
-            logging_on,
-        )?;
+        let captured = callback_kind == 0;
+        self.instantiated(F, instance, expected_ok, sink, captured, name_c, logging_on)?;
         Ok(F)
     }
 
@@ -302,21 +290,14 @@ impl Fuzzer<'_> {
             1 => start - 1.0,
             _ => f64::NAN,
         };
-        self.describe(format!(
-            "{F}({target:?}, start={start}, stopDefined={stop_defined}, stop={stop})"
-        ));
-        let stop_time = stop_defined.then_some(stop);
-        let p = self
-            .by_target_or_state(Call::EnterInitializationMode, target)
-            .unwrap_or_else(|| {
-                if !start.is_finite() {
-                    error("startTime")
-                } else if stop_time.is_some_and(|s| !(s.is_finite() && s >= start)) {
-                    error("stopTime")
-                } else {
-                    ok()
-                }
-            });
+        let experiment = (start, stop_defined, stop);
+        let p = self.predict_experiment(
+            F,
+            Call::EnterInitializationMode,
+            target,
+            experiment,
+            |s, start| s.is_finite() && s >= start,
+        );
         // SAFETY: the instance as picked; plain values.
         let raw = unsafe {
             self.fmu.binding.fmi3EnterInitializationMode(
@@ -333,9 +314,35 @@ impl Fuzzer<'_> {
         {
             live.snap.state = State::InitializationMode;
             live.snap.time = start;
-            live.snap.stop_time = stop_time;
+            live.snap.stop_time = stop_defined.then_some(stop);
         }
         Ok(F)
+    }
+
+    /// Describes a call that sets the experiment `(start, stopDefined, stop)` and predicts
+    /// it: refused by target or state, else an error for a start that is not finite or for
+    /// a defined stop that `stop_ok(stop, start)` rejects.
+    pub(super) fn predict_experiment(
+        &mut self,
+        function: &str,
+        call: Call,
+        target: Target,
+        (start, stop_defined, stop): (f64, bool, f64),
+        stop_ok: fn(f64, f64) -> bool,
+    ) -> Prediction {
+        self.describe(format!(
+            "{function}({target:?}, start={start}, stopDefined={stop_defined}, stop={stop})"
+        ));
+        let stop_time = stop_defined.then_some(stop);
+        self.by_target_or_state(call, target).unwrap_or_else(|| {
+            if !start.is_finite() {
+                error("startTime")
+            } else if stop_time.is_some_and(|s| !stop_ok(s, start)) {
+                error("stopTime")
+            } else {
+                ok()
+            }
+        })
     }
 
     /// fmi3ExitInitializationMode, fmi3Terminate, fmi3Reset.
@@ -825,6 +832,18 @@ impl Fuzzer<'_> {
             fmi3(&self.fmu.binding) as c_int
         } else {
             fmi2(&self.fmu.fmi2.library.f)
+        }
+    }
+
+    /// FMU-state call `k` of: get, set, free, serialized size, serialize, deserialize.
+    pub(super) fn fmu_state_call(&mut self, k: usize) -> Result<&'static str, String> {
+        match k {
+            0 => self.get_fmu_state(),
+            1 => self.set_fmu_state(),
+            2 => self.free_fmu_state(),
+            3 => self.serialized_size(),
+            4 => self.serialize(),
+            _ => self.deserialize(),
         }
     }
 

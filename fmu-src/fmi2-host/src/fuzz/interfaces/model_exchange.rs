@@ -81,11 +81,9 @@ impl Fuzzer<'_> {
             13..=16 => self.vector(VECTORS[k - 13])?,
             17 => self.directional_derivative()?,
             18 => self.do_step_me()?,
-            19 => self.get_fmu_state()?,
-            20 => self.set_fmu_state()?,
-            21 => self.free_fmu_state()?,
-            22 => self.serialize()?,
-            23 => self.deserialize()?,
+            // The FMU-state calls; fmi2SerializedFMUstateSize only inside `serialize`.
+            19..=21 => self.fmu_state_call(k - 19)?,
+            22 | 23 => self.fmu_state_call(k - 18)?,
             24 => self.get_real_me()?,
             _ => self.set_real_me()?,
         })
@@ -178,15 +176,8 @@ impl Fuzzer<'_> {
                 sink.push(line);
             }
         }
-        self.instantiated(
-            F,
-            c,
-            expected_ok,
-            sink,
-            callback_kind == 0,
-            name_c,
-            logging_on,
-        )?;
+        let captured = callback_kind == 0;
+        self.instantiated(F, c, expected_ok, sink, captured, name_c, logging_on)?;
         Ok(F)
     }
 
@@ -283,20 +274,11 @@ impl Fuzzer<'_> {
         } else {
             start - 1.0
         };
-        self.describe(format!(
-            "{F}({target:?}, start={start}, stopDefined={stop_defined}, stop={stop})"
-        ));
-        let stop_time = stop_defined.then_some(stop);
-        let p = self
-            .by_target_or_state(Call::SetupExperiment, target)
-            .unwrap_or_else(|| {
-                if !start.is_finite() {
-                    error("startTime")
-                } else if stop_time.is_some_and(|s| s < start) {
-                    error("stopTime")
-                } else {
-                    ok()
-                }
+        // FMI 2.0 refuses only a stop before the start.
+        let experiment = (start, stop_defined, stop);
+        let p =
+            self.predict_experiment(F, Call::SetupExperiment, target, experiment, |s, start| {
+                s >= start || s.is_nan()
             });
         // SAFETY: the instance as picked; plain values.
         let raw = unsafe {
@@ -313,7 +295,7 @@ impl Fuzzer<'_> {
             && let Some(live) = self.live(target)
         {
             live.snap.time = start;
-            live.snap.stop_time = stop_time;
+            live.snap.stop_time = stop_defined.then_some(stop);
         }
         Ok(F)
     }
