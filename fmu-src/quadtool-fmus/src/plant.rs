@@ -71,17 +71,15 @@ impl QuadrotorTool {
     }
 
     fn tool_tip_position(&self) -> &Vector3<f64> {
-        self.outputs.tool_tip_position.get_or_init(|| {
-            self.state
-                .tool_tip_position(&self.parameters.vehicle.tool_offset)
-        })
+        self.outputs
+            .tool_tip_position
+            .get_or_init(|| self.state.tool_tip_position(&self.parameters.vehicle.tool_offset))
     }
 
     fn tool_tip_velocity(&self) -> &Vector3<f64> {
-        self.outputs.tool_tip_velocity.get_or_init(|| {
-            self.state
-                .tool_tip_velocity(&self.parameters.vehicle.tool_offset)
-        })
+        self.outputs
+            .tool_tip_velocity
+            .get_or_init(|| self.state.tool_tip_velocity(&self.parameters.vehicle.tool_offset))
     }
 
     /// Their time derivatives.
