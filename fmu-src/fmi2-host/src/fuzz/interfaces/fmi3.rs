@@ -5,9 +5,11 @@ use std::ptr;
 
 use super::*;
 use crate::fmi3::{Variable, sys};
+use crate::library::Functions;
 use crate::log::CATEGORIES;
 use crate::model_description::Causality;
 use crate::state_bytes;
+use fmi_sys::fmi3::Fmi3Binding;
 
 /// Relative weights of the calls of [`Fuzzer::step_fmi3`], in its order.
 const WEIGHTS: [u32; 23] = [
@@ -31,12 +33,7 @@ impl Fuzzer<'_> {
             k @ 8..=13 => {
                 self.values_fmi3(k >= 11, ["Float64", "Int32", "Boolean"][(k - 8) % 3])?
             }
-            14 => self.get_fmu_state()?,
-            15 => self.set_fmu_state()?,
-            16 => self.free_fmu_state()?,
-            17 => self.serialized_size()?,
-            18 => self.serialize()?,
-            19 => self.deserialize()?,
+            k @ 14..=19 => self.fmu_state_call(k - 14)?,
             20 => self.do_step_fmi3()?,
             21 => self.model_exchange_on_co_simulation()?,
             _ => self.unsupported_fmi3()?,
@@ -109,15 +106,8 @@ impl Fuzzer<'_> {
                 None,
             )
         };
-        self.instantiated(
-            F,
-            instance,
-            expected_ok,
-            sink,
-            callback_kind == 0,
-            name_c,
-            logging_on,
-        )?;
+        let captured = callback_kind == 0;
+        self.instantiated(F, instance, expected_ok, sink, captured, name_c, logging_on)?;
         Ok(F)
     }
 
@@ -138,11 +128,7 @@ impl Fuzzer<'_> {
         if instance.is_null() == expected_ok {
             return Err(format!(
                 "{function} returned {}, but the model expects {}; log: {lines:?}",
-                if instance.is_null() {
-                    "NULL"
-                } else {
-                    "an instance"
-                },
+                returned(instance),
                 if expected_ok { "an instance" } else { "NULL" }
             ));
         }
@@ -154,20 +140,8 @@ impl Fuzzer<'_> {
         if captured {
             let fmi3 = self.interface.is_fmi3();
             self.check_lines(function, &lines, Some(&shown), &categories, fmi3)?;
-            let errors = lines.iter().filter(|l| l.status == 3).count();
-            if instance.is_null() && errors == 0 {
-                return Err(format!(
-                    "{function} returned NULL without an error line: {lines:?}"
-                ));
-            }
-            if !instance.is_null() && errors > 0 {
-                return Err(format!("{function} succeeded but logged {lines:?}"));
-            }
-        } else if !lines.is_empty() {
-            return Err(format!(
-                "lines arrived through a callback not passed: {lines:?}"
-            ));
         }
+        check_instantiation_lines(function, instance.is_null(), captured, &lines)?;
         if instance.is_null() {
             self.stats.refused_instantiations += 1;
             return Ok(());
@@ -211,11 +185,7 @@ impl Fuzzer<'_> {
         if instance.is_null() == declared {
             return Err(format!(
                 "{F} returned {} for an FMU that {} <ModelExchange>: {lines:?}",
-                if instance.is_null() {
-                    "NULL"
-                } else {
-                    "an instance"
-                },
+                returned(instance),
                 if declared {
                     "declares"
                 } else {
@@ -271,7 +241,7 @@ impl Fuzzer<'_> {
         let null_array = !pointers.is_empty() && self.odd(0.05);
         self.describe(format!(
             "{F}({target:?}, on={on}, {names:?}{})",
-            if null_array { " as NULL" } else { "" }
+            noted(null_array, " as NULL")
         ));
         let p = self
             .by_target_or_state(Call::SetDebugLogging, target)
@@ -280,11 +250,7 @@ impl Fuzzer<'_> {
                 (_, true) => error("unknown log category"),
                 _ => ok(),
             });
-        let array = if null_array {
-            ptr::null()
-        } else {
-            pointers.as_ptr()
-        };
+        let array = nulled_const(null_array, pointers.as_ptr());
         // SAFETY: the instance as picked; `pointers.len()` live strings or NULL.
         let raw = unsafe {
             self.fmu
@@ -324,21 +290,14 @@ impl Fuzzer<'_> {
             1 => start - 1.0,
             _ => f64::NAN,
         };
-        self.describe(format!(
-            "{F}({target:?}, start={start}, stopDefined={stop_defined}, stop={stop})"
-        ));
-        let stop_time = stop_defined.then_some(stop);
-        let p = self
-            .by_target_or_state(Call::EnterInitializationMode, target)
-            .unwrap_or_else(|| {
-                if !start.is_finite() {
-                    error("startTime")
-                } else if stop_time.is_some_and(|s| !(s.is_finite() && s >= start)) {
-                    error("stopTime")
-                } else {
-                    ok()
-                }
-            });
+        let experiment = (start, stop_defined, stop);
+        let p = self.predict_experiment(
+            F,
+            Call::EnterInitializationMode,
+            target,
+            experiment,
+            |s, start| s.is_finite() && s >= start,
+        );
         // SAFETY: the instance as picked; plain values.
         let raw = unsafe {
             self.fmu.binding.fmi3EnterInitializationMode(
@@ -355,9 +314,35 @@ impl Fuzzer<'_> {
         {
             live.snap.state = State::InitializationMode;
             live.snap.time = start;
-            live.snap.stop_time = stop_time;
+            live.snap.stop_time = stop_defined.then_some(stop);
         }
         Ok(F)
+    }
+
+    /// Describes a call that sets the experiment `(start, stopDefined, stop)` and predicts
+    /// it: refused by target or state, else an error for a start that is not finite or for
+    /// a defined stop that `stop_ok(stop, start)` rejects.
+    pub(super) fn predict_experiment(
+        &mut self,
+        function: &str,
+        call: Call,
+        target: Target,
+        (start, stop_defined, stop): (f64, bool, f64),
+        stop_ok: fn(f64, f64) -> bool,
+    ) -> Prediction {
+        self.describe(format!(
+            "{function}({target:?}, start={start}, stopDefined={stop_defined}, stop={stop})"
+        ));
+        let stop_time = stop_defined.then_some(stop);
+        self.by_target_or_state(call, target).unwrap_or_else(|| {
+            if !start.is_finite() {
+                error("startTime")
+            } else if stop_time.is_some_and(|s| !stop_ok(s, start)) {
+                error("stopTime")
+            } else {
+                ok()
+            }
+        })
     }
 
     /// fmi3ExitInitializationMode, fmi3Terminate, fmi3Reset.
@@ -594,8 +579,8 @@ impl Fuzzer<'_> {
         });
         self.describe(format!(
             "{function}({target:?}, vr={vrs:?}, nValues={n_values} of {count}{}{}{})",
-            if null_vr { ", vr NULL" } else { "" },
-            if null_values { ", values NULL" } else { "" },
+            noted(null_vr, ", vr NULL"),
+            noted(null_values, ", values NULL"),
             if writing && !at_start {
                 match type_name {
                     "Float64" => format!(", values {float64:?}"),
@@ -607,54 +592,21 @@ impl Fuzzer<'_> {
             }
         ));
         let c = self.instance(target);
-        let vr_ptr = if null_vr { ptr::null() } else { vrs.as_ptr() };
+        let (vr_ptr, n_vr) = (nulled_const(null_vr, vrs.as_ptr()), vrs.len());
+        let float64_ptr = nulled(null_values, float64.as_mut_ptr());
+        let int32_ptr = nulled(null_values, int32.as_mut_ptr());
+        let boolean_ptr: *mut sys::fmi3Boolean = nulled(null_values, boolean.as_mut_ptr()).cast();
         let b = &self.fmu.binding;
         // SAFETY: the instance as picked; `vrs.len()` references and `n_values` values behind
         // the non-NULL pointers (the Booleans as bytes, never read as Rust `bool`).
         let raw = unsafe {
             match function {
-                "fmi3GetFloat64" => b.fmi3GetFloat64(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, float64.as_mut_ptr()),
-                    n_values,
-                ),
-                "fmi3GetInt32" => b.fmi3GetInt32(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, int32.as_mut_ptr()),
-                    n_values,
-                ),
-                "fmi3GetBoolean" => b.fmi3GetBoolean(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, boolean.as_mut_ptr()).cast(),
-                    n_values,
-                ),
-                "fmi3SetFloat64" => b.fmi3SetFloat64(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, float64.as_mut_ptr()),
-                    n_values,
-                ),
-                "fmi3SetInt32" => b.fmi3SetInt32(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, int32.as_mut_ptr()),
-                    n_values,
-                ),
-                _ => b.fmi3SetBoolean(
-                    c,
-                    vr_ptr,
-                    vrs.len(),
-                    nulled(null_values, boolean.as_mut_ptr()).cast(),
-                    n_values,
-                ),
+                "fmi3GetFloat64" => b.fmi3GetFloat64(c, vr_ptr, n_vr, float64_ptr, n_values),
+                "fmi3GetInt32" => b.fmi3GetInt32(c, vr_ptr, n_vr, int32_ptr, n_values),
+                "fmi3GetBoolean" => b.fmi3GetBoolean(c, vr_ptr, n_vr, boolean_ptr, n_values),
+                "fmi3SetFloat64" => b.fmi3SetFloat64(c, vr_ptr, n_vr, float64_ptr, n_values),
+                "fmi3SetInt32" => b.fmi3SetInt32(c, vr_ptr, n_vr, int32_ptr, n_values),
+                _ => b.fmi3SetBoolean(c, vr_ptr, n_vr, boolean_ptr, n_values),
             }
         } as c_int;
         let status = self.check(function, target, raw, &p)?;
@@ -759,11 +711,7 @@ impl Fuzzer<'_> {
                 out(1, &raw mut event).cast(),
                 out(2, &raw mut terminate).cast(),
                 out(3, &raw mut early).cast(),
-                if null_output == 4 {
-                    ptr::null_mut()
-                } else {
-                    &mut last
-                },
+                nulled(null_output == 4, &mut last),
             )
         } as c_int;
         let status = self.check(F, target, raw, &p)?;
@@ -873,6 +821,48 @@ impl Fuzzer<'_> {
 
     // ----- FMU state, both versions -----
 
+    /// The raw status of a call in the fuzzed interface's FMI version: `fmi3` through the
+    /// FMI 3.0 binding, else `fmi2` through the FMI 2.0 functions.
+    pub(super) fn call_either(
+        &self,
+        fmi3: impl FnOnce(&Fmi3Binding) -> sys::fmi3Status,
+        fmi2: impl FnOnce(&Functions) -> c_int,
+    ) -> c_int {
+        if self.interface.is_fmi3() {
+            fmi3(&self.fmu.binding) as c_int
+        } else {
+            fmi2(&self.fmu.fmi2.library.f)
+        }
+    }
+
+    /// FMU-state call `k` of: get, set, free, serialized size, serialize, deserialize.
+    pub(super) fn fmu_state_call(&mut self, k: usize) -> Result<&'static str, String> {
+        match k {
+            0 => self.get_fmu_state(),
+            1 => self.set_fmu_state(),
+            2 => self.free_fmu_state(),
+            3 => self.serialized_size(),
+            4 => self.serialize(),
+            _ => self.deserialize(),
+        }
+    }
+
+    /// The prediction of an FMU-state call: refused by target or state; else the error
+    /// `null` names (a NULL argument); else OK where the handle or bytes are `acceptable`.
+    fn predict_fmu_state(
+        &mut self,
+        target: Target,
+        null: Option<&'static str>,
+        acceptable: bool,
+    ) -> Prediction {
+        self.by_target_or_state(Call::FmuState, target)
+            .unwrap_or_else(|| match null {
+                Some(reason) => error(reason),
+                None if acceptable => ok(),
+                None => error_any(Vec::new()),
+            })
+    }
+
     pub(super) fn get_fmu_state(&mut self) -> Result<&'static str, String> {
         let function = self.named("fmi2GetFMUstate", "fmi3GetFMUState");
         let target = self.pick_target();
@@ -885,38 +875,21 @@ impl Fuzzer<'_> {
         let null_pointer = self.odd(0.03);
         self.describe(format!(
             "{function}({target:?}, existing {kind} {existing:#x}{})",
-            if null_pointer {
-                ", state pointer NULL"
-            } else {
-                ""
-            }
+            noted(null_pointer, ", state pointer NULL")
         ));
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if null_pointer {
-                    error("is NULL")
-                } else if kind == "own" || kind == "NULL" {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(
+            target,
+            null_pointer.then_some("is NULL"),
+            kind == "own" || kind == "NULL",
+        );
         let mut handle = existing as *mut c_void;
         let c = self.instance(target);
-        let pointer = if null_pointer {
-            ptr::null_mut()
-        } else {
-            &raw mut handle
-        };
+        let pointer = nulled(null_pointer, &raw mut handle);
         // SAFETY: the instance as picked; a pointer to a local handle or NULL.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu.binding.fmi3GetFMUState(c, pointer) as c_int
-            } else {
-                (self.fmu.fmi2.library.f.get_fmu_state)(c, pointer)
-            }
-        };
+        let raw = self.call_either(
+            |b| unsafe { b.fmi3GetFMUState(c, pointer) },
+            |f| unsafe { (f.get_fmu_state)(c, pointer) },
+        );
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
@@ -946,7 +919,7 @@ impl Fuzzer<'_> {
         let null = null_chance > 0.0 && self.odd(null_chance);
         self.describe(format!(
             "{function}({target:?}, {kind} {handle:#x}{})",
-            if null { label } else { "" }
+            noted(null, label)
         ));
         (target, handle, kind, null)
     }
@@ -954,34 +927,17 @@ impl Fuzzer<'_> {
     pub(super) fn set_fmu_state(&mut self) -> Result<&'static str, String> {
         let function = self.named("fmi2SetFMUstate", "fmi3SetFMUState");
         let (target, handle, kind, _) = self.handle_arguments(function, 0.0, "");
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if kind == "own" {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(target, None, kind == "own");
         let c = self.instance(target);
         // SAFETY: the instance as picked; the handle is only looked up by the FMU.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu.binding.fmi3SetFMUState(c, handle as *mut c_void) as c_int
-            } else {
-                (self.fmu.fmi2.library.f.set_fmu_state)(c, handle as *mut c_void)
-            }
-        };
+        let raw = self.call_either(
+            |b| unsafe { b.fmi3SetFMUState(c, handle as *mut c_void) },
+            |f| unsafe { (f.set_fmu_state)(c, handle as *mut c_void) },
+        );
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
-            let snap = live
-                .handles
-                .iter()
-                .find(|h| h.0 == handle)
-                .expect("own")
-                .1
-                .clone();
+            let snap = live.snap_of(handle);
             live.snap = snap;
             live.x = None;
             self.stats.states_restored += 1;
@@ -993,30 +949,19 @@ impl Fuzzer<'_> {
         let function = self.named("fmi2FreeFMUstate", "fmi3FreeFMUState");
         let (target, handle, kind, null_pointer) =
             self.handle_arguments(function, 0.03, ", pointer NULL");
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if null_pointer || kind == "own" || kind == "NULL" {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(
+            target,
+            None,
+            null_pointer || kind == "own" || kind == "NULL",
+        );
         let mut value = handle as *mut c_void;
-        let pointer = if null_pointer {
-            ptr::null_mut()
-        } else {
-            &raw mut value
-        };
+        let pointer = nulled(null_pointer, &raw mut value);
         let c = self.instance(target);
         // SAFETY: the instance as picked; a pointer to a local handle or NULL.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu.binding.fmi3FreeFMUState(c, pointer) as c_int
-            } else {
-                (self.fmu.fmi2.library.f.free_fmu_state)(c, pointer)
-            }
-        };
+        let raw = self.call_either(
+            |b| unsafe { b.fmi3FreeFMUState(c, pointer) },
+            |f| unsafe { (f.free_fmu_state)(c, pointer) },
+        );
         if self.check(function, target, raw, &p)? == Status::Ok
             && !null_pointer
             && kind == "own"
@@ -1035,23 +980,9 @@ impl Fuzzer<'_> {
         let function = self.named("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize");
         let (target, handle, kind, null_size) =
             self.handle_arguments(function, 0.05, ", size NULL");
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if null_size {
-                    error("size is NULL")
-                } else if kind == "own" {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(target, null_size.then_some("size is NULL"), kind == "own");
         let mut size = usize::MAX;
-        let pointer = if null_size {
-            ptr::null_mut()
-        } else {
-            &raw mut size
-        };
+        let pointer = nulled(null_size, &raw mut size);
         let raw = self.serialized_size_raw(self.instance(target), handle, pointer);
         if self.check(function, target, raw, &p)? == Status::Ok && (size == 0 || size > 1 << 20) {
             return Err(format!("{function} returned OK with size {size}"));
@@ -1072,52 +1003,25 @@ impl Fuzzer<'_> {
         let null_buffer = size > 0 && self.odd(0.03);
         self.describe(format!(
             "{function}({target:?}, {kind} {handle:#x}, size {size} of {needed}{})",
-            if null_buffer { ", buffer NULL" } else { "" }
+            noted(null_buffer, ", buffer NULL")
         ));
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if null_buffer {
-                    error("is NULL")
-                } else if kind == "own" && size == needed {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(
+            target,
+            null_buffer.then_some("is NULL"),
+            kind == "own" && size == needed,
+        );
         let mut bytes = vec![0u8; size];
-        let pointer = if null_buffer {
-            ptr::null_mut()
-        } else {
-            bytes.as_mut_ptr()
-        };
+        let pointer = nulled(null_buffer, bytes.as_mut_ptr());
         let c = self.instance(target);
         // SAFETY: the instance as picked; `size` writable bytes or NULL.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu
-                    .binding
-                    .fmi3SerializeFMUState(c, handle as *mut c_void, pointer, size)
-                    as c_int
-            } else {
-                (self.fmu.fmi2.library.f.serialize_fmu_state)(
-                    c,
-                    handle as *mut c_void,
-                    pointer.cast(),
-                    size,
-                )
-            }
-        };
+        let raw = self.call_either(
+            |b| unsafe { b.fmi3SerializeFMUState(c, handle as *mut c_void, pointer, size) },
+            |f| unsafe { (f.serialize_fmu_state)(c, handle as *mut c_void, pointer.cast(), size) },
+        );
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
-            let snap = live
-                .handles
-                .iter()
-                .find(|h| h.0 == handle)
-                .expect("own")
-                .1
-                .clone();
+            let snap = live.snap_of(handle);
             if !state_bytes::checksum_ok(&bytes) {
                 return Err(format!("{function} wrote bytes without a valid checksum"));
             }
@@ -1159,16 +1063,10 @@ impl Fuzzer<'_> {
     fn serialized_size_raw(&self, c: *mut c_void, handle: usize, size: *mut usize) -> c_int {
         // SAFETY: `c` as the fuzzer picked it; the handle is only looked up by the FMU;
         // `size` NULL or a pointer to the caller's local.
-        unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu
-                    .binding
-                    .fmi3SerializedFMUStateSize(c, handle as *mut c_void, size)
-                    as c_int
-            } else {
-                (self.fmu.fmi2.library.f.serialized_fmu_state_size)(c, handle as *mut c_void, size)
-            }
-        }
+        self.call_either(
+            |b| unsafe { b.fmi3SerializedFMUStateSize(c, handle as *mut c_void, size) },
+            |f| unsafe { (f.serialized_fmu_state_size)(c, handle as *mut c_void, size) },
+        )
     }
 
     pub(super) fn deserialize(&mut self) -> Result<&'static str, String> {
@@ -1192,53 +1090,25 @@ impl Fuzzer<'_> {
             } else {
                 "to refuse"
             },
-            if null_bytes { ", bytes NULL" } else { "" },
-            if null_pointer {
-                ", state pointer NULL"
-            } else {
-                ""
-            }
+            noted(null_bytes, ", bytes NULL"),
+            noted(null_pointer, ", state pointer NULL")
         ));
-        let p = self
-            .by_target_or_state(Call::FmuState, target)
-            .unwrap_or_else(|| {
-                if null_bytes || null_pointer {
-                    error("is NULL")
-                } else if accepted.is_some() && (kind == "own" || kind == "NULL") {
-                    ok()
-                } else {
-                    error_any(Vec::new())
-                }
-            });
+        let p = self.predict_fmu_state(
+            target,
+            (null_bytes || null_pointer).then_some("is NULL"),
+            accepted.is_some() && (kind == "own" || kind == "NULL"),
+        );
         let bytes = &self.blobs[k].bytes;
-        let data = if null_bytes {
-            ptr::null()
-        } else {
-            bytes.as_ptr()
-        };
+        let data = nulled_const(null_bytes, bytes.as_ptr());
         let mut handle = existing as *mut c_void;
-        let pointer = if null_pointer {
-            ptr::null_mut()
-        } else {
-            &raw mut handle
-        };
+        let pointer = nulled(null_pointer, &raw mut handle);
         let c = self.instance(target);
         // SAFETY: the instance as picked; `bytes.len()` readable bytes or NULL; a pointer to
         // a local handle or NULL.
-        let raw = unsafe {
-            if self.interface.is_fmi3() {
-                self.fmu
-                    .binding
-                    .fmi3DeserializeFMUState(c, data, bytes.len(), pointer) as c_int
-            } else {
-                (self.fmu.fmi2.library.f.de_serialize_fmu_state)(
-                    c,
-                    data.cast(),
-                    bytes.len(),
-                    pointer,
-                )
-            }
-        };
+        let raw = self.call_either(
+            |b| unsafe { b.fmi3DeserializeFMUState(c, data, bytes.len(), pointer) },
+            |f| unsafe { (f.de_serialize_fmu_state)(c, data.cast(), bytes.len(), pointer) },
+        );
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
         {
@@ -1254,6 +1124,11 @@ impl Fuzzer<'_> {
     }
 }
 
-fn nulled<T>(null: bool, pointer: *mut T) -> *mut T {
-    if null { ptr::null_mut() } else { pointer }
+/// What an instantiation returned, for a message.
+fn returned(instance: *mut c_void) -> &'static str {
+    if instance.is_null() {
+        "NULL"
+    } else {
+        "an instance"
+    }
 }

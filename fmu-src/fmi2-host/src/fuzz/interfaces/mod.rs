@@ -22,9 +22,10 @@ use std::ffi::c_int;
 use std::fmt;
 use std::sync::atomic::Ordering;
 
+use super::arguments::handles_where;
 use super::machine::{Call, Interface, State, allowed};
 use super::model::initial_categories;
-use super::oracle::{line_checks, status_lines};
+use super::oracle::{check_instantiation_lines, line_checks, no_lines_elsewhere, status_lines};
 use super::{FuzzConfig, FuzzFailure, Progress};
 use crate::ffi::*;
 use crate::fmi3::Fmu3;
@@ -144,6 +145,18 @@ struct Live {
     handles: Vec<(usize, Snap)>,
     /// Model Exchange: the last state vector read from it.
     x: Option<Vec<f64>>,
+}
+
+impl Live {
+    /// The model's snapshot saved under one of this instance's own state handles.
+    fn snap_of(&self, handle: usize) -> Snap {
+        self.handles
+            .iter()
+            .find(|h| h.0 == handle)
+            .expect("own")
+            .1
+            .clone()
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -492,6 +505,8 @@ impl Fuzzer<'_> {
 
     /// A handle: own (valid), NULL, stale (freed), another instance's, or made up.
     fn pick_handle(&mut self, target: Target) -> (usize, &'static str) {
+        // Collected exactly as long (not through `handles_where`): the FMU's heap, and so
+        // which freed handle addresses come back, depends on the host's allocations too.
         let own: Vec<usize> = match target {
             Target::Live(i) => self.lives[i].handles.iter().map(|h| h.0).collect(),
             _ => Vec::new(),
@@ -509,13 +524,9 @@ impl Fuzzer<'_> {
     }
 
     fn pick_other_handle(&mut self, target: Target) -> (usize, &'static str) {
-        let others: Vec<usize> = self
-            .lives
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| Target::Live(*i) != target)
-            .flat_map(|(_, l)| l.handles.iter().map(|h| h.0))
-            .collect();
+        let others = handles_where(self.lives.iter().map(|l| &l.handles[..]), |j| {
+            Target::Live(j) != target
+        });
         match self.rng.below(4) {
             0 => (0, "NULL"),
             1 if !self.stale.is_empty() => (*self.rng.pick(&self.stale.clone()), "stale"),
@@ -649,31 +660,17 @@ impl Fuzzer<'_> {
 
     /// No instance other than `target` may have logged during the call.
     fn check_lines_elsewhere(&self, target: Target) -> Result<(), String> {
-        for (i, live) in self.lives.iter().enumerate() {
-            if Target::Live(i) != target
-                && let Some(sink) = &live.sink
-                && !sink.is_empty()
-            {
-                return Err(format!(
-                    "instance {} logged during a call on {target:?}: {:?}",
-                    live.name,
-                    sink.take()
-                ));
-            }
-        }
-        for (outsider, t) in [
+        let lives = self.lives.iter().enumerate().filter_map(|(i, live)| {
+            Some((live.name.as_str(), live.sink.as_deref()?)).filter(|_| Target::Live(i) != target)
+        });
+        let outsiders = [
             (&self.foreign, Target::Foreign),
             (&self.other_kind, Target::OtherKind),
-        ] {
-            if t != target && !outsider.sink.is_empty() {
-                return Err(format!(
-                    "{} logged during a call on {target:?}: {:?}",
-                    outsider.name,
-                    outsider.sink.take()
-                ));
-            }
-        }
-        Ok(())
+        ]
+        .into_iter()
+        .filter(|(_, t)| *t != target)
+        .map(|(outsider, _)| (outsider.name.as_str(), &*outsider.sink));
+        no_lines_elsewhere(target, lives.chain(outsiders))
     }
 
     /// After fmiFreeInstance of a live instance: its lines and its handles.
@@ -730,4 +727,19 @@ impl Fuzzer<'_> {
             None => Ok(()),
         }
     }
+}
+
+/// `pointer`, or NULL where the call is to get a NULL argument.
+fn nulled<T>(null: bool, pointer: *mut T) -> *mut T {
+    if null { std::ptr::null_mut() } else { pointer }
+}
+
+/// [`nulled`] for a read-only argument.
+fn nulled_const<T>(null: bool, pointer: *const T) -> *const T {
+    if null { std::ptr::null() } else { pointer }
+}
+
+/// `note` where `on` (an argument made NULL or odd), for a call's description; else nothing.
+fn noted(on: bool, note: &str) -> &str {
+    if on { note } else { "" }
 }

@@ -25,6 +25,27 @@ enum Vector {
     Nominals,
 }
 
+/// The vectors in the order of their calls in [`WEIGHTS`].
+const VECTORS: [Vector; 4] = [
+    Vector::Derivatives,
+    Vector::EventIndicators,
+    Vector::States,
+    Vector::Nominals,
+];
+
+/// The arguments of a directional-derivative call.
+/// Borrowed, so that the caller's arrays are freed in the order they always were (which
+/// addresses the FMU's heap hands out next decides what stale handles meet).
+struct DirectionalDerivative<'a> {
+    unknowns: &'a [u32],
+    knowns: &'a [u32],
+    seed: &'a [f64],
+    n_seed: usize,
+    n_sensitivity: usize,
+    /// 0, or the array argument that is NULL: 1 unknowns, 2 knowns, 3 seed, 4 sensitivity.
+    null: usize,
+}
+
 impl Fuzzer<'_> {
     pub(super) fn step_model_exchange(&mut self) -> Result<&'static str, String> {
         let k = self.rng.weighted(&WEIGHTS);
@@ -50,27 +71,19 @@ impl Fuzzer<'_> {
             26 if fmi3 => self.vector_length()?,
             26 => self.get_real_me()?,
             2 => self.setup_experiment_me()?,
-            3 => self.simple_me(Call::EnterInitializationMode)?,
-            4 => self.simple_me(Call::ExitInitializationMode)?,
-            5 => self.simple_me(Call::Terminate)?,
-            6 => self.simple_me(Call::Reset)?,
+            3..=6 => self.simple_me(life_cycle[k - 3])?,
             7 => self.simple_me(Call::EnterEventMode)?,
             8 => self.new_discrete_states()?,
             9 => self.simple_me(Call::EnterContinuousTimeMode)?,
             10 => self.completed_integrator_step()?,
             11 => self.set_time()?,
             12 => self.set_continuous_states()?,
-            13 => self.vector(Vector::Derivatives)?,
-            14 => self.vector(Vector::EventIndicators)?,
-            15 => self.vector(Vector::States)?,
-            16 => self.vector(Vector::Nominals)?,
+            13..=16 => self.vector(VECTORS[k - 13])?,
             17 => self.directional_derivative()?,
             18 => self.do_step_me()?,
-            19 => self.get_fmu_state()?,
-            20 => self.set_fmu_state()?,
-            21 => self.free_fmu_state()?,
-            22 => self.serialize()?,
-            23 => self.deserialize()?,
+            // The FMU-state calls; fmi2SerializedFMUstateSize only inside `serialize`.
+            19..=21 => self.fmu_state_call(k - 19)?,
+            22 | 23 => self.fmu_state_call(k - 18)?,
             24 => self.get_real_me()?,
             _ => self.set_real_me()?,
         })
@@ -163,15 +176,8 @@ impl Fuzzer<'_> {
                 sink.push(line);
             }
         }
-        self.instantiated(
-            F,
-            c,
-            expected_ok,
-            sink,
-            callback_kind == 0,
-            name_c,
-            logging_on,
-        )?;
+        let captured = callback_kind == 0;
+        self.instantiated(F, c, expected_ok, sink, captured, name_c, logging_on)?;
         Ok(F)
     }
 
@@ -230,15 +236,12 @@ impl Fuzzer<'_> {
         };
         let target = self.pick_target();
         let null = self.odd(0.05) && target != Target::OtherKind;
-        self.describe(format!(
-            "{function}({target:?}{})",
-            if null { ", NULL" } else { "" }
-        ));
+        self.describe(format!("{function}({target:?}{})", noted(null, ", NULL")));
         let p = self
             .by_target_or_state(Call::VectorLength, target)
             .unwrap_or_else(|| if null { error("is NULL") } else { ok() });
         let mut n = usize::MAX;
-        let pointer = if null { ptr::null_mut() } else { &raw mut n };
+        let pointer = nulled(null, &raw mut n);
         let (b, c) = (&self.fmu.binding, self.instance(target));
         // SAFETY: the instance as picked; a pointer to a local or NULL.
         let raw = unsafe {
@@ -271,20 +274,11 @@ impl Fuzzer<'_> {
         } else {
             start - 1.0
         };
-        self.describe(format!(
-            "{F}({target:?}, start={start}, stopDefined={stop_defined}, stop={stop})"
-        ));
-        let stop_time = stop_defined.then_some(stop);
-        let p = self
-            .by_target_or_state(Call::SetupExperiment, target)
-            .unwrap_or_else(|| {
-                if !start.is_finite() {
-                    error("startTime")
-                } else if stop_time.is_some_and(|s| s < start) {
-                    error("stopTime")
-                } else {
-                    ok()
-                }
+        // FMI 2.0 refuses only a stop before the start.
+        let experiment = (start, stop_defined, stop);
+        let p =
+            self.predict_experiment(F, Call::SetupExperiment, target, experiment, |s, start| {
+                s >= start || s.is_nan()
             });
         // SAFETY: the instance as picked; plain values.
         let raw = unsafe {
@@ -301,7 +295,7 @@ impl Fuzzer<'_> {
             && let Some(live) = self.live(target)
         {
             live.snap.time = start;
-            live.snap.stop_time = stop_time;
+            live.snap.stop_time = stop_defined.then_some(stop);
         }
         Ok(F)
     }
@@ -437,7 +431,7 @@ impl Fuzzer<'_> {
         } else {
             let me = self.fmu.fmi2.library.me.expect("ME functions");
             // SAFETY: the instance as picked; a local EventInfo or NULL.
-            unsafe { (me.new_discrete_states)(c, if null { ptr::null_mut() } else { &mut info }) }
+            unsafe { (me.new_discrete_states)(c, nulled(null, &mut info)) }
         };
         if self.check(function, target, raw, &p)? == Status::Ok
             && let Some(live) = self.live(target)
@@ -459,16 +453,13 @@ impl Fuzzer<'_> {
         let f = self.named("fmi2CompletedIntegratorStep", "fmi3CompletedIntegratorStep");
         let target = self.pick_target();
         let null = self.odd(0.05) && target != Target::OtherKind;
-        self.describe(format!(
-            "{f}({target:?}{})",
-            if null { ", a flag NULL" } else { "" }
-        ));
+        self.describe(format!("{f}({target:?}{})", noted(null, ", a flag NULL")));
         let p = self.null_first(target, null, "is NULL", Call::CompletedIntegratorStep);
         let (mut enter, mut terminate) = (7, 7);
         let c = self.instance(target);
         let raw = if self.interface.is_fmi3() {
             let (mut e, mut t) = (7u8, 7u8);
-            let e_pointer: *mut u8 = if null { ptr::null_mut() } else { &raw mut e };
+            let e_pointer: *mut u8 = nulled(null, &raw mut e);
             // SAFETY: the instance as picked; local bytes (never read as Rust bools) or NULL.
             let raw = unsafe {
                 self.fmu.binding.fmi3CompletedIntegratorStep(
@@ -487,7 +478,7 @@ impl Fuzzer<'_> {
                 (me.completed_integrator_step)(
                     c,
                     FMI2_TRUE,
-                    if null { ptr::null_mut() } else { &mut enter },
+                    nulled(null, &mut enter),
                     &mut terminate,
                 )
             }
@@ -586,7 +577,7 @@ impl Fuzzer<'_> {
         self.describe(format!(
             "{f}({target:?}, nx={} of {nx_model}{}{})",
             x.len(),
-            if null { ", x NULL" } else { "" },
+            noted(null, ", x NULL"),
             if known.is_none() {
                 ", ones: refused by state"
             } else {
@@ -605,10 +596,7 @@ impl Fuzzer<'_> {
             ok()
         };
         let me = self.fmu.fmi2.library.me.expect("ME functions");
-        let (c, pointer) = (
-            self.instance(target),
-            if null { ptr::null() } else { x.as_ptr() },
-        );
+        let (c, pointer) = (self.instance(target), nulled_const(null, x.as_ptr()));
         // SAFETY: the instance as picked; `x.len()` values or NULL.
         let raw = unsafe {
             if self.interface.is_fmi3() {
@@ -631,47 +619,23 @@ impl Fuzzer<'_> {
     fn vector(&mut self, vector: Vector) -> Result<&'static str, String> {
         let description = &self.fmu.fmi2.description;
         let fmi3 = self.interface.is_fmi3();
-        let (function, argument, expected, call) = match vector {
-            Vector::Derivatives => (
-                if fmi3 {
-                    "fmi3GetContinuousStateDerivatives"
-                } else {
-                    "fmi2GetDerivatives"
-                },
-                "nx = ",
-                description.states.len(),
-                Call::GetOdeVector,
-            ),
-            Vector::EventIndicators => (
-                if fmi3 {
-                    "fmi3GetEventIndicators"
-                } else {
-                    "fmi2GetEventIndicators"
-                },
-                "ni = ",
-                description.event_indicators,
-                Call::GetOdeVector,
-            ),
-            Vector::States => (
-                if fmi3 {
-                    "fmi3GetContinuousStates"
-                } else {
-                    "fmi2GetContinuousStates"
-                },
-                "nx = ",
-                description.states.len(),
-                Call::GetOdeVector,
-            ),
-            Vector::Nominals => (
-                if fmi3 {
-                    "fmi3GetNominalsOfContinuousStates"
-                } else {
-                    "fmi2GetNominalsOfContinuousStates"
-                },
-                "nx = ",
-                description.states.len(),
-                Call::GetNominals,
-            ),
+        let function = match (vector, fmi3) {
+            (Vector::Derivatives, false) => "fmi2GetDerivatives",
+            (Vector::Derivatives, true) => "fmi3GetContinuousStateDerivatives",
+            (Vector::EventIndicators, false) => "fmi2GetEventIndicators",
+            (Vector::EventIndicators, true) => "fmi3GetEventIndicators",
+            (Vector::States, false) => "fmi2GetContinuousStates",
+            (Vector::States, true) => "fmi3GetContinuousStates",
+            (Vector::Nominals, false) => "fmi2GetNominalsOfContinuousStates",
+            (Vector::Nominals, true) => "fmi3GetNominalsOfContinuousStates",
+        };
+        let (argument, expected) = match vector {
+            Vector::EventIndicators => ("ni = ", description.event_indicators),
+            _ => ("nx = ", description.states.len()),
+        };
+        let call = match vector {
+            Vector::Nominals => Call::GetNominals,
+            _ => Call::GetOdeVector,
         };
         let target = self.pick_target();
         let n = match self.choose(&[88, 6, 6]) {
@@ -682,7 +646,7 @@ impl Fuzzer<'_> {
         let null = self.odd(0.04) && target != Target::OtherKind;
         self.describe(format!(
             "{function}({target:?}, n={n} of {expected}{})",
-            if null { ", NULL" } else { "" }
+            noted(null, ", NULL")
         ));
         let wild = self.snap(target).is_some_and(|s| s.wild);
         let p = if self.snap(target).is_some() && null && n > 0 {
@@ -705,11 +669,7 @@ impl Fuzzer<'_> {
             Vector::Nominals => me.get_nominals_of_continuous_states,
         };
         let c = self.instance(target);
-        let pointer = if null {
-            ptr::null_mut()
-        } else {
-            values.as_mut_ptr()
-        };
+        let pointer = nulled(null, values.as_mut_ptr());
         let b = &self.fmu.binding;
         // SAFETY: the instance as picked; `n` writable values or NULL.
         let raw = unsafe {
@@ -769,11 +729,7 @@ impl Fuzzer<'_> {
         if derivatives.is_empty() {
             reason = Some("");
         }
-        let null = if self.odd(0.04) && target != Target::OtherKind {
-            1 + self.rng.below(4)
-        } else {
-            0
-        };
+        let null = self.null_argument_of_four(target);
         self.describe(format!(
             "{F}({target:?}, unknowns {unknowns:?}, knowns {knowns:?}, seed {seed:?}, NULL #{null})"
         ));
@@ -790,32 +746,15 @@ impl Fuzzer<'_> {
                 None => ok(),
             }
         };
-        let mut sensitivity = vec![f64::NAN; unknowns.len()];
-        let n = |k: usize, p: *const u32| if null == k { ptr::null() } else { p };
-        // SAFETY: the instance as picked; arrays of the lengths passed, or NULL.
-        let raw = unsafe {
-            (self.fmu.fmi2.library.f.get_directional_derivative)(
-                self.instance(target),
-                n(1, unknowns.as_ptr()),
-                unknowns.len(),
-                n(2, knowns.as_ptr()),
-                knowns.len(),
-                if null == 3 {
-                    ptr::null()
-                } else {
-                    seed.as_ptr()
-                },
-                if null == 4 {
-                    ptr::null_mut()
-                } else {
-                    sensitivity.as_mut_ptr()
-                },
-            )
+        let arguments = DirectionalDerivative {
+            n_seed: knowns.len(),
+            n_sensitivity: unknowns.len(),
+            unknowns: &unknowns,
+            knowns: &knowns,
+            seed: &seed,
+            null,
         };
-        if self.check(F, target, raw, &p)? == Status::Ok && self.snap(target).is_some() {
-            self.check_finite(F, &sensitivity)?;
-        }
-        Ok(F)
+        self.directional_derivative_call(F, target, &p, &arguments)
     }
 
     /// fmi3GetDirectionalDerivative: derivatives with respect to states, as FMI 3.0 arrays.
@@ -868,11 +807,7 @@ impl Fuzzer<'_> {
             }
             _ => {}
         }
-        let null = if self.odd(0.04) && target != Target::OtherKind {
-            1 + self.rng.below(4)
-        } else {
-            0
-        };
+        let null = self.null_argument_of_four(target);
         self.describe(format!("{F}({target:?}, unknowns {unknowns:?}, knowns {knowns:?}, nSeed {n_seed}, NULL #{null})"));
         let wild = self.snap(target).is_some_and(|s| s.wild);
         // The export layer's order: the state; the unknowns (NULL, references), the knowns
@@ -890,35 +825,63 @@ impl Fuzzer<'_> {
                 _ if wild => one_of(&[Status::Ok, Status::Error]),
                 _ => ok(),
             });
-        let mut sensitivity = vec![f64::NAN; n_sensitivity];
-        let n = |k: usize, p: *const u32| if null == k { ptr::null() } else { p };
-        // SAFETY: the instance as picked; arrays at least as long as the lengths passed
-        // (`seed` has one spare), or NULL.
-        let raw = unsafe {
-            self.fmu.binding.fmi3GetDirectionalDerivative(
-                self.instance(target),
-                n(1, unknowns.as_ptr()),
-                unknowns.len(),
-                n(2, knowns.as_ptr()),
-                knowns.len(),
-                if null == 3 {
-                    ptr::null()
-                } else {
-                    seed.as_ptr()
-                },
-                n_seed,
-                if null == 4 {
-                    ptr::null_mut()
-                } else {
-                    sensitivity.as_mut_ptr()
-                },
-                n_sensitivity,
-            )
-        } as c_int;
-        if self.check(F, target, raw, &p)? == Status::Ok && self.snap(target).is_some() {
-            self.check_finite(F, &sensitivity)?;
+        let arguments = DirectionalDerivative {
+            unknowns: &unknowns,
+            knowns: &knowns,
+            seed: &seed,
+            n_seed,
+            n_sensitivity,
+            null,
+        };
+        self.directional_derivative_call(F, target, &p, &arguments)
+    }
+
+    /// 0 (no NULL argument) mostly, else which of four array arguments is NULL.
+    fn null_argument_of_four(&mut self, target: Target) -> usize {
+        if self.odd(0.04) && target != Target::OtherKind {
+            1 + self.rng.below(4)
+        } else {
+            0
         }
-        Ok(F)
+    }
+
+    /// fmi2GetDirectionalDerivative or fmi3GetDirectionalDerivative (FMI 3.0 counts the seed
+    /// and sensitivity values) with `arguments`, and its check.
+    fn directional_derivative_call(
+        &mut self,
+        function: &'static str,
+        target: Target,
+        p: &Prediction,
+        arguments: &DirectionalDerivative,
+    ) -> Result<&'static str, String> {
+        let a = arguments;
+        let mut sensitivity = vec![f64::NAN; a.n_sensitivity];
+        let c = self.instance(target);
+        // The C argument names: vUnknown, nUnknown, vKnown, nKnown, seed, sensitivity.
+        let (v_unknown, n_unknown) = (
+            nulled_const(a.null == 1, a.unknowns.as_ptr()),
+            a.unknowns.len(),
+        );
+        let (v_known, n_known) = (nulled_const(a.null == 2, a.knowns.as_ptr()), a.knowns.len());
+        let seed = nulled_const(a.null == 3, a.seed.as_ptr());
+        let out = nulled(a.null == 4, sensitivity.as_mut_ptr());
+        let (n_seed, n_out) = (a.n_seed, a.n_sensitivity);
+        // SAFETY: the instance as picked; arrays at least as long as the lengths passed
+        // (FMI 3.0's `seed` has one spare), or NULL.
+        let raw = self.call_either(
+            |b| unsafe {
+                b.fmi3GetDirectionalDerivative(
+                    c, v_unknown, n_unknown, v_known, n_known, seed, n_seed, out, n_out,
+                )
+            },
+            |f| unsafe {
+                (f.get_directional_derivative)(c, v_unknown, n_unknown, v_known, n_known, seed, out)
+            },
+        );
+        if self.check(function, target, raw, p)? == Status::Ok && self.snap(target).is_some() {
+            self.check_finite(function, &sensitivity)?;
+        }
+        Ok(function)
     }
 
     fn do_step_me(&mut self) -> Result<&'static str, String> {
@@ -969,14 +932,8 @@ impl Fuzzer<'_> {
             });
         let mut values = vec![f64::NAN; vrs.len()];
         // SAFETY: the instance as picked; `vrs.len()` entries behind both arrays.
-        let raw = unsafe {
-            (self.fmu.fmi2.library.f.get_real)(
-                self.instance(target),
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_mut_ptr(),
-            )
-        };
+        let (f, c) = (&self.fmu.fmi2.library.f, self.instance(target));
+        let raw = unsafe { (f.get_real)(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         if self.check(F, target, raw, &p)? == Status::Ok && self.snap(target).is_some() {
             self.check_finite(F, &values)?;
         }
@@ -1011,14 +968,8 @@ impl Fuzzer<'_> {
             .by_target_or_state(Call::SetValues, target)
             .unwrap_or_else(|| one_of(&[Status::Ok, Status::Warning, Status::Error]));
         // SAFETY: the instance as picked; `vrs.len()` entries behind both arrays.
-        let raw = unsafe {
-            (self.fmu.fmi2.library.f.set_real)(
-                self.instance(target),
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-            )
-        };
+        let (f, c) = (&self.fmu.fmi2.library.f, self.instance(target));
+        let raw = unsafe { (f.set_real)(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.check(F, target, raw, &p)?;
         Ok(F)
     }
