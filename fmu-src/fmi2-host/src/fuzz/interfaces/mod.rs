@@ -15,6 +15,7 @@
 //! Model Exchange calls of both versions in `model_exchange.rs`.
 
 mod fmi3;
+mod fmu_state;
 mod model_exchange;
 
 use std::collections::{BTreeMap, VecDeque};
