@@ -12,14 +12,14 @@ use fmi2_export::fmi3::exports as x;
 use fmi2_export::fmi3::ffi::{FMI3_FALSE, FMI3_TRUE, FmuState, Instance, Status};
 
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
-mod common;
+pub mod common; // shared by the test binaries, each using part of it
 
 const OK: Status = 0;
 const WARNING: Status = 1;
 const DISCARD: Status = 2;
 const ERROR: Status = 3;
 
-mod decay;
+pub mod decay; // likewise
 use decay::Decay;
 use decay::fmi3::{MODE, P, STOPPED, U, X, Y};
 

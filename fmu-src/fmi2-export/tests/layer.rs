@@ -10,9 +10,9 @@ use fmi2_export::state::{self, Phase, Snapshot};
 use fmi2_export::{Fmu, Model};
 
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
-mod common;
+pub mod common; // shared by the test binaries, each using part of it
 
-mod decay;
+pub mod decay; // likewise
 use decay::Decay;
 use decay::fmi2::{MODE, P, STOPPED, U, X as X1, Y};
 

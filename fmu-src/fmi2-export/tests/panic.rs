@@ -9,7 +9,7 @@ use fmi2_export::ffi::{FMI2_CO_SIMULATION, Status};
 use fmi2_export::{exports, exports::StaticFmu};
 
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
-mod common;
+pub mod common; // shared by the test binaries, each using part of it
 
 static FMU: StaticFmu<Panicking> = StaticFmu::new();
 

@@ -51,7 +51,6 @@ pub fn recorder() -> CallbackLogger {
 }
 
 /// FMI 2.0 callbacks that record into `lines`, which must outlive the instance.
-#[allow(dead_code)] // not every test binary instantiates through FMI 2.0
 pub fn callbacks(lines: &Lines) -> CallbackFunctions {
     CallbackFunctions {
         logger: recorder(),

@@ -12,11 +12,9 @@ use serde::{Deserialize, Serialize};
 /// from 1 (0 is `time`). `decay::fmi2::P`, `decay::fmi3::P`, ...
 macro_rules! value_references {
     ($($name:ident: $fmi2:literal, $fmi3:literal;)*) => {
-        #[allow(dead_code)] // each test binary uses one front end
         pub mod fmi2 {
             $(pub const $name: u32 = $fmi2;)*
         }
-        #[allow(dead_code)]
         pub mod fmi3 {
             $(pub const $name: u32 = $fmi3;)*
         }
