@@ -32,7 +32,7 @@ step "build the FMUs (dist/) and the no-work fixtures (target/bench/fmus/)"
 fixtures=(no-work-quadrotor-tool-fmu no-work-tool-tip-tracker-fmu no-work-tool-rotator-fmu
           no-work-tool-tip-trajectory-fmu no-work-worksite-fmu)
 # The fixtures are linked as the shipped FMUs are (build-fmus.sh: cargo zigbuild, glibc 2.17),
-# into the same directory, where the driver (fmi2_host::fmu::library_dir) loads both from.
+# into the same directory, where the driver (fmu_host::fmu::library_dir) loads both from.
 shipped=$target/x86_64-unknown-linux-gnu/release
 cargo build --release --locked -p quadtool-bench >&2
 PATH="$PWD/.venv/bin:$PATH" cargo zigbuild --release --locked --target x86_64-unknown-linux-gnu.2.17 \

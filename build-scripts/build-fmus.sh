@@ -6,7 +6,7 @@
 # The shared objects are linked against the glibc 2.17 symbol floor (manylinux2014: RHEL/
 # CentOS 7, Ubuntu 14.04 and later) with cargo-zigbuild, zig as the linker; both are pinned
 # in requirements.txt and come from the project venv (./build-scripts/python-env.sh). They
-# land in target/x86_64-unknown-linux-gnu/release/, where fmi2-host's tests load them.
+# land in target/x86_64-unknown-linux-gnu/release/, where fmu-host's tests load them.
 # ./build-scripts/check-glibc-floor.sh checks the result.
 set -euo pipefail
 cd "$(dirname "$0")/.."

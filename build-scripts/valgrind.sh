@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the FMI-level tests of fmi2-host (tests/*.rs: the misuse matrix with its FMI 3.0 CS
+# Runs the FMI-level tests of fmu-host (tests/*.rs: the misuse matrix with its FMI 3.0 CS
 # and FMI 2.0 ME rows, the short fuzz runs of FMI 2.0 CS, FMI 3.0 CS, FMI 2.0 and 3.0 ME,
 # 10^4 instantiate/free cycles per FMU, full simulations, threads, several binaries loaded
 # together, rollback, determinism, regressions) under valgrind memcheck, with the FMUs'
@@ -22,7 +22,7 @@ if ! command -v valgrind >/dev/null; then
     echo "valgrind.sh: valgrind is not installed (apt-get install -y valgrind)" >&2
     exit 2
 fi
-# The shipped binaries, where build-fmus.sh puts them (fmi2_host::fmu::library_dir).
+# The shipped binaries, where build-fmus.sh puts them (fmu_host::fmu::library_dir).
 shipped=${CARGO_TARGET_DIR:-target}/x86_64-unknown-linux-gnu/release
 for id in QuadrotorTool ToolTipTracker ToolRotator ToolTipTrajectory Worksite; do
     if [[ ! -f "$shipped/lib$id.so" ]]; then
@@ -31,9 +31,9 @@ for id in QuadrotorTool ToolTipTracker ToolRotator ToolTipTrajectory Worksite; d
     fi
 done
 
-# The test executables, built as `cargo test -p fmi2-host --release` builds them.
+# The test executables, built as `cargo test -p fmu-host --release` builds them.
 mapfile -t tests < <(
-    cargo test -p fmi2-host --release --locked --no-run --message-format=json 2>/dev/null |
+    cargo test -p fmu-host --release --locked --no-run --message-format=json 2>/dev/null |
         python3 -c '
 import json, sys
 for line in sys.stdin:
@@ -46,7 +46,7 @@ for line in sys.stdin:
 '
 )
 if [[ ${#tests[@]} -lt 10 ]]; then
-    echo "valgrind.sh: expected the fmi2-host test executables, found: ${tests[*]:-none}" >&2
+    echo "valgrind.sh: expected the fmu-host test executables, found: ${tests[*]:-none}" >&2
     exit 2
 fi
 

@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="RotorMixer"
-  guid="{c26c6afe-dfdc-f57b-0db8-fb172343ea86}"
+  guid="{013eb49f-eb7c-87a8-0442-7990f1894981}"
   description="Rotor mixer (beyond the paper): four rotors in an X layout with thrust limits and a first-order motor lag, between controller and plant"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">

@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolTipTracker"
-  guid="{c58c3e00-9d83-cecc-ada6-c585962bbd37}"
+  guid="{a31b41c8-d798-49d7-1011-c5161b1e5e58}"
   description="Tool-tip trajectory tracking law of Lee &amp; Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">

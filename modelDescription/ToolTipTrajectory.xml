@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolTipTrajectory"
-  guid="{345ce6b4-c004-4178-2a9f-5d686c20582d}"
+  guid="{d5fbc5ad-ff48-7943-f1f2-167f8677ea32}"
   description="Desired tool-tip trajectory: saddle (Fig. 5), hold, or minimum-jerk approach; analytic derivatives"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">

@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Worksite"
-  guid="{fdb97fdf-d26d-b456-05e8-c0212deb3875}"
+  guid="{6b6fc4c2-b71b-0741-9c25-3a200a28a7be}"
   description="Worksite contact of Lee &amp; Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">

@@ -211,9 +211,9 @@ METHOD = """
   of the median). Ratios are ratios of medians measured in the same run, their spread from the
   extremes.
 - Native figures: `fmu-src/benches/src/bin/quadtool-bench/` (one module per section) loads the
-  built `.so` files with `dlopen` through `fmu-src/fmi2-host` and calls the raw C function
+  built `.so` files with `dlopen` through `fmu-src/fmu-host` and calls the raw C function
   pointers with preallocated arrays; the tracking scenario runs on the host's closed-loop master
-  (`fmi2_host::sim::Loop`, which allocates nothing per step). A run is a batch of calls of about 20 ms; 15 runs per figure.
+  (`fmu_host::sim::Loop`, which allocates nothing per step). A run is a batch of calls of about 20 ms; 15 runs per figure.
 - No-work fixtures (`fmu-src/bench-fixtures`): each FMU's own variable table (same value
   references, names, attributes and accessor functions) exported by the same layer under the
   model identifier `NoWork<Id>`, with `exit_initialization_mode`, `calculate_values` and

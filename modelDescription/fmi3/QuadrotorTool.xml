@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="QuadrotorTool"
-  instantiationToken="{2637d0e8-ad1e-349f-41ca-19d92e86faf8}"
+  instantiationToken="{46af989b-fc12-6b48-1b52-b12fba58cb03}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured">
   <ModelExchange

@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="RotorMixer"
-  instantiationToken="{7b14fff9-5492-550d-c9db-138a079b461a}"
+  instantiationToken="{2331b3cb-c63b-abcc-cf8e-6dae2129eacb}"
   description="Rotor mixer (beyond the paper): four rotors in an X layout with thrust limits and a first-order motor lag, between controller and plant"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured">
   <CoSimulation

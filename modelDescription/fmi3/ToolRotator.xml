@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ToolRotator"
-  instantiationToken="{7705f346-6f51-903e-4c2d-405907688c4d}"
+  instantiationToken="{8e0fce61-802a-3021-7f6e-7bff1856a6d6}"
   description="Tool-rotation laws of Lee &amp; Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured">
   <CoSimulation

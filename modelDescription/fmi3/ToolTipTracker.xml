@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ToolTipTracker"
-  instantiationToken="{472c3d13-e2f6-4d65-c944-2b9a9d463b30}"
+  instantiationToken="{ab240ca7-852c-2784-7e63-974b9f50882d}"
   description="Tool-tip trajectory tracking law of Lee &amp; Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured">
   <CoSimulation

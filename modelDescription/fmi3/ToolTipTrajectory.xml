@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ToolTipTrajectory"
-  instantiationToken="{cce5ac30-38cd-63dd-38a1-aaa0f4e8bbc0}"
+  instantiationToken="{974289e2-7a5f-a642-e5e5-9e3464896173}"
   description="Desired tool-tip trajectory: saddle (Fig. 5), hold, or minimum-jerk approach; analytic derivatives"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured">
   <CoSimulation

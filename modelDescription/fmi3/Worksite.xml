@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="Worksite"
-  instantiationToken="{35fc3622-58cc-73bb-46f4-681978122612}"
+  instantiationToken="{d08b28ed-1bfb-d38a-552a-bd411281fee7}"
   description="Worksite contact of Lee &amp; Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured">
   <CoSimulation

@@ -5,15 +5,15 @@
 //! real table's entries, with the real accessor functions, so value references, names,
 //! attributes and the cost of every get and set are the real ones) and a [`Model`] impl whose
 //! `exit_initialization_mode`, `calculate_values` and `do_step` do nothing. Exported by the
-//! same layer (`fmi2_export::export_fmu!`) under another model identifier (`NoWork<Id>`), a
+//! same layer (`fmu_export::export_fmi2!`) under another model identifier (`NoWork<Id>`), a
 //! fixture's `fmi2DoStep`/`fmi2GetReal`/`fmi2SetReal` cost only the export layer's work: the
 //! floor against which the benchmarks put each FMU's cost.
 //!
 //! The fixtures are benchmark-only: `build-scripts/bench.sh` packages them into
 //! `target/bench/fmus/`, never into `dist/`.
 
-use fmi2_export::variables::{Access, Causality, Initial, Variability, Variable};
-use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, VariableTable};
+use fmu_export::variables::{Access, Causality, Initial, Variability, Variable};
+use fmu_export::{Declaration, Dependencies, Model, ModelInfo, VariableTable};
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;
 use quadtool_fmus::tracker::ToolTipTracker;
@@ -284,7 +284,7 @@ macro_rules! fixtures {
             fn xml<M: Model>() -> (&'static str, String) {
                 (
                     M::INFO.model_identifier,
-                    fmi2_export::Fmu::<M>::new().description.xml,
+                    fmu_export::Fmu::<M>::new().description.xml,
                 )
             }
             vec![$(xml::<$fixture>()),+]
@@ -335,8 +335,8 @@ mod tests {
     }
 
     fn same_interface<F: Fixture>() {
-        let fixture = fmi2_export::Fmu::<F>::new();
-        let real = fmi2_export::Fmu::<F::Real>::new();
+        let fixture = fmu_export::Fmu::<F>::new();
+        let real = fmu_export::Fmu::<F::Real>::new();
         assert_eq!(
             interface(&fixture.description.xml),
             interface(&real.description.xml),
@@ -364,9 +364,9 @@ mod tests {
     #[test]
     fn the_accessors_are_the_real_ones() {
         // Reading a fixture reads the wrapped real model: the start values agree.
-        let fixture = fmi2_export::Fmu::<NoWorkQuadrotorTool>::new();
+        let fixture = fmu_export::Fmu::<NoWorkQuadrotorTool>::new();
         let model = NoWorkQuadrotorTool::new();
-        let real = fmi2_export::Fmu::<QuadrotorTool>::new();
+        let real = fmu_export::Fmu::<QuadrotorTool>::new();
         for variable in fixture.table.variables() {
             if let Access::Real { get, .. } = variable.access {
                 let vr = real

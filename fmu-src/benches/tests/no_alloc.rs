@@ -1,6 +1,6 @@
 //! `fmi2DoStep`, `fmi2GetReal` and `fmi2SetReal` do not allocate.
 //!
-//! The export layer's C functions (`fmi2_export::exports`, what `export_fmu!` exports) are
+//! The export layer's C functions (`fmu_export::exports`, what `export_fmi2!` exports) are
 //! called directly on each of the five models, linked into this test binary, whose global
 //! allocator counts the allocations of the calling thread. After initialization and one
 //! warm-up step, a thousand communication steps of "set the inputs, step, read the outputs"
@@ -11,9 +11,9 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::ffi::{CString, c_char};
 
-use fmi2_export::Model;
-use fmi2_export::exports::{self, StaticFmu};
-use fmi2_export::ffi::{
+use fmu_export::Model;
+use fmu_export::exports::{self, StaticFmu};
+use fmu_export::ffi::{
     CallbackFunctions, CallbackLogger, Component, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE, Status,
 };
 use quadtool_fmus::plant::QuadrotorTool;
@@ -64,11 +64,11 @@ fn allocations() -> usize {
 struct Driven<M: Model> {
     fmu: &'static StaticFmu<M>,
     c: Component,
-    _sink: Box<fmi2_host::LogSink>,
+    _sink: Box<fmu_host::LogSink>,
 }
 
 fn logger() -> CallbackLogger {
-    // SAFETY: fmi2-host's C logger has the FMI logger's C signature; the status argument is
+    // SAFETY: fmu-host's C logger has the FMI logger's C signature; the status argument is
     // a C `int` there and the layer's `#[repr(C)]` `Status` enum here, passed the same way.
     Some(unsafe {
         std::mem::transmute::<
@@ -88,13 +88,13 @@ fn logger() -> CallbackLogger {
                 *const c_char,
                 ...
             ),
-        >(fmi2_host::ffi::fmi2_host_logger)
+        >(fmu_host::ffi::fmu_host_logger)
     })
 }
 
 impl<M: Model> Driven<M> {
     fn new(fmu: &'static StaticFmu<M>, reals: &[(&str, f64)]) -> Self {
-        let sink = fmi2_host::LogSink::new();
+        let sink = fmu_host::LogSink::new();
         let callbacks = CallbackFunctions {
             logger: logger(),
             allocate_memory: None,

@@ -1,9 +1,9 @@
 //! The export layer's C ABI proven against the official FMI 2.0 headers, as `fmi-sys`'s
 //! bindgen translates them (`fmi2Functions.h`, `fmi2FunctionTypes.h`, `fmi2TypesPlatform.h`).
 //!
-//! The proof is the compilation of this file: `export_fmu!` instantiates the 44 functions
+//! The proof is the compilation of this file: `export_fmi2!` instantiates the 44 functions
 //! here for the plant, exactly as in the shipped `QuadrotorTool` cdylib, and each one must
-//! coerce to the header's `fmi2…TYPE`; every typedef of `fmi2_export::ffi` must be the
+//! coerce to the header's `fmi2…TYPE`; every typedef of `fmu_export::ffi` must be the
 //! header's type; the callback struct must have the header's fields, size, alignment and
 //! offsets; the status and kind enums the header's values. The `const` items fail the build
 //! on any difference. The macro is instantiated in this test binary, never in a shipped
@@ -14,9 +14,9 @@ use std::ffi::{CStr, c_char, c_int, c_uint, c_void};
 use std::mem::{align_of, offset_of, size_of};
 
 use fmi_sys::fmi2 as header;
-use fmi2_export::ffi;
+use fmu_export::ffi;
 
-fmi2_export::export_fmu!(quadtool_fmus::plant::QuadrotorTool);
+fmu_export::export_fmi2!(quadtool_fmus::plant::QuadrotorTool);
 
 /// `Self` is passed, returned and stored exactly like the header's `H`.
 trait SameAbi<H> {}
@@ -257,9 +257,9 @@ const _: () = {
 #[test]
 fn the_proven_exports_are_the_44_fmi2_functions_the_fmus_ship() {
     // The nm test of tests/fmi_import.rs checks each dist/*.fmu against the same list.
-    let expected: Vec<&str> = fmi2_host::library::FUNCTION_NAMES
+    let expected: Vec<&str> = fmu_host::library::FUNCTION_NAMES
         .into_iter()
-        .chain(fmi2_host::library::MODEL_EXCHANGE_FUNCTION_NAMES)
+        .chain(fmu_host::library::MODEL_EXCHANGE_FUNCTION_NAMES)
         .collect();
     assert_eq!(PROVEN_EXPORTS, expected);
 }
@@ -283,9 +283,9 @@ fn types_platform_and_version_are_the_header_macros() {
 // ----- FMI 3.0: the same binary's fmi3 functions against fmi-sys's bindgen of fmi3Functions.h
 
 use fmi_sys::fmi3 as header3;
-use fmi2_export::fmi3::ffi as ffi3;
+use fmu_export::fmi3::ffi as ffi3;
 
-fmi2_export::export_fmi3!(quadtool_fmus::plant::QuadrotorTool);
+fmu_export::export_fmi3!(quadtool_fmus::plant::QuadrotorTool);
 
 // fmi3Int8 and fmi3UInt8: one of them is `c_char`, listed above.
 #[cfg(not(any(target_arch = "aarch64", target_arch = "arm")))]

@@ -10,8 +10,8 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::{Fmi2Error, Fmi2Res};
 use fmi::traits::{FmiImport, FmiStatus};
-use fmi2_host::fmu::{BUILD_HINT, FMU_IDS, workspace_root};
-use fmi2_host::library::{FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES};
+use fmu_host::fmu::{BUILD_HINT, FMU_IDS, workspace_root};
+use fmu_host::library::{FUNCTION_NAMES, MODEL_EXCHANGE_FUNCTION_NAMES};
 
 /// Every function of `fmi3Functions.h`: the same binary also exports the FMI 3.0 front end
 /// (`export_fmi3!`), which FMI 3.0 importers resolve in full.

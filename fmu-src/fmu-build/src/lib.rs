@@ -7,8 +7,8 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use fmi2_export::variables::Variable;
-use fmi2_export::{Fmu, Model};
+use fmu_export::variables::Variable;
+use fmu_export::{Fmu, Model};
 use zip::write::SimpleFileOptions;
 
 /// One FMU of the workspace, type-erased for the packager.
@@ -32,7 +32,7 @@ pub fn entry<M: Model>() -> Entry {
 }
 
 fn escape(text: &str) -> String {
-    fmi2_export::model_description::escape(text)
+    fmu_export::model_description::escape(text)
 }
 
 fn variable_row<M: Model>(vr: usize, variable: &Variable<M>, defaults: &M) -> String {
@@ -90,7 +90,7 @@ value reference given in the modelDescription, and value reference 0 is <code>ti
         },
         guid = fmu.description.guid,
         token = fmu.fmi3.token,
-        tool = fmi2_export::model_description::GENERATION_TOOL,
+        tool = fmu_export::model_description::GENERATION_TOOL,
         body = info.documentation_html,
     )
 }

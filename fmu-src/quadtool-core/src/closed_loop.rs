@@ -1,7 +1,7 @@
 //! The paper's closed loops (DESIGN, "The paper's scenarios") over the model core, stepped as a
 //! co-simulation master steps the FMUs. At each communication point `t` the models' outputs are
 //! passed along the loop in order (plant → worksite and trajectory → law → plant), so a law's
-//! direct feedthrough sees the plant's state at `t`, as in fmi2-host's Gauss-Seidel exchange;
+//! direct feedthrough sees the plant's state at `t`, as in fmu-host's Gauss-Seidel exchange;
 //! then the plant and the laws step over `[t, t + h]` with their inputs held.
 //!
 //! Two loops: [`TrackingLoop`] (plant, `ToolTipTracker`, `ToolTipTrajectory`; Fig. 5) and

@@ -18,10 +18,10 @@ pub const STATE_COUNT: usize = 13;
 pub type OdeState = [f64; STATE_COUNT];
 
 /// Where each field starts in an [`OdeState`].
-const POSITION: usize = 0;
-const VELOCITY: usize = 3;
-const ATTITUDE: usize = 6;
-const ANGULAR_VELOCITY: usize = 10;
+pub const POSITION: usize = 0;
+pub const VELOCITY: usize = 3;
+pub const ATTITUDE: usize = 6;
+pub const ANGULAR_VELOCITY: usize = 10;
 
 fn vector(x: &OdeState, start: usize) -> Vector3<f64> {
     Vector3::new(x[start], x[start + 1], x[start + 2])
@@ -101,7 +101,8 @@ pub fn derivatives(p: &PlantParameters, u: &PlantInputs, x: &OdeState) -> OdeSta
 }
 
 /// Typical magnitudes of the states, for a solver's error weights: 1 m, 1 m/s, a unit
-/// quaternion, and `w` up to the escape limit.
+/// quaternion, and for `w` a tenth of the escape limit (at least 0.1 rad/s): the rates a
+/// run reaches long before it escapes.
 pub fn nominals(p: &PlantParameters) -> OdeState {
     let mut out = [1.0; STATE_COUNT];
     out[ANGULAR_VELOCITY..].fill(p.max_angular_rate.max(1.0) / 10.0);

@@ -1,7 +1,7 @@
 //! Declarations shared by several FMUs, so that one signal has one name, unit and
 //! description everywhere.
 
-use fmi2_export::{Declaration, Shape};
+use fmu_export::{Declaration, Shape};
 use nalgebra::{Matrix3, Vector3};
 use quadtool_core::ParameterError;
 
@@ -17,22 +17,27 @@ pub const DEGREES: &str = "deg";
 /// documentation is `doc/<model identifier>.html`.
 macro_rules! model_info {
     ($model_identifier:literal, $stop_time:expr, $description:expr) => {
-        fmi2_export::ModelInfo {
+        fmu_export::ModelInfo {
             model_identifier: $model_identifier,
             description: $description,
-            default_experiment: fmi2_export::DefaultExperiment {
+            default_experiment: fmu_export::DefaultExperiment {
                 start_time: 0.0,
                 stop_time: $stop_time,
                 step_size: 1e-3,
             },
-            documentation_html: include_str!(concat!("../doc/", $model_identifier, ".html")),
+            documentation_html: include_str!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/doc/",
+                $model_identifier,
+                ".html"
+            )),
         }
     };
 }
 
 /// `model` with its calculated values brought up to date at t = 0 (what `Model::new`
 /// returns).
-pub fn calculated<M: fmi2_export::Model>(mut model: M) -> M {
+pub fn calculated<M: fmu_export::Model>(mut model: M) -> M {
     model.calculate_values(0.0).expect("the defaults are valid");
     model
 }
@@ -163,7 +168,7 @@ signals! {
 /// `$($field).+` of `$model` (`f64`, `Vector3` or `Matrix3`); the caller gives it a causality.
 macro_rules! field {
     ($model:ty, $name:ident $([$shape:expr])?, $($field:ident).+, $description:expr) => {
-        fmi2_export::Declaration::real(
+        fmu_export::Declaration::real(
             stringify!($name),
             $crate::common::given_or_scalar(&[$($shape)?]),
             $description,

@@ -1,13 +1,12 @@
 //! The FMI faces of the quadtool models. Each module is one FMU: a struct holding the
 //! model core's parameters, inputs and state, its variable table (names, units and
-//! descriptions of Interface v1) and the [`fmi2_export::Model`] impl that calls the core.
-//! No FMI glue lives here and no physics: those are `fmi2-export` and `quadtool-core`.
+//! descriptions) and the [`fmu_export::Model`] impl that calls the core.
+//! No FMI glue lives here and no physics: those are `fmu-export` and `quadtool-core`.
 
 #[macro_use]
 mod common;
 
 pub mod plant;
-mod plant_exchange;
 pub mod rotator;
 pub mod rotor_mixer;
 pub mod tracker;

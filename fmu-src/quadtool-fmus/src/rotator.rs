@@ -2,8 +2,8 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use fmi2_export::variables::Input;
-use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, VariableTable};
+use fmu_export::variables::Input;
+use fmu_export::{Declaration, Dependencies, Model, ModelInfo, Shape, VariableTable};
 use quadtool_core::rotator::{
     self, RotationAxis, RotatorInputs, RotatorOutputs, RotatorParameters,
 };

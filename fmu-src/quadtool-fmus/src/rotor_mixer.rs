@@ -1,8 +1,8 @@
 //! `RotorMixer` (Interface v2, beyond the paper): what four rotors in an X layout deliver of
 //! a controller's thrust and torque, between the controller and the plant.
 
-use fmi2_export::variables::Input;
-use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, StepOutcome, VariableTable};
+use fmu_export::variables::Input;
+use fmu_export::{Declaration, Dependencies, Model, ModelInfo, Shape, StepOutcome, VariableTable};
 use nalgebra::{Vector3, Vector4};
 use quadtool_core::rotor_mixer::{Allocation, MixerParameters};
 use serde::{Deserialize, Serialize};

@@ -1,7 +1,7 @@
 //! `ToolTipTracker`: the tool-tip tracking law of Sec. 4.1, (14), (8), (15).
 
-use fmi2_export::variables::Input;
-use fmi2_export::{Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
+use fmu_export::variables::Input;
+use fmu_export::{Dependencies, Model, ModelInfo, StepOutcome, VariableTable};
 use nalgebra::Vector3;
 use quadtool_core::tracker::{self, TrackerInputs, TrackerOutputs, TrackerParameters};
 use serde::{Deserialize, Serialize};

@@ -1,6 +1,6 @@
 //! `ToolTipTrajectory`: the desired tool-tip path (Fig. 5's saddle, hold, approach).
 
-use fmi2_export::{Dependencies, Model, ModelInfo, VariableTable};
+use fmu_export::{Dependencies, Model, ModelInfo, VariableTable};
 use quadtool_core::trajectory::{self, Reference, TrajectoryParameters, TrajectoryShape};
 use serde::{Deserialize, Serialize};
 

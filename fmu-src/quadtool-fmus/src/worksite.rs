@@ -1,7 +1,7 @@
 //! `Worksite`: the spring-damper contact between the tool tip and the work site (Sec. 4.2).
 
-use fmi2_export::variables::Input;
-use fmi2_export::{Dependencies, Model, ModelInfo, VariableTable};
+use fmu_export::variables::Input;
+use fmu_export::{Dependencies, Model, ModelInfo, VariableTable};
 use nalgebra::Vector3;
 use quadtool_core::plant::RotationalState;
 use quadtool_core::worksite::{self, Contact, WorksiteParameters};

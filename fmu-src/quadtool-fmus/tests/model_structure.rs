@@ -7,8 +7,8 @@
 
 use std::collections::BTreeSet;
 
-use fmi2_export::variables::{Access, Causality, Variable, VariableTable};
-use fmi2_export::{Fmu, Model};
+use fmu_export::variables::{Access, Causality, Variable, VariableTable};
+use fmu_export::{Fmu, Model};
 use nalgebra::Rotation3;
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;

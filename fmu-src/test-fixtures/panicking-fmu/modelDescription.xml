@@ -4,7 +4,7 @@
   modelName="Panicking"
   guid="{8385519e-1091-b646-d100-a4ab4f78148b}"
   description="A test fixture: fmi2DoStep panics while trigger &gt; 0"
-  generationTool="quadtool-fmu fmi2-export 0.1.0"
+  generationTool="quadtool-fmu fmu-export 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">

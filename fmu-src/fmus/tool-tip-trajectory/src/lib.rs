@@ -1,5 +1,5 @@
 //! The `ToolTipTrajectory` FMU: the FMI 2.0 and FMI 3.0 Co-Simulation functions over [`quadtool_fmus::trajectory::ToolTipTrajectory`].
 #![allow(non_snake_case)]
 
-fmi2_export::export_fmu!(quadtool_fmus::trajectory::ToolTipTrajectory);
-fmi2_export::export_fmi3!(quadtool_fmus::trajectory::ToolTipTrajectory);
+fmu_export::export_fmi2!(quadtool_fmus::trajectory::ToolTipTrajectory);
+fmu_export::export_fmi3!(quadtool_fmus::trajectory::ToolTipTrajectory);

@@ -1,13 +1,13 @@
 //! `Panicking`: a test fixture FMU, exported by the same layer as the project's FMUs and
 //! built like them (`build-scripts/build-fmus.sh`), but never packaged. Its `fmi2DoStep`
-//! panics while the input `trigger` is positive, so that `fmi2-host`'s `tests/unload.rs` can
+//! panics while the input `trigger` is positive, so that `fmu-host`'s `tests/unload.rs` can
 //! check that a panic in a shipped-configuration binary still reaches the FMI logger and
-//! leaves nothing behind once the binary is unloaded; `fmi2-export`'s `tests/panic.rs` drives
+//! leaves nothing behind once the binary is unloaded; `fmu-export`'s `tests/panic.rs` drives
 //! the same model in process. Its modelDescription is checked in
 //! next to it (`modelDescription.xml`; a unit test keeps it current).
 #![allow(non_snake_case)]
 
-use fmi2_export::{
+use fmu_export::{
     Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, StepOutcome,
     VariableTable,
 };
@@ -65,14 +65,14 @@ impl Model for Panicking {
     }
 }
 
-fmi2_export::export_fmu!(crate::Panicking);
+fmu_export::export_fmi2!(crate::Panicking);
 
 #[cfg(test)]
 mod tests {
     #[test]
     fn the_checked_in_model_description_is_current() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription.xml");
-        let generated = &fmi2_export::Fmu::<super::Panicking>::new().description.xml;
+        let generated = &fmu_export::Fmu::<super::Panicking>::new().description.xml;
         let checked_in = std::fs::read_to_string(path).unwrap_or_default();
         if checked_in != *generated {
             if std::env::var_os("PANICKING_FMU_WRITE_DESCRIPTION").is_some() {

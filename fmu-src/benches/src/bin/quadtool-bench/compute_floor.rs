@@ -11,7 +11,7 @@ use quadtool_core::plant::{self, PlantInputs, PlantParameters, PlantState};
 
 use std::sync::Arc;
 
-use fmi2_host::Fmu;
+use fmu_host::Fmu;
 
 use crate::fmus::{Raw, instantiate, signals, vrs};
 use crate::measure::{Rows, calibrate, paired_ratio, time_interleaved};

@@ -2,7 +2,7 @@
 
 use std::hint::black_box;
 
-use fmi2_host::Instance;
+use fmu_host::Instance;
 use quadtool_bench::stats::Summary;
 
 use crate::fmus::{Fmus, Raw, instance_for, plant_with_step};

@@ -3,11 +3,11 @@
 
 use std::sync::Arc;
 
-use fmi2_host::ffi::{Component, FMI2_TRUE};
-use fmi2_host::library::{Functions, Library, LoadMode};
-use fmi2_host::model_description::ModelDescription;
-use fmi2_host::sim::FmuSet;
-use fmi2_host::{Fmu, Instance, Status};
+use fmu_host::ffi::{Component, FMI2_TRUE};
+use fmu_host::library::{Functions, Library, LoadMode};
+use fmu_host::model_description::ModelDescription;
+use fmu_host::sim::FmuSet;
+use fmu_host::{Fmu, Instance, Status};
 
 /// A real FMU and its no-work fixture.
 pub struct Pair {
@@ -16,7 +16,7 @@ pub struct Pair {
 }
 
 fn load_fixture(id: &str, xml: &str) -> Result<Arc<Fmu>, String> {
-    let path = fmi2_host::fmu::library_path(id);
+    let path = fmu_host::fmu::library_path(id);
     if !path.exists() {
         return Err(format!(
             "{} is missing: build the fixtures (build-scripts/bench.sh does)",

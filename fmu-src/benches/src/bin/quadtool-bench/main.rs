@@ -1,5 +1,5 @@
 //! The native benchmark driver. It loads the built shared objects with `dlopen` (through the
-//! project's importer, `fmi2-host`), times them through the C ABI against the no-work
+//! project's importer, `fmu-host`), times them through the C ABI against the no-work
 //! fixture FMUs and the compute floor in the same run, and writes its figures as JSON.
 //!
 //! ```text
@@ -108,7 +108,7 @@ fn tracking_ssp(out: &Path) -> PathBuf {
 /// `fmi2DoStep` and `fmi2DoStep` + `fmi2GetReal` against the compute floor, and the sweeps'
 /// engine against it.
 fn fast_path(out: &Path, effort: Effort) -> Result<(), String> {
-    let plant = fmi2_host::Fmu::load("QuadrotorTool")?;
+    let plant = fmu_host::Fmu::load("QuadrotorTool")?;
     let mut rows = Rows(Vec::new());
     let hovering = fmus::instantiate(
         &plant,
@@ -151,7 +151,7 @@ fn profile(kind: &str, seconds: f64) -> Result<(), String> {
         "step-read18" => Some(signals("QuadrotorTool").outputs),
         _ => None,
     } {
-        let plant = fmi2_host::Fmu::load("QuadrotorTool")?;
+        let plant = fmu_host::Fmu::load("QuadrotorTool")?;
         let hovering = fmus::instantiate(
             &plant,
             "plant",

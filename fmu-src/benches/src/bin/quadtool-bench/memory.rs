@@ -4,11 +4,11 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use fmi2_export::Model;
-use fmi2_host::Fmu;
-use fmi2_host::ffi::FMI2_FALSE;
-use fmi2_host::instance::Instantiation;
-use fmi2_host::model_description::{BaseType, Causality};
+use fmu_export::Model;
+use fmu_host::Fmu;
+use fmu_host::ffi::FMI2_FALSE;
+use fmu_host::instance::Instantiation;
+use fmu_host::model_description::{BaseType, Causality};
 use serde_json::Value;
 
 use crate::H;
@@ -103,7 +103,7 @@ fn memory_of(fmu: &Arc<Fmu>) -> Memory {
 }
 
 fn size_of_instance<M: Model>() -> usize {
-    size_of::<fmi2_export::instance::Instance<M>>()
+    size_of::<fmu_export::instance::Instance<M>>()
 }
 
 /// The memory figures, in this process (see [`memory_of`] for the tcache): the child's work.

@@ -1,12 +1,12 @@
 //! Section "scenario": the tracking scenario (DESIGN.md: tracking, Fig. 5) from a native
 //! loop, our FMUs against the no-work fixtures. The master is the host's closed loop,
-//! `fmi2_host::sim::Loop`: at each communication point it reads the plant's and the
+//! `fmu_host::sim::Loop`: at each communication point it reads the plant's and the
 //! trajectory's outputs into one buffer, hands it to the tracker in one `fmi2SetReal`, reads
 //! the tracker's command, gives it to the plant and steps all three.
 
 use std::time::Instant;
 
-use fmi2_host::sim::{FmuSet, Loop, Scenario};
+use fmu_host::sim::{FmuSet, Loop, Scenario};
 use quadtool_bench::stats::Summary;
 
 use crate::fmus::{Fmus, vrs};

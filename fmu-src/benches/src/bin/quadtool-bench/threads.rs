@@ -5,7 +5,7 @@ use std::hint::black_box;
 use std::sync::Barrier;
 use std::time::Instant;
 
-use fmi2_host::sim::FmuSet;
+use fmu_host::sim::FmuSet;
 use quadtool_bench::floor;
 use quadtool_bench::stats::Summary;
 
