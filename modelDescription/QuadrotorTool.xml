@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorTool"
-  guid="{20f3df1a-eb18-055a-6b35-5e2ce6ac59c9}"
+  guid="{72a3419e-2148-e5f8-84f7-73df88241a23}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
@@ -145,7 +145,7 @@
       <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- 18 -->
-    <ScalarVariable name="max_angular_rate" valueReference="17" description="Escape threshold: |w| above it ends the simulation with fmi2Discard and diverged = true" causality="parameter" variability="fixed">
+    <ScalarVariable name="max_angular_rate" valueReference="17" description="Escape threshold: |w| above it ends the simulation at the escape, with diverged = true and the last good state kept" causality="parameter" variability="fixed">
       <Real unit="rad/s" min="0" start="50"/>
     </ScalarVariable>
     <!-- 19 -->

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="QuadrotorTool"
-  instantiationToken="{46af989b-fc12-6b48-1b52-b12fba58cb03}"
+  instantiationToken="{09726e0a-db1d-cb77-d4e4-efb603773360}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
@@ -94,7 +94,7 @@
     <Float64 name="roll_start" valueReference="5" description="Initial roll angle (ZYX Euler)" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
     <Float64 name="pitch_start" valueReference="6" description="Initial pitch angle (ZYX Euler)" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
     <Float64 name="yaw_start" valueReference="7" description="Initial yaw angle (ZYX Euler)" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
-    <Float64 name="max_angular_rate" valueReference="8" description="Escape threshold: |w| above it ends the simulation with fmi3Discard and diverged = true" causality="parameter" variability="fixed" unit="rad/s" min="0" start="50"/>
+    <Float64 name="max_angular_rate" valueReference="8" description="Escape threshold: |w| above it ends the simulation at the escape, with diverged = true and the last good state kept" causality="parameter" variability="fixed" unit="rad/s" min="0" start="50"/>
     <Float64 name="max_internal_step" valueReference="9" description="Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this" causality="parameter" variability="fixed" unit="s" min="1e-7" start="0.001"/>
     <Float64 name="lambda" valueReference="10" description="Thrust, along -D of {B}" causality="input" variability="continuous" unit="N" start="0"/>
     <Float64 name="tau" valueReference="11" description="Control torque, in {B}" causality="input" variability="continuous" unit="N.m" start="0 0 0">

@@ -146,7 +146,7 @@ impl Model for QuadrotorTool {
             ));
         parameters!(table, Self;
             max_angular_rate => parameters.max_angular_rate,
-                "Escape threshold: |w| above it ends the simulation with fmi2Discard and diverged = true",
+                "Escape threshold: |w| above it ends the simulation at the escape, with diverged = true and the last good state kept",
                 unit "rad/s", min 0.0;
             max_internal_step => parameters.max_internal_step,
                 "Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this",
