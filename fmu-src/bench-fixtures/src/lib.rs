@@ -284,7 +284,7 @@ macro_rules! fixtures {
             fn xml<M: Model>() -> (&'static str, String) {
                 (
                     M::INFO.model_identifier,
-                    fmu_export::Fmu::<M>::new().description.xml,
+                    fmu_export::fmi2::Fmu::<M>::new().description.xml,
                 )
             }
             vec![$(xml::<$fixture>()),+]
@@ -335,8 +335,8 @@ mod tests {
     }
 
     fn same_interface<F: Fixture>() {
-        let fixture = fmu_export::Fmu::<F>::new();
-        let real = fmu_export::Fmu::<F::Real>::new();
+        let fixture = fmu_export::fmi2::Fmu::<F>::new();
+        let real = fmu_export::fmi2::Fmu::<F::Real>::new();
         assert_eq!(
             interface(&fixture.description.xml),
             interface(&real.description.xml),
@@ -364,9 +364,9 @@ mod tests {
     #[test]
     fn the_accessors_are_the_real_ones() {
         // Reading a fixture reads the wrapped real model: the start values agree.
-        let fixture = fmu_export::Fmu::<NoWorkQuadrotorTool>::new();
+        let fixture = fmu_export::fmi2::Fmu::<NoWorkQuadrotorTool>::new();
         let model = NoWorkQuadrotorTool::new();
-        let real = fmu_export::Fmu::<QuadrotorTool>::new();
+        let real = fmu_export::fmi2::Fmu::<QuadrotorTool>::new();
         for variable in fixture.table.variables() {
             if let Access::Real { get, .. } = variable.access {
                 let vr = real

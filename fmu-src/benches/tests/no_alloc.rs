@@ -1,7 +1,7 @@
 //! `fmi2DoStep`, `fmi2GetReal` and `fmi2SetReal` do not allocate.
 //!
-//! The export layer's C functions (`fmu_export::exports`, what `export_fmi2!` exports) are
-//! called directly on each of the five models, linked into this test binary, whose global
+//! The export layer's FMI 2.0 functions (`fmu_export::fmi2`, what `export_fmi2!` exports) are
+//! called directly on each of the models, linked into this test binary, whose global
 //! allocator counts the allocations of the calling thread. After initialization and one
 //! warm-up step, a thousand communication steps of "set the inputs, step, read the outputs"
 //! must allocate nothing. (`build-scripts/bench.sh` checks the same on the built shared
@@ -12,10 +12,11 @@ use std::cell::Cell;
 use std::ffi::{CString, c_char};
 
 use fmu_export::Model;
-use fmu_export::exports::{self, StaticFmu};
-use fmu_export::ffi::{
+use fmu_export::core::unload::StaticFmu;
+use fmu_export::fmi2::ffi::{
     CallbackFunctions, CallbackLogger, Component, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE, Status,
 };
+use fmu_export::fmi2::{self as exports, Fmu};
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;
 use quadtool_fmus::tracker::ToolTipTracker;
@@ -62,7 +63,7 @@ fn allocations() -> usize {
 
 /// One model's instance, driven through the exported functions.
 struct Driven<M: Model> {
-    fmu: &'static StaticFmu<M>,
+    fmu: &'static StaticFmu<Fmu<M>>,
     c: Component,
     _sink: Box<fmu_host::LogSink>,
 }
@@ -93,7 +94,7 @@ fn logger() -> CallbackLogger {
 }
 
 impl<M: Model> Driven<M> {
-    fn new(fmu: &'static StaticFmu<M>, reals: &[(&str, f64)]) -> Self {
+    fn new(fmu: &'static StaticFmu<Fmu<M>>, reals: &[(&str, f64)]) -> Self {
         let sink = fmu_host::LogSink::new();
         let callbacks = CallbackFunctions {
             logger: logger(),
@@ -216,11 +217,11 @@ impl<M: Model> Drop for Driven<M> {
     }
 }
 
-static PLANT: StaticFmu<QuadrotorTool> = StaticFmu::new();
-static TRACKER: StaticFmu<ToolTipTracker> = StaticFmu::new();
-static ROTATOR: StaticFmu<ToolRotator> = StaticFmu::new();
-static TRAJECTORY: StaticFmu<ToolTipTrajectory> = StaticFmu::new();
-static WORKSITE: StaticFmu<Worksite> = StaticFmu::new();
+static PLANT: StaticFmu<Fmu<QuadrotorTool>> = StaticFmu::new(Fmu::new);
+static TRACKER: StaticFmu<Fmu<ToolTipTracker>> = StaticFmu::new(Fmu::new);
+static ROTATOR: StaticFmu<Fmu<ToolRotator>> = StaticFmu::new(Fmu::new);
+static TRAJECTORY: StaticFmu<Fmu<ToolTipTrajectory>> = StaticFmu::new(Fmu::new);
+static WORKSITE: StaticFmu<Fmu<Worksite>> = StaticFmu::new(Fmu::new);
 
 const PLANT_OUT: [&str; 18] = [
     "y[1]", "y[2]", "y[3]", "y_dot[1]", "y_dot[2]", "y_dot[3]", "R[1,1]", "R[1,2]", "R[1,3]",

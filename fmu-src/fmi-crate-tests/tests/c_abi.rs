@@ -3,7 +3,7 @@
 //!
 //! The proof is the compilation of this file: `export_fmi2!` instantiates the 44 functions
 //! here for the plant, exactly as in the shipped `QuadrotorTool` cdylib, and each one must
-//! coerce to the header's `fmi2…TYPE`; every typedef of `fmu_export::ffi` must be the
+//! coerce to the header's `fmi2…TYPE`; every typedef of `fmu_export::fmi2::ffi` must be the
 //! header's type; the callback struct must have the header's fields, size, alignment and
 //! offsets; the status and kind enums the header's values. The `const` items fail the build
 //! on any difference. The macro is instantiated in this test binary, never in a shipped
@@ -14,7 +14,7 @@ use std::ffi::{CStr, c_char, c_int, c_uint, c_void};
 use std::mem::{align_of, offset_of, size_of};
 
 use fmi_sys::fmi2 as header;
-use fmu_export::ffi;
+use fmu_export::fmi2::ffi;
 
 fmu_export::export_fmi2!(quadtool_fmus::plant::QuadrotorTool);
 
@@ -307,7 +307,7 @@ same_abi_functions! {
 }
 
 const _: () = {
-    same_type::<ffi3::Instance, header3::fmi3Instance>();
+    same_type::<ffi3::InstanceHandle, header3::fmi3Instance>();
     same_type::<ffi3::InstanceEnvironment, header3::fmi3InstanceEnvironment>();
     same_type::<ffi3::FmuState, header3::fmi3FMUState>();
     same_type::<ffi3::ValueReference, header3::fmi3ValueReference>();

@@ -7,8 +7,9 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use fmu_export::Model;
 use fmu_export::variables::Variable;
-use fmu_export::{Fmu, Model};
+use fmu_export::{fmi2, fmi3};
 use zip::write::SimpleFileOptions;
 
 /// One FMU of the workspace, type-erased for the packager.
@@ -22,17 +23,17 @@ pub struct Entry {
 /// The entry of model `M`: its generated modelDescription.xml (FMI 2.0 and 3.0) and
 /// documentation page.
 pub fn entry<M: Model>() -> Entry {
-    let fmu = Fmu::<M>::new();
+    let (fmi2, fmi3) = (fmi2::Fmu::<M>::new(), fmi3::Fmu::<M>::new());
     Entry {
         model_identifier: M::INFO.model_identifier,
-        documentation: documentation_page::<M>(&fmu),
-        model_description: fmu.description.xml,
-        fmi3_model_description: fmu.fmi3.xml,
+        documentation: documentation_page::<M>(&fmi2, &fmi3),
+        model_description: fmi2.description.xml,
+        fmi3_model_description: fmi3.xml,
     }
 }
 
 fn escape(text: &str) -> String {
-    fmu_export::model_description::escape(text)
+    fmu_export::core::description::escape(text)
 }
 
 fn variable_row<M: Model>(vr: usize, variable: &Variable<M>, defaults: &M) -> String {
@@ -53,7 +54,7 @@ fn variable_row<M: Model>(vr: usize, variable: &Variable<M>, defaults: &M) -> St
 }
 
 /// `documentation/index.html`: the model's own text and its variable table.
-pub fn documentation_page<M: Model>(fmu: &Fmu<M>) -> String {
+pub fn documentation_page<M: Model>(fmu: &fmi2::Fmu<M>, fmi3: &fmi3::Fmu<M>) -> String {
     let info = M::INFO;
     let defaults = M::new();
     let rows: String = fmu
@@ -89,8 +90,8 @@ value reference given in the modelDescription, and value reference 0 is <code>ti
             "Co-Simulation"
         },
         guid = fmu.description.guid,
-        token = fmu.fmi3.token,
-        tool = fmu_export::model_description::GENERATION_TOOL,
+        token = fmi3.identity.token,
+        tool = fmu_export::core::description::GENERATION_TOOL,
         body = info.documentation_html,
     )
 }

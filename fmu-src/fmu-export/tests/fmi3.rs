@@ -7,9 +7,9 @@ use std::ffi::{CStr, c_char, c_void};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
-use fmu_export::exports::StaticFmu;
-use fmu_export::fmi3::exports as x;
-use fmu_export::fmi3::ffi::{FMI3_FALSE, FMI3_TRUE, FmuState, Instance, Status};
+use fmu_export::core::unload::StaticFmu;
+use fmu_export::fmi3::ffi::{FMI3_FALSE, FMI3_TRUE, FmuState, InstanceHandle as Instance, Status};
+use fmu_export::{fmi2, fmi3 as x};
 
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
 pub mod common; // shared by the test binaries, each using part of it
@@ -23,7 +23,9 @@ pub mod decay; // likewise
 use decay::Decay;
 use decay::fmi3::{MODE, P, STOPPED, U, X, Y};
 
-static FMU: StaticFmu<Decay> = StaticFmu::new();
+static FMU: StaticFmu<x::Fmu<Decay>> = StaticFmu::new(x::Fmu::new);
+/// The same model's FMI 2.0 front end, for the instances that the FMI 3.0 one refuses.
+static FMI2: StaticFmu<fmi2::Fmu<Decay>> = StaticFmu::new(fmi2::Fmu::new);
 
 type Lines = Mutex<Vec<(Status, String)>>;
 
@@ -57,8 +59,7 @@ fn instantiate(lines: &Lines, token: &str) -> Instance {
             FMI3_FALSE,
             FMI3_FALSE,
             FMI3_FALSE,
-            null(),
-            0,
+            (null(), 0),
             lines as *const Lines as *mut c_void,
             Some(record),
             None,
@@ -67,7 +68,7 @@ fn instantiate(lines: &Lines, token: &str) -> Instance {
 }
 
 fn token() -> String {
-    FMU.fmi3.token.clone()
+    FMU.identity.token.clone()
 }
 
 fn initialized(lines: &Lines) -> Instance {
@@ -136,7 +137,12 @@ const TIME: u32 = 0;
 
 #[test]
 fn each_declaration_is_one_fmi3_variable_and_the_token_fingerprints_the_xml() {
-    let names: Vec<(&str, usize)> = FMU.fmi3.arrays.iter().map(|a| (a.name, a.count)).collect();
+    let names: Vec<(&str, usize)> = FMU
+        .interface
+        .arrays
+        .iter()
+        .map(|a| (a.name, a.count))
+        .collect();
     assert_eq!(
         names,
         [
@@ -148,9 +154,9 @@ fn each_declaration_is_one_fmi3_variable_and_the_token_fingerprints_the_xml() {
             ("stopped", 1)
         ]
     );
-    let xml = &FMU.fmi3.xml;
+    let xml = &FMU.xml;
     assert!(xml.contains("fmiVersion=\"3.0\""));
-    assert!(xml.contains(&format!("instantiationToken=\"{}\"", FMU.fmi3.token)));
+    assert!(xml.contains(&format!("instantiationToken=\"{}\"", FMU.identity.token)));
     assert!(xml.contains("<Float64 name=\"time\" valueReference=\"0\""));
     assert!(xml.contains("<Float64 name=\"x\" valueReference=\"4\" description=\"state\" causality=\"output\" variability=\"continuous\" initial=\"exact\" unit=\"m\" start=\"1 -2\">\n      <Dimension start=\"2\"/>"));
     assert!(xml.contains("<Int32 name=\"mode\" valueReference=\"2\""));
@@ -160,13 +166,13 @@ fn each_declaration_is_one_fmi3_variable_and_the_token_fingerprints_the_xml() {
     assert!(xml.contains("<Output valueReference=\"4\" dependencies=\"\"/>"));
     assert!(xml.contains("<InitialUnknown valueReference=\"5\"/>"));
     assert_ne!(
-        FMU.fmi3.token, FMU.description.guid,
+        FMU.identity.token, FMI2.identity.token,
         "each front end has its own identity"
     );
-    let placeholder = fmu_export::model_description::fingerprinted_text(xml, &FMU.fmi3.token);
+    let placeholder = fmu_export::core::description::fingerprinted_text(xml, &FMU.identity.token);
     assert_eq!(
-        fmu_export::model_description::fingerprint(&placeholder),
-        FMU.fmi3.token
+        fmu_export::core::description::fingerprint(&placeholder),
+        FMU.identity.token
     );
 }
 
@@ -335,20 +341,20 @@ fn the_end_of_the_motion_is_terminate_simulation_with_the_last_good_time() {
 fn the_instantiation_token_event_mode_and_the_other_front_end_are_checked() {
     let lines = Lines::default();
     assert!(
-        instantiate(&lines, &FMU.description.guid).is_null(),
+        instantiate(&lines, &FMI2.identity.token).is_null(),
         "the FMI 2.0 GUID is not the token"
     );
     assert!(logged(&lines, "instantiationToken"));
     // An FMI 2.0 instance passed to an FMI 3.0 function is refused, and the reverse.
     let fmi2_lines = common::Lines::default();
     let callbacks = common::callbacks(&fmi2_lines);
-    let guid = std::ffi::CString::new(FMU.description.guid.clone()).unwrap();
+    let guid = std::ffi::CString::new(FMI2.identity.token.clone()).unwrap();
     // SAFETY: valid arguments; the FMI 2.0 instance is freed by its own front end.
     unsafe {
-        let fmi2 = fmu_export::exports::instantiate::<Decay>(
-            &FMU,
+        let fmi2 = fmi2::instantiate::<Decay>(
+            &FMI2,
             c"two".as_ptr(),
-            fmu_export::ffi::FMI2_CO_SIMULATION,
+            fmi2::ffi::FMI2_CO_SIMULATION,
             guid.as_ptr(),
             null(),
             &callbacks,
@@ -358,22 +364,19 @@ fn the_instantiation_token_event_mode_and_the_other_front_end_are_checked() {
         assert!(!fmi2.is_null());
         assert_eq!(x::reset::<Decay>(&FMU, fmi2), ERROR);
         let (status, _, message) = common::last(&fmi2_lines);
-        assert_eq!(status, fmu_export::ffi::Status::Error);
+        assert_eq!(status, fmi2::ffi::Status::Error);
         assert!(
             message.contains("fmi3Reset: this component was instantiated from another FMU"),
             "logged through the instance's own (FMI 2.0) logger: {message}"
         );
         let fmi3 = initialized(&lines);
-        assert_eq!(
-            fmu_export::exports::reset::<Decay>(&FMU, fmi3) as i32,
-            ERROR
-        );
+        assert_eq!(fmi2::reset::<Decay>(&FMI2, fmi3) as i32, ERROR);
         assert!(
             logged(&lines, "or through the other FMI version's functions"),
             "{lines:?}"
         );
         free(fmi3);
-        fmu_export::exports::free_instance::<Decay>(&FMU, fmi2);
+        fmi2::free_instance::<Decay>(&FMI2, fmi2);
     }
 }
 

@@ -1,15 +1,18 @@
-//! The export layer on a small model, through its safe API: the variable table, the
-//! modelDescription writer, the state machine, value access and saved states.
+//! The export layer on a small model, through its FMI 2.0 functions called in process: the
+//! variable table, the modelDescription writer, the state machine, value access and saved
+//! states. (The FMI 3.0 front end is tested in `fmi3.rs`.)
+#![cfg(all(target_arch = "x86_64", target_os = "linux"))]
 
+use std::ffi::CString;
+use std::ptr::{null, null_mut};
 use std::sync::LazyLock;
 
-use fmu_export::ffi::Status;
-use fmu_export::instance::Instance;
-use fmu_export::logging::Logger;
-use fmu_export::state::{self, Phase, Snapshot};
-use fmu_export::{Fmu, Model};
+use fmu_export::Model;
+use fmu_export::core::fmu_state::{self as state, Snapshot};
+use fmu_export::core::machine::Phase;
+use fmu_export::fmi2::ffi::{Component, FMI2_CO_SIMULATION, FmuStateHandle, Status};
+use fmu_export::fmi2::{self, Fmu, WORDS};
 
-#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
 pub mod common; // shared by the test binaries, each using part of it
 
 pub mod decay; // likewise
@@ -18,35 +21,236 @@ use decay::fmi2::{MODE, P, STOPPED, U, X as X1, Y};
 
 static FMU: LazyLock<Fmu<Decay>> = LazyLock::new(Fmu::new);
 
-fn instance() -> Instance<Decay> {
-    Instance::new(
-        &FMU.table,
-        &FMU.description.guid,
-        Logger::new(None, std::ptr::null_mut(), c"decay".into(), false),
-    )
+/// An FMI 2.0 instance of `Decay` made by `fmi2Instantiate`, its calls those of the C
+/// API with slices for arrays.
+struct Instance {
+    c: Component,
+    _lines: Box<common::Lines>,
 }
 
-fn initialized() -> Instance<Decay> {
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // SAFETY: the live instance, not used afterwards.
+        unsafe { fmi2::free_instance(&FMU, self.c) }
+    }
+}
+
+impl Instance {
+    fn phase(&self) -> Phase {
+        self.core().phase()
+    }
+
+    fn time(&self) -> f64 {
+        self.core().time()
+    }
+
+    fn core(&self) -> &fmu_export::core::instance::Instance<Decay> {
+        // SAFETY: `c` is a live instance of this FMU and front end.
+        unsafe { fmu_export::core::boundary::instance((&WORDS, &FMU.identity), self.c, "test") }
+            .expect("a live instance")
+    }
+
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
+        let (defined, stop) = (i32::from(stop_time.is_some()), stop_time.unwrap_or(0.0));
+        // SAFETY: a live instance.
+        unsafe { fmi2::setup_experiment(&FMU, self.c, 0, 0.0, start_time, defined, stop) }
+    }
+
+    fn enter_initialization_mode(&mut self) -> Status {
+        // SAFETY: a live instance.
+        unsafe { fmi2::enter_initialization_mode(&FMU, self.c) }
+    }
+
+    fn exit_initialization_mode(&mut self) -> Status {
+        // SAFETY: a live instance.
+        unsafe { fmi2::exit_initialization_mode(&FMU, self.c) }
+    }
+
+    fn terminate(&mut self) -> Status {
+        // SAFETY: a live instance.
+        unsafe { fmi2::terminate(&FMU, self.c) }
+    }
+
+    fn reset(&mut self) -> Status {
+        // SAFETY: a live instance.
+        unsafe { fmi2::reset(&FMU, self.c) }
+    }
+
+    fn cancel_step(&mut self) -> Status {
+        // SAFETY: a live instance.
+        unsafe { fmi2::cancel_step(&FMU, self.c) }
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Status {
+        // SAFETY: a live instance.
+        unsafe { fmi2::do_step(&FMU, self.c, t, h, 1) }
+    }
+
+    fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Status {
+        assert_eq!(vr.len(), values.len());
+        // SAFETY: a live instance and arrays of the length passed.
+        unsafe { fmi2::get_real(&FMU, self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr()) }
+    }
+
+    fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> Status {
+        // SAFETY: a live instance and arrays of the length passed.
+        unsafe { fmi2::get_integer(&FMU, self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr()) }
+    }
+
+    fn get_boolean(&mut self, vr: &[u32], values: &mut [i32]) -> Status {
+        // SAFETY: a live instance and arrays of the length passed.
+        unsafe { fmi2::get_boolean(&FMU, self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr()) }
+    }
+
+    fn get_string(&mut self, vr: &[u32]) -> Status {
+        let mut values = vec![null(); vr.len()];
+        // SAFETY: a live instance and arrays of the length passed.
+        unsafe { fmi2::get_string(&FMU, self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr()) }
+    }
+
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Status {
+        // SAFETY: a live instance and arrays of the length passed.
+        unsafe { fmi2::set_real(&FMU, self.c, vr.as_ptr(), vr.len(), values.as_ptr()) }
+    }
+
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Status {
+        // SAFETY: a live instance and arrays of the length passed.
+        unsafe { fmi2::set_integer(&FMU, self.c, vr.as_ptr(), vr.len(), values.as_ptr()) }
+    }
+
+    fn set_boolean(&mut self, vr: &[u32], values: &[i32]) -> Status {
+        // SAFETY: a live instance and arrays of the length passed.
+        unsafe { fmi2::set_boolean(&FMU, self.c, vr.as_ptr(), vr.len(), values.as_ptr()) }
+    }
+
+    fn real_status(&mut self, kind: i32) -> (Status, f64) {
+        let mut value = f64::NAN;
+        // SAFETY: a live instance and a writable value.
+        let status = unsafe { fmi2::get_real_status(&FMU, self.c, kind, &mut value) };
+        (status, value)
+    }
+
+    fn boolean_status(&mut self, kind: i32) -> (Status, i32) {
+        let mut value = -1;
+        // SAFETY: a live instance and a writable value.
+        let status = unsafe { fmi2::get_boolean_status(&FMU, self.c, kind, &mut value) };
+        (status, value)
+    }
+
+    fn status(&mut self, kind: i32) -> Status {
+        let mut value = Status::Fatal;
+        // SAFETY: a live instance and a writable value.
+        unsafe { fmi2::get_status(&FMU, self.c, kind, &mut value) }
+    }
+
+    fn get_fmu_state(&mut self, existing: FmuStateHandle) -> Result<FmuStateHandle, Status> {
+        let mut state = existing;
+        // SAFETY: a live instance and a writable handle.
+        match unsafe { fmi2::get_fmu_state(&FMU, self.c, &mut state) } {
+            Status::Ok => Ok(state),
+            refused => Err(refused),
+        }
+    }
+
+    fn set_fmu_state(&mut self, state: FmuStateHandle) -> Status {
+        // SAFETY: a live instance; the handle is only compared.
+        unsafe { fmi2::set_fmu_state(&FMU, self.c, state) }
+    }
+
+    fn free_fmu_state(&mut self, state: FmuStateHandle) -> Status {
+        let mut state = state;
+        // SAFETY: a live instance and a writable handle.
+        unsafe { fmi2::free_fmu_state(&FMU, self.c, &mut state) }
+    }
+
+    fn serialized_fmu_state_size(&mut self, state: FmuStateHandle) -> Result<usize, Status> {
+        let mut size = 0;
+        // SAFETY: a live instance and a writable size.
+        match unsafe { fmi2::serialized_fmu_state_size(&FMU, self.c, state, &mut size) } {
+            Status::Ok => Ok(size),
+            refused => Err(refused),
+        }
+    }
+
+    fn serialize_fmu_state(
+        &mut self,
+        state: FmuStateHandle,
+        capacity: usize,
+    ) -> Result<Vec<u8>, Status> {
+        let mut bytes = vec![0u8; capacity];
+        let buffer = bytes.as_mut_ptr().cast();
+        // SAFETY: a live instance and `capacity` writable bytes.
+        match unsafe { fmi2::serialize_fmu_state(&FMU, self.c, state, buffer, capacity) } {
+            Status::Ok => Ok(bytes),
+            refused => Err(refused),
+        }
+    }
+
+    fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuStateHandle, Status> {
+        let mut state = null_mut();
+        let (pointer, size) = (bytes.as_ptr().cast(), bytes.len());
+        // SAFETY: a live instance, `size` bytes and a writable handle.
+        match unsafe { fmi2::deserialize_fmu_state(&FMU, self.c, pointer, size, &mut state) } {
+            Status::Ok => Ok(state),
+            refused => Err(refused),
+        }
+    }
+
+    fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
+        let names: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap())
+            .collect();
+        let pointers: Vec<_> = names.iter().map(|c| c.as_ptr()).collect();
+        let on = i32::from(on);
+        // SAFETY: a live instance and `pointers.len()` strings.
+        unsafe { fmi2::set_debug_logging(&FMU, self.c, on, pointers.len(), pointers.as_ptr()) }
+    }
+}
+
+/// An instance whose log lines go to `lines`.
+fn logging_to(lines: Box<common::Lines>) -> (Instance, *const common::Lines) {
+    let callbacks = common::callbacks(&lines);
+    let guid = CString::new(FMU.identity.token.clone()).unwrap();
+    // SAFETY: valid strings; the callbacks' lines live as long as the instance.
+    let c = unsafe {
+        fmi2::instantiate(
+            &FMU,
+            c"decay".as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            null(),
+            &callbacks,
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    let recorded: *const common::Lines = &*lines;
+    (Instance { c, _lines: lines }, recorded)
+}
+
+fn instance() -> Instance {
+    logging_to(Box::default()).0
+}
+
+/// An instance and the lines it logs.
+fn logged() -> (Instance, &'static common::Lines) {
+    let (instance, lines) = logging_to(Box::default());
+    // SAFETY: the lines live in the instance's box, as long as the instance; the tests
+    // read them only while it is alive.
+    (instance, unsafe { &*lines })
+}
+
+fn initialized() -> Instance {
     let mut i = instance();
-    assert_eq!(i.setup_experiment(None, 0.0, Some(1.0)), Status::Ok);
+    assert_eq!(i.setup_experiment(0.0, Some(1.0)), Status::Ok);
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
     i
 }
 
-/// An instance whose log lines go to `lines`.
-#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
-fn logging_to(lines: &common::Lines) -> Instance<Decay> {
-    let logger = Logger::new(
-        common::recorder(),
-        lines as *const common::Lines as *mut std::ffi::c_void,
-        c"decay".into(),
-        false,
-    );
-    Instance::new(&FMU.table, &FMU.description.guid, logger)
-}
-
-fn real(i: &mut Instance<Decay>, vr: u32) -> f64 {
+fn real(i: &mut Instance, vr: u32) -> f64 {
     let mut value = [f64::NAN];
     assert_eq!(i.get_real(&[vr], &mut value), Status::Ok);
     value[0]
@@ -87,12 +291,12 @@ fn model_description_declares_starts_units_structure_and_escapes_text() {
     assert!(
         initial_unknowns.contains(r#"index="6""#) && !initial_unknowns.contains(r#"index="4""#)
     );
-    assert!(xml.contains(&format!(r#"guid="{}""#, FMU.description.guid)));
+    assert!(xml.contains(&format!(r#"guid="{}""#, FMU.identity.token)));
 }
 
 #[test]
 fn the_guid_is_a_fingerprint_of_the_interface() {
-    use fmu_export::model_description::{GENERATION_TOOL, fingerprint, fingerprinted_text};
+    use fmu_export::core::description::{GENERATION_TOOL, fingerprint, fingerprinted_text};
     let description = &FMU.description;
     let fingerprinted = fingerprinted_text(&description.xml, &description.guid);
     assert_eq!(fingerprint(&fingerprinted), description.guid);
@@ -123,7 +327,7 @@ fn calls_in_the_wrong_state_are_refused_and_change_nothing() {
     assert_eq!(i.terminate(), Status::Error);
     assert_eq!(i.phase(), Phase::Instantiated);
     let mut i = initialized();
-    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Error);
+    assert_eq!(i.setup_experiment(0.0, None), Status::Error);
     assert_eq!(i.enter_initialization_mode(), Status::Error);
     assert_eq!(i.cancel_step(), Status::Error);
     assert_eq!(i.phase(), Phase::StepComplete);
@@ -198,8 +402,7 @@ fn a_refused_initialization_stays_in_initialization_mode_and_can_be_fixed() {
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
 #[test]
 fn after_a_refused_initialization_only_the_computed_variables_are_refused() {
-    let lines = common::Lines::default();
-    let mut i = logging_to(&lines);
+    let (mut i, lines) = logged();
     assert_eq!(i.set_real(&[P, U], &[-1.0, 0.5]), Status::Ok);
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Error);
@@ -219,7 +422,7 @@ fn after_a_refused_initialization_only_the_computed_variables_are_refused() {
     assert_eq!(i.get_real(&[P, Y, U], &mut mixed), Status::Error);
     assert_eq!([mixed[0], mixed[2]], [-1.0, 0.5]);
     assert!(mixed[1].is_nan(), "y is not written");
-    let (status, category, message) = common::last(&lines);
+    let (status, category, message) = common::last(lines);
     assert_eq!(
         (status, category.as_str()),
         (Status::Error, "logStatusError")
@@ -230,7 +433,7 @@ fn after_a_refused_initialization_only_the_computed_variables_are_refused() {
          parameters, states and inputs are read back"
     );
     assert_eq!(i.get_boolean(&[STOPPED], &mut [0]), Status::Error);
-    assert!(common::last(&lines).2.contains("Not read: stopped;"));
+    assert!(common::last(lines).2.contains("Not read: stopped;"));
 
     // Corrected, the outputs are computed again.
     assert_eq!(i.set_real(&[P], &[0.5]), Status::Ok);
@@ -244,24 +447,23 @@ fn after_a_refused_initialization_only_the_computed_variables_are_refused() {
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
 #[test]
 fn a_read_refuses_a_bad_value_reference_before_a_failed_calculation() {
-    let lines = common::Lines::default();
-    let mut i = logging_to(&lines);
+    let (mut i, lines) = logged();
     assert_eq!(i.set_real(&[P], &[-1.0]), Status::Ok);
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Error);
     let mut values = [f64::NAN; 3];
     assert_eq!(i.get_real(&[Y, U, 99], &mut values), Status::Error);
     assert_eq!(
-        common::last(&lines).2,
+        common::last(lines).2,
         "fmi2GetReal: value reference 99 is unknown: Decay has value references 0 to 6"
     );
     assert_eq!(i.get_real(&[Y, MODE], &mut values[..2]), Status::Error);
     assert_eq!(
-        common::last(&lines).2,
+        common::last(lines).2,
         "fmi2GetReal: value reference 1 is mode of type Integer, not Real: use fmi2GetInteger/fmi2SetInteger"
     );
     assert_eq!(i.get_real(&[U, Y], &mut values[..2]), Status::Error);
-    assert!(common::last(&lines).2.contains("Not read: y;"));
+    assert!(common::last(lines).2.contains("Not read: y;"));
     assert_eq!(values[0], 0.0, "the input is read back");
 }
 
@@ -270,21 +472,20 @@ fn a_read_refuses_a_bad_value_reference_before_a_failed_calculation() {
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
 #[test]
 fn a_read_refuses_a_value_that_is_not_finite_and_names_it() {
-    let lines = common::Lines::default();
-    let mut i = logging_to(&lines);
+    let (mut i, lines) = logged();
     // y = 2 x[1] + u overflows.
     assert_eq!(i.set_real(&[X1, U], &[1e308, 1.0]), Status::Ok);
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     let mut values = [f64::NAN; 3];
     assert_eq!(i.get_real(&[U, Y, 99], &mut values), Status::Error);
     assert!(
-        common::last(&lines)
+        common::last(lines)
             .2
             .contains("value reference 99 is unknown")
     );
     assert_eq!(i.get_real(&[U, Y], &mut values[..2]), Status::Error);
     assert_eq!(
-        common::last(&lines).2,
+        common::last(lines).2,
         "fmi2GetReal: y evaluated to inf; check the parameters and inputs that it depends on"
     );
     assert_eq!(i.set_real(&[X1], &[1.0]), Status::Ok);
@@ -315,28 +516,19 @@ fn steps_end_exactly_at_the_communication_point_plus_h() {
 
 #[test]
 fn a_terminated_step_reports_the_last_good_time_and_allows_rollback() {
-    use fmu_export::instance::{StatusType, StatusValue};
     let mut i = initialized();
-    let saved = i.get_fmu_state(std::ptr::null()).expect("saved");
+    let saved = i.get_fmu_state(null_mut()).expect("saved");
     assert_eq!(i.set_real(&[U], &[101.0]), Status::Ok);
     assert_eq!(i.do_step(0.0, 0.2), Status::Discard);
     assert_eq!(i.phase(), Phase::StepFailed);
     assert_eq!(
-        i.get_status("fmi2GetRealStatus", 2, StatusType::Real),
-        Ok(StatusValue::LastSuccessfulTime(0.1))
+        i.real_status(2),
+        (Status::Ok, 0.1),
+        "fmi2LastSuccessfulTime"
     );
-    assert_eq!(
-        i.get_status("fmi2GetBooleanStatus", 3, StatusType::Boolean),
-        Ok(StatusValue::Terminated(true))
-    );
-    assert_eq!(
-        i.get_status("fmi2GetStatus", 0, StatusType::Status),
-        Err(Status::Discard)
-    );
-    assert_eq!(
-        i.get_status("fmi2GetRealStatus", 99, StatusType::Real),
-        Err(Status::Error)
-    );
+    assert_eq!(i.boolean_status(3), (Status::Ok, 1), "fmi2Terminated");
+    assert_eq!(i.status(0), Status::Discard, "fmi2DoStepStatus");
+    assert_eq!(i.real_status(99).0, Status::Error);
     let mut flag = [0];
     assert_eq!(i.get_boolean(&[STOPPED], &mut flag), Status::Ok);
     assert_eq!(flag[0], 1, "fmi2True");
@@ -352,10 +544,7 @@ fn a_terminated_step_reports_the_last_good_time_and_allows_rollback() {
     );
     assert_eq!(i.set_fmu_state(saved), Status::Ok);
     assert_eq!(i.phase(), Phase::StepComplete);
-    assert_eq!(
-        i.get_status("fmi2GetBooleanStatus", 3, StatusType::Boolean),
-        Ok(StatusValue::Terminated(false))
-    );
+    assert_eq!(i.boolean_status(3), (Status::Ok, 0), "not terminated");
     assert_eq!(i.do_step(0.0, 0.2), Status::Ok);
     assert_eq!(i.free_fmu_state(saved), Status::Ok);
     assert_eq!(
@@ -370,7 +559,7 @@ fn saved_states_restore_bit_identically_and_serialize_round_trip() {
     let mut i = initialized();
     i.set_real(&[U], &[0.25]);
     i.do_step(0.0, 0.1);
-    let saved = i.get_fmu_state(std::ptr::null()).expect("saved");
+    let saved = i.get_fmu_state(null_mut()).expect("saved");
     i.do_step(0.1, 0.2);
     let first = real(&mut i, X1);
     assert_eq!(i.set_fmu_state(saved), Status::Ok);
@@ -386,9 +575,7 @@ fn saved_states_restore_bit_identically_and_serialize_round_trip() {
     let bytes = i.serialize_fmu_state(saved, size).expect("bytes");
     assert_eq!(bytes.len(), size);
     let mut other = instance();
-    let restored = other
-        .deserialize_fmu_state(&bytes, std::ptr::null())
-        .expect("deserialized");
+    let restored = other.deserialize_fmu_state(&bytes).expect("deserialized");
     assert_eq!(other.set_fmu_state(restored), Status::Ok);
     other.do_step(0.1, 0.2);
     assert_eq!(real(&mut other, X1).to_bits(), first.to_bits());
@@ -415,12 +602,13 @@ fn snapshot_after_initialization(values_dirty: bool, model: Decay) -> Snapshot<D
 #[test]
 fn serialized_states_refuse_truncation_bit_flips_and_foreign_identity() {
     let snapshot = snapshot_after_initialization(true, Decay::new());
-    let guid = &FMU.description.guid;
+    let guid = &FMU.identity.token;
     let bytes = state::encode(&snapshot, guid);
-    assert!(state::decode::<Decay>(&bytes, guid).is_ok());
+    let decode = |bytes: &[u8], guid: &str| state::decode::<Decay>(bytes, guid, &WORDS);
+    assert!(decode(&bytes, guid).is_ok());
     for length in 0..bytes.len() {
         assert!(
-            state::decode::<Decay>(&bytes[..length], guid).is_err(),
+            decode(&bytes[..length], guid).is_err(),
             "truncated to {length}"
         );
     }
@@ -429,19 +617,16 @@ fn serialized_states_refuse_truncation_bit_flips_and_foreign_identity() {
             let mut flipped = bytes.clone();
             flipped[position] ^= 1 << bit;
             assert!(
-                state::decode::<Decay>(&flipped, guid).is_err(),
+                decode(&flipped, guid).is_err(),
                 "bit {bit} of byte {position}"
             );
         }
     }
-    let error = state::decode::<Decay>(&bytes, "{another}").expect_err("other GUID");
+    let error = decode(&bytes, "{another}").expect_err("other GUID");
     assert!(error.0.contains("GUID"), "{}", error.0);
     let mut longer = bytes.clone();
     longer.push(0);
-    assert!(
-        state::decode::<Decay>(&longer, guid).is_err(),
-        "trailing bytes"
-    );
+    assert!(decode(&longer, guid).is_err(), "trailing bytes");
 }
 
 #[test]
@@ -450,12 +635,12 @@ fn a_restored_state_recomputes_only_what_was_out_of_date_when_saved() {
     // inputs changed after y was last computed.
     let mut model = Decay::new();
     model.output = 5.0;
-    let guid = &FMU.description.guid;
+    let guid = &FMU.identity.token;
     for (values_dirty, y) in [(true, 2.0), (false, 5.0)] {
         let snapshot = snapshot_after_initialization(values_dirty, model.clone());
         let mut i = instance();
         let handle = i
-            .deserialize_fmu_state(&state::encode(&snapshot, guid), std::ptr::null())
+            .deserialize_fmu_state(&state::encode(&snapshot, guid))
             .expect("deserialized");
         assert_eq!(i.set_fmu_state(handle), Status::Ok);
         assert_eq!(real(&mut i, Y), y, "values_dirty = {values_dirty}");

@@ -2,23 +2,24 @@
 //! message reaches the FMI logger (not the host's stderr), and the instance is left in the
 //! Error state, from which fmi2Reset recovers it. The model is the `Panicking` fixture
 //! (`fmu-src/test-fixtures/panicking-fmu`), here driven in process through the layer's
-//! generic exports.
+//! FMI 2.0 functions.
 
 use Panicking::Panicking;
-use fmu_export::ffi::{FMI2_CO_SIMULATION, Status};
-use fmu_export::{exports, exports::StaticFmu};
+use fmu_export::core::unload::StaticFmu;
+use fmu_export::fmi2::ffi::{FMI2_CO_SIMULATION, Status};
+use fmu_export::fmi2::{self as exports, Fmu};
 
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
 pub mod common; // shared by the test binaries, each using part of it
 
-static FMU: StaticFmu<Panicking> = StaticFmu::new();
+static FMU: StaticFmu<Fmu<Panicking>> = StaticFmu::new(Fmu::new);
 
 /// Initializes the instance behind `c` and takes one good step from t = 0.
 ///
 /// # Safety
 /// `c` is a live instance of `Panicking`.
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
-unsafe fn initialize_and_step(c: fmu_export::ffi::Component) {
+unsafe fn initialize_and_step(c: fmu_export::fmi2::ffi::Component) {
     // SAFETY: by the contract above.
     unsafe {
         assert_eq!(
@@ -41,7 +42,7 @@ unsafe fn initialize_and_step(c: fmu_export::ffi::Component) {
 fn a_panic_becomes_fmi2_error_with_its_message_in_the_log() {
     let lines = common::Lines::default();
     let callbacks = common::callbacks(&lines);
-    let guid = std::ffi::CString::new(FMU.description.guid.clone()).unwrap();
+    let guid = std::ffi::CString::new(FMU.identity.token.clone()).unwrap();
     // SAFETY: valid strings and callbacks that outlive the instance.
     unsafe {
         let c = exports::instantiate::<Panicking>(

@@ -1,7 +1,8 @@
 //! The variable table's builder and checks: element-wise dependencies, calculated
 //! parameters, display units and ranges, and what the modelDescription writer makes of them.
 
-use fmu_export::model_description::{check_table, model_description};
+use fmu_export::core::description::check_table;
+use fmu_export::fmi2::model_description::model_description;
 use fmu_export::variables::{Causality, Input};
 use fmu_export::{
     Declaration, DefaultExperiment, Dependencies, Model, ModelInfo, Shape, VariableTable,

@@ -3,8 +3,9 @@
 //! Rust API, which has no such gate) must refuse the same values at initialization, naming
 //! the parameter, so that the modelDescription says no more and no less than the model.
 
+use fmu_export::Model;
+use fmu_export::fmi2::Fmu;
 use fmu_export::variables::{Access, Causality, Variable};
-use fmu_export::{Fmu, Model};
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;
 use quadtool_fmus::rotor_mixer::RotorMixer;

@@ -7,8 +7,9 @@
 
 use std::collections::BTreeSet;
 
+use fmu_export::Model;
+use fmu_export::fmi2::Fmu;
 use fmu_export::variables::{Access, Causality, Variable, VariableTable};
-use fmu_export::{Fmu, Model};
 use nalgebra::Rotation3;
 use quadtool_fmus::plant::QuadrotorTool;
 use quadtool_fmus::rotator::ToolRotator;

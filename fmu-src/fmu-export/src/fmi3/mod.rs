@@ -1,142 +1,198 @@
-//! The FMI 3.0 Co-Simulation front end over the same [`Model`], variable table, instance
-//! and state machine as the FMI 2.0 one.
+//! The FMI 3.0 front end: Co-Simulation, and Model Exchange for the models that offer it,
+//! over the same core as FMI 2.0.
 //!
-//! What differs is only at the surface: a declaration is one FMI 3.0 variable (`x`, a
-//! Float64 array of 3, instead of `x[1]`..`x[3]`), value reference 0 is the independent
-//! variable `time`, the instantiation token is the fingerprint of the FMI 3.0
-//! modelDescription, the log callback is FMI 3.0's and the log lines use FMI 3.0's names.
-//! The phases and their masks are the FMI 2.0 ones under FMI 3.0's names (StepComplete is
-//! Step Mode; StepFailed, after `terminateSimulation`, is the Reference FMUs'
-//! StepDiscarded). One binary exports both front ends (`export_fmi2!` and
-//! [`export_fmi3!`](crate::export_fmi3)); each refuses the other's instances.
+//! [`export_fmi3!`](crate::export_fmi3) exports every function of `fmi3Functions.h` under its
+//! C name. Each is one line that calls the plain function of the same name here
+//! (`functions.rs`, `model_exchange.rs`, `fmu_state.rs`), which checks the state and its
+//! arguments and calls one method of the core's [`Instance`](crate::core::instance::Instance).
+//! What differs from FMI 2.0 is at this surface: a declaration is one FMI 3.0 variable
+//! (`interface.rs`), value reference 0 is `time`, the instantiation token is the fingerprint
+//! of the FMI 3.0 modelDescription, and the log callback and the words of the log lines are
+//! FMI 3.0's.
 
-pub mod exports;
 pub mod ffi;
+mod fmu_state;
+mod functions;
+pub mod interface;
 pub mod model_description;
-pub mod model_exchange;
-pub mod vocabulary;
+mod model_exchange;
 
-use crate::instance::guid_hash;
-use crate::model::Model;
-use crate::variables::{BaseType, Shape, VariableTable};
+pub use fmu_state::{
+    deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
+    serialized_fmu_state_size, set_fmu_state,
+};
+pub use functions::{
+    OtherInterface, do_step, enter_initialization_mode, exit_initialization_mode, free_instance,
+    get_boolean, get_float64, get_int32, get_version, instantiate_co_simulation,
+    instantiate_interface, reset, set_boolean, set_debug_logging, set_float64, set_int32,
+    terminate, unsupported,
+};
+pub use interface::{ArrayVariable, Interface, Resolved, TIME_VALUE_REFERENCE};
+pub use model_exchange::{
+    completed_integrator_step, enter_continuous_time_mode, enter_event_mode, get_continuous_states,
+    get_derivatives, get_directional_derivative, get_event_indicators,
+    get_nominals_of_continuous_states, get_number_of_continuous_states,
+    get_number_of_event_indicators, set_continuous_states, set_time, update_discrete_states,
+};
 
-/// The value reference of `time`, the independent variable FMI 3.0 requires.
-pub const TIME_VALUE_REFERENCE: u32 = 0;
+use crate::core::boundary::Identity;
+use crate::core::description::check_table;
+use crate::core::instance::FrontEnd;
+use crate::core::model::Model;
+use crate::core::variables::VariableTable;
+use crate::core::words::Words;
 
-/// One FMI 3.0 variable: a declaration of the table, `count` consecutive table entries.
-#[derive(Clone, Debug)]
-pub struct ArrayVariable {
-    pub name: &'static str,
-    /// The table index (FMI 2.0 value reference) of the first element.
-    pub first: usize,
-    pub count: usize,
-    pub shape: Shape,
-    pub base_type: BaseType,
-}
+/// FMI 3.0's names of what the core's log lines mention.
+pub static WORDS: Words = Words {
+    prefix: "fmi3",
+    phases: [
+        "Instantiated",
+        "InitializationMode",
+        "StepMode",
+        "StepDiscarded",
+        "Terminated",
+        "Error",
+        "EventMode",
+        "ContinuousTimeMode",
+    ],
+    statuses: [
+        "fmi3OK",
+        "fmi3Warning",
+        "fmi3Discard",
+        "fmi3Error",
+        "fmi3Fatal",
+        "fmi3Pending",
+    ],
+    base_types: ["Float64", "Int32", "Boolean"],
+    boolean_values: "fmi3True (1) nor fmi3False (0)",
+    identity: "instantiationToken",
+    co_simulation: "fmi3InstantiateCoSimulation",
+    setup_experiment: "fmi3EnterInitializationMode",
+    exit_initialization_mode: "fmi3ExitInitializationMode",
+    do_step: "fmi3DoStep",
+    terminate: "fmi3Terminate",
+    reset: "fmi3Reset",
+    free_instance: "fmi3FreeInstance",
+    get_fmu_state: "fmi3GetFMUState",
+    set_fmu_state: "fmi3SetFMUState",
+    serialized_fmu_state_size: "fmi3SerializedFMUStateSize",
+    serialize_fmu_state: "fmi3SerializeFMUState",
+    deserialize_fmu_state: "fmi3DeserializeFMUState",
+    fmu_state: "fmi3FMUState",
+    new_discrete_states: "fmi3UpdateDiscreteStates",
+    terminated: "terminateSimulation",
+    state_count: "nContinuousStates",
+    event_indicator_count: "nEventIndicators",
+    states: "continuousStates",
+    seed: "seed",
+    sensitivity: "sensitivity",
+};
 
-/// The FMI 3.0 view of a model's variable table.
-pub struct Interface {
-    /// In FMI 3.0 value-reference order from 1 on (0 is `time`).
-    pub arrays: Vec<ArrayVariable>,
+/// The FMI 3.0 face of a model in a binary: its variable table, the FMI 3.0 variables over
+/// it, its modelDescription and the instantiation token its instances carry. Built once, on
+/// first use.
+pub struct Fmu<M: Model> {
+    pub table: VariableTable<M>,
+    pub interface: Interface,
     pub xml: String,
-    /// The instantiation token: the fingerprint of the FMI 3.0 modelDescription.
-    pub token: String,
-    pub token_hash: u64,
+    pub identity: Identity,
 }
 
-/// What an FMI 3.0 value reference names.
-#[derive(Clone, Copy, Debug)]
-pub enum Resolved<'a> {
-    Time,
-    Array(&'a ArrayVariable),
-}
-
-impl Interface {
-    pub fn new<M: Model>(table: &VariableTable<M>) -> Self {
-        let mut arrays: Vec<ArrayVariable> = Vec::new();
-        for (index, variable) in table.variables().iter().enumerate() {
-            match arrays.last_mut() {
-                Some(last) if last.name == variable.declared_name => last.count += 1,
-                _ => arrays.push(ArrayVariable {
-                    name: variable.declared_name,
-                    first: index,
-                    count: 1,
-                    shape: variable.shape,
-                    base_type: variable.base_type(),
-                }),
-            }
+impl<M: Model> Fmu<M> {
+    pub fn new() -> Self {
+        let mut table = VariableTable::default();
+        M::declare_variables(&mut table);
+        if let Err(problem) = check_table(&table) {
+            panic!(
+                "the variable table of {} is invalid: {problem}",
+                M::INFO.model_identifier
+            );
         }
-        let mut interface = Interface {
-            arrays,
-            xml: String::new(),
-            token: String::new(),
-            token_hash: 0,
-        };
-        let (xml, token) = model_description::model_description::<M>(&interface, table);
-        interface.token_hash = guid_hash(&token);
-        interface.xml = xml;
-        interface.token = token;
-        interface
-    }
-
-    /// The FMI 3.0 value reference of `arrays[index]`.
-    pub fn value_reference(index: usize) -> u32 {
-        u32::try_from(index + 1).expect("fewer than 2^32 variables")
-    }
-
-    pub fn resolve(&self, value_reference: u32) -> Option<Resolved<'_>> {
-        if value_reference == TIME_VALUE_REFERENCE {
-            return Some(Resolved::Time);
+        let interface = Interface::new(&table);
+        let (xml, token) = model_description::model_description::<M>(&interface, &table);
+        Fmu {
+            table,
+            interface,
+            xml,
+            identity: Identity::new(token),
         }
-        self.arrays
-            .get(value_reference as usize - 1)
-            .map(Resolved::Array)
     }
 
-    /// The FMI 3.0 variable that holds the table entry `table_index` (its FMI 2.0 value
-    /// reference): its value reference, the variable and the element's index in it.
-    pub fn locate(&self, table_index: u32) -> Option<(u32, &ArrayVariable, usize)> {
-        let index = table_index as usize;
-        let position = self.arrays.partition_point(|a| a.first + a.count <= index);
-        let array = self.arrays.get(position)?;
-        Some((Self::value_reference(position), array, index - array.first))
-    }
-
-    /// The FMI 3.0 value reference of the variable `name`.
-    pub fn value_reference_of(&self, name: &str) -> Option<u32> {
-        if name == "time" {
-            return Some(TIME_VALUE_REFERENCE);
+    /// What an instance of this front end is given.
+    fn front_end(&'static self) -> FrontEnd<M> {
+        FrontEnd {
+            table: &self.table,
+            identity: &self.identity,
+            words: &WORDS,
+            names: &self.interface,
         }
-        self.arrays
-            .iter()
-            .position(|a| a.name == name)
-            .map(Self::value_reference)
     }
 }
 
-/// Exports the FMI 3.0 functions for a [`Model`], under their C names, beside the FMI 2.0
-/// ones of [`export_fmi2!`](crate::export_fmi2), which must come first in the same module
-/// (both front ends share its `FMU`). Every function of `fmi3Functions.h` is exported, as
-/// importers resolve them all (FMPy does); those of capabilities the modelDescription does
-/// not declare return fmi3Error with a log line that says which declaration.
+impl<M: Model> Default for Fmu<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Exports the FMI 3.0 functions for a [`Model`], under their C names; beside
+/// [`export_fmi2!`](crate::export_fmi2) for the same model if the binary serves both
+/// standards. Every function of `fmi3Functions.h` is exported, as importers resolve them all
+/// (FMPy does); those of capabilities the modelDescription does not declare return
+/// fmi3Error with a log line that says which declaration. Each function is one call of the
+/// plain function of the same name in [`fmi3`](crate::fmi3).
 #[macro_export]
 macro_rules! export_fmi3 {
     ($model:ty) => {
         mod fmi3_functions {
             #![allow(non_snake_case)]
-            use super::FMU;
             use ::std::ffi::c_char;
-            use $crate::fmi3::exports as x;
-            use $crate::fmi3::ffi::*;
+            use $crate::core::unload::{StaticFmu, release};
+            use $crate::fmi3::{self as x, ffi::*};
             type M = $model;
+
+            static FMU: StaticFmu<x::Fmu<M>> = StaticFmu::new(x::Fmu::new);
+
+            // SAFETY: the loader runs this at unload or exit, after the last FMI call.
+            $crate::on_unload!(unsafe { release(&FMU) });
 
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi3GetVersion() -> *const c_char {
                 x::get_version()
             }
 
-            $crate::forward_instantiations! {
-                fmi3InstantiateCoSimulation => instantiate_co_simulation(instance_name: FmiString, instantiation_token: FmiString, resource_path: FmiString, visible: Boolean, logging_on: Boolean, event_mode_used: Boolean, early_return_allowed: Boolean, required_intermediate_variables: *const ValueReference, n_required_intermediate_variables: usize, instance_environment: InstanceEnvironment, log_message: LogMessageCallback, intermediate_update: IntermediateUpdateCallback) -> Instance;
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+                instance_name: FmiString,
+                instantiation_token: FmiString,
+                resource_path: FmiString,
+                visible: Boolean,
+                logging_on: Boolean,
+                event_mode_used: Boolean,
+                early_return_allowed: Boolean,
+                required_intermediate_variables: *const ValueReference,
+                n_required_intermediate_variables: usize,
+                instance_environment: InstanceEnvironment,
+                log_message: LogMessageCallback,
+                intermediate_update: IntermediateUpdateCallback,
+            ) -> InstanceHandle {
+                // SAFETY: the importer's arguments, checked inside.
+                unsafe {
+                    x::instantiate_co_simulation::<M>(
+                        &FMU,
+                        instance_name,
+                        instantiation_token,
+                        resource_path,
+                        visible,
+                        logging_on,
+                        event_mode_used,
+                        early_return_allowed,
+                        (required_intermediate_variables, n_required_intermediate_variables),
+                        instance_environment,
+                        log_message,
+                        intermediate_update,
+                    )
+                }
             }
 
             $crate::fmi3_instantiations! {
@@ -145,12 +201,12 @@ macro_rules! export_fmi3 {
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3FreeInstance(instance: Instance) {
+            pub unsafe extern "C" fn fmi3FreeInstance(instance: InstanceHandle) {
                 // SAFETY: the importer's instance, checked inside.
                 unsafe { x::free_instance::<M>(&FMU, instance) }
             }
 
-            $crate::forward_fmi3_functions! {
+            $crate::fmi3_entry_points! {
                 fmi3SetDebugLogging => set_debug_logging(logging_on: Boolean, n_categories: usize, categories: *const FmiString);
                 fmi3EnterInitializationMode => enter_initialization_mode(tolerance_defined: Boolean, tolerance: Float64, start_time: Float64, stop_time_defined: Boolean, stop_time: Float64);
                 fmi3ExitInitializationMode => exit_initialization_mode();
@@ -245,13 +301,15 @@ macro_rules! export_fmi3 {
     };
 }
 
-/// For [`export_fmi3!`]: functions that take an instance and pass all of their arguments on.
+/// For [`export_fmi3!`]: the C entry points that take an instance, one a line,
+/// `fmi3Name => plain_function(arguments after the instance);`, each passing its arguments
+/// on to `fmi3::plain_function`.
 #[doc(hidden)]
 #[macro_export]
-macro_rules! forward_fmi3_functions {
+macro_rules! fmi3_entry_points {
     ($($c_name:ident => $function:ident($($argument:ident: $type:ty),*);)*) => {$(
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $c_name(instance: Instance, $($argument: $type),*) -> Status {
+        pub unsafe extern "C" fn $c_name(instance: InstanceHandle, $($argument: $type),*) -> Status {
             // SAFETY: the importer's arguments, checked inside.
             unsafe { x::$function::<M>(&FMU, instance, $($argument),*) }
         }
@@ -275,7 +333,7 @@ macro_rules! fmi3_instantiations {
             instance_environment: InstanceEnvironment,
             log_message: LogMessageCallback,
             $(_: $type),*
-        ) -> Instance {
+        ) -> InstanceHandle {
             // SAFETY: the importer's arguments, checked inside.
             unsafe {
                 x::instantiate_interface::<M>(
@@ -300,7 +358,7 @@ macro_rules! fmi3_instantiations {
 macro_rules! unsupported_fmi3_functions {
     ($($capability:literal => { $($c_name:ident($($argument:ident: $type:ty),*);)* })*) => {$($(
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $c_name(instance: Instance, $(_: $type),*) -> Status {
+        pub unsafe extern "C" fn $c_name(instance: InstanceHandle, $(_: $type),*) -> Status {
             // SAFETY: the importer's instance, checked inside; the rest is not read.
             unsafe { x::unsupported::<M>(&FMU, instance, stringify!($c_name), $capability) }
         }

@@ -4,23 +4,13 @@
 
 use std::fmt::Write;
 
-use super::vocabulary::translate;
-use super::{ArrayVariable, Interface, TIME_VALUE_REFERENCE};
-use crate::model::Model;
-use crate::model_description::{
+use super::interface::{ArrayVariable, Interface, TIME_VALUE_REFERENCE, type_name};
+use crate::core::description::{
     escape, is_event_indicator, is_initial_unknown, is_known, log_categories_and_experiment, seal,
     unit_definitions, write_root_start, write_unit_and_range,
 };
-use crate::variables::{BaseType, Causality, Shape, VariableTable};
-
-/// The FMI 3.0 element name of a base type.
-pub(crate) fn type_name(base_type: BaseType) -> &'static str {
-    match base_type {
-        BaseType::Real => "Float64",
-        BaseType::Integer => "Int32",
-        BaseType::Boolean => "Boolean",
-    }
-}
+use crate::core::model::Model;
+use crate::core::variables::{Causality, Shape, VariableTable};
 
 fn write_variable<M>(
     xml: &mut String,
@@ -36,7 +26,7 @@ fn write_variable<M>(
         "    <{} name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
         type_name(array.base_type),
         escape(array.name),
-        escape(&translate(&first.description)),
+        escape(&first.description),
         first.causality.name(),
         first.variability.name()
     );
@@ -153,7 +143,7 @@ maxOutputDerivativeOrder=\"0\"\n    providesIntermediateUpdate=\"false\"\n    mi
 canReturnEarlyAfterIntermediateUpdate=\"false\"\n    hasEventMode=\"false\"\n    providesEvaluateDiscreteStates=\"false\"/>\n"
     );
     xml.push_str(&unit_definitions(table));
-    xml.push_str(&log_categories_and_experiment::<M>(translate));
+    xml.push_str(&log_categories_and_experiment::<M>(&super::WORDS));
 
     xml.push_str("  <ModelVariables>\n");
     let _ = writeln!(

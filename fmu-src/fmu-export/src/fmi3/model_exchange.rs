@@ -1,17 +1,20 @@
-//! The C side of the FMI 3.0 Model Exchange functions (FMI 3.0, 3.2) and of
-//! `fmi3GetDirectionalDerivative`: the shared instance does the work, as for FMI 2.0; only
-//! the C shapes differ (fmi3Boolean outputs, `fmi3UpdateDiscreteStates`' six outputs, array
-//! value references in the directional derivatives). A model without Model Exchange
-//! refuses every ME function with the missing declaration.
+//! The FMI 3.0 Model Exchange functions (FMI 3.0, 3.2) and `fmi3GetDirectionalDerivative`:
+//! the core's instance does the work, as for FMI 2.0; only the C shapes differ
+//! (fmi3Boolean outputs, `fmi3UpdateDiscreteStates`' six outputs, array value references in
+//! the directional derivatives). A model without Model Exchange refuses every ME function
+//! with the missing declaration.
 
-use super::exports::{expand, state_allows, unsupported, with_instance};
-use super::ffi::ValueReference;
-use super::ffi::{Boolean, FMI3_FALSE, FMI3_TRUE, Float64, Instance as C, Status as CStatus};
-use crate::exports::{StaticFmu, answered, null_argument, refuse, slice, slice_mut};
-use crate::ffi::Status;
-use crate::instance::{Instance, OdeVector, masks};
-use crate::model::Model;
-use crate::variables::BaseType;
+use super::ffi::{
+    Boolean, FMI3_FALSE, FMI3_TRUE, Float64, InstanceHandle as C, Status as CStatus, ValueReference,
+};
+use super::functions::{enter, unsupported};
+use super::{Fmu, WORDS};
+use crate::core::boundary::{answered, slice, slice_mut};
+use crate::core::calls;
+use crate::core::instance::{OdeVector, Refusal};
+use crate::core::machine;
+use crate::core::model::Model;
+use crate::core::variables::BaseType;
 
 const NO_MODEL_EXCHANGE: &str = "no <ModelExchange> element: a Co-Simulation FMU only";
 /// Of a Co-Simulation instance; Event Mode is Model Exchange's.
@@ -21,72 +24,39 @@ fn boolean(value: bool) -> Boolean {
     if value { FMI3_TRUE } else { FMI3_FALSE }
 }
 
-/// [`with_interface`] for a Model Exchange function.
+/// The refusal of a Model Exchange function by a model without Model Exchange, if `M` is one.
 ///
 /// # Safety
 /// `c` as an importer passes it.
-unsafe fn with_model_exchange<M, B>(
-    fmu: &StaticFmu<M>,
-    c: C,
-    name: &'static str,
-    body: B,
-) -> CStatus
-where
-    M: Model,
-    B: FnOnce(&mut Instance<M>) -> Status,
-{
-    // SAFETY: forwarded contract.
-    unsafe { with_interface(fmu, c, name, Needs::ModelExchange, body) }
-}
-
-/// What a function needs besides an instance of this FMU.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Needs {
-    /// A model with Model Exchange; a Co-Simulation instance is refused by the instance.
-    ModelExchange,
-    /// For the Event Mode functions Co-Simulation has too: a model without Model Exchange,
-    /// or a Co-Simulation instance, is told that it has no Event Mode.
-    EventMode,
-}
-
-/// Runs `body` on the instance if it has what the function `needs`, else refuses the call
-/// with the declaration that rules it out.
-///
-/// # Safety
-/// `c` as an importer passes it.
-unsafe fn with_interface<M: Model>(
-    fmu: &StaticFmu<M>,
+unsafe fn without_model_exchange<M: Model>(
+    fmu: &Fmu<M>,
     c: C,
     function: &'static str,
-    needs: Needs,
-    body: impl FnOnce(&mut Instance<M>) -> Status,
-) -> CStatus {
-    let missing = match needs {
-        Needs::ModelExchange => NO_MODEL_EXCHANGE,
-        Needs::EventMode => NO_EVENT_MODE,
-    };
+    missing: &'static str,
+) -> Option<CStatus> {
     // SAFETY: forwarded contract.
-    unsafe {
-        if M::MODEL_EXCHANGE.is_none() {
-            return unsupported(fmu, c, function, missing);
-        }
-        with_instance(fmu, c, function, |instance| {
-            if needs == Needs::EventMode && !instance.is_model_exchange() {
-                instance.unsupported(function, masks::FMU_STATE, missing)
-            } else {
-                body(instance)
-            }
-        })
-    }
+    M::MODEL_EXCHANGE
+        .is_none()
+        .then(|| unsafe { unsupported(fmu, c, function, missing) })
 }
 
 /// # Safety
 /// `c` as an importer passes it.
-pub unsafe fn enter_event_mode<M: Model>(fmu: &StaticFmu<M>, c: C) -> CStatus {
+pub unsafe fn enter_event_mode<M: Model>(fmu: &Fmu<M>, c: C) -> CStatus {
+    const FUNCTION: &str = "fmi3EnterEventMode";
     // SAFETY: forwarded contract.
     unsafe {
-        with_interface(fmu, c, "fmi3EnterEventMode", Needs::EventMode, |i| {
-            i.enter_event_mode()
+        if let Some(refused) = without_model_exchange(fmu, c, FUNCTION, NO_EVENT_MODE) {
+            return refused;
+        }
+        enter(fmu, c, FUNCTION, |instance| {
+            if !instance.is_model_exchange() {
+                instance.allow(machine::FMU_STATE)?;
+                return instance.unsupported(NO_EVENT_MODE);
+            }
+            instance.trace(|| format!("{FUNCTION}()"));
+            instance.allow_model_exchange(machine::ENTER_EVENT_MODE)?;
+            instance.enter_event_mode()
         })
     }
 }
@@ -95,7 +65,7 @@ pub unsafe fn enter_event_mode<M: Model>(fmu: &StaticFmu<M>, c: C) -> CStatus {
 /// Arguments as an importer passes them: the six outputs writable (checked for NULL).
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn update_discrete_states<M: Model>(
-    fmu: &StaticFmu<M>,
+    fmu: &Fmu<M>,
     c: C,
     discrete_states_need_update: *mut Boolean,
     terminate_simulation: *mut Boolean,
@@ -120,21 +90,28 @@ pub unsafe fn update_discrete_states<M: Model>(
     ];
     // SAFETY: forwarded contract: every output, checked for NULL, is writable.
     unsafe {
-        with_interface(fmu, c, FUNCTION, Needs::EventMode, |instance| {
+        if let Some(refused) = without_model_exchange(fmu, c, FUNCTION, NO_EVENT_MODE) {
+            return refused;
+        }
+        enter(fmu, c, FUNCTION, |instance| {
+            if !instance.is_model_exchange() {
+                instance.allow(machine::FMU_STATE)?;
+                return instance.unsupported(NO_EVENT_MODE);
+            }
             let null = flags
                 .iter()
                 .find(|(_, p)| p.is_null())
                 .map(|(name, _)| *name);
             if let Some(name) = null.or(next_event_time.is_null().then_some("nextEventTime")) {
-                return refuse(
-                    instance,
-                    FUNCTION,
-                    &format!("{name} is NULL; pass a pointer the FMU can write to"),
-                );
+                return Err(format!(
+                    "{name} is NULL; pass a pointer the FMU can write to"
+                ));
             }
-            answered(instance.new_discrete_states(), |states| {
+            instance.trace(|| format!("{FUNCTION}()"));
+            instance.allow_model_exchange(machine::NEW_DISCRETE_STATES)?;
+            answered(instance.new_discrete_states(), |terminate| {
                 for (name, flag) in flags {
-                    *flag = boolean(name == "terminateSimulation" && states.terminate_simulation);
+                    *flag = boolean(name == "terminateSimulation" && terminate);
                 }
                 // No time events: the escape is a state event.
                 *next_event_time = 0.0;
@@ -145,81 +122,243 @@ pub unsafe fn update_discrete_states<M: Model>(
 
 /// # Safety
 /// `c` as an importer passes it.
-pub unsafe fn enter_continuous_time_mode<M: Model>(fmu: &StaticFmu<M>, c: C) -> CStatus {
+pub unsafe fn enter_continuous_time_mode<M: Model>(fmu: &Fmu<M>, c: C) -> CStatus {
+    const FUNCTION: &str = "fmi3EnterContinuousTimeMode";
     // SAFETY: forwarded contract.
     unsafe {
-        with_interface(
+        if let Some(refused) = without_model_exchange(fmu, c, FUNCTION, NO_MODEL_EXCHANGE) {
+            return refused;
+        }
+        enter(fmu, c, FUNCTION, |instance| {
+            instance.trace(|| format!("{FUNCTION}()"));
+            instance.allow_model_exchange(machine::ENTER_CONTINUOUS_TIME_MODE)?;
+            instance.enter_continuous_time_mode()
+        })
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them: the two flags NULL or writable.
+pub unsafe fn completed_integrator_step<M: Model>(
+    fmu: &Fmu<M>,
+    c: C,
+    _no_set_fmu_state_prior_to_current_point: Boolean,
+    enter_event_mode: *mut Boolean,
+    terminate_simulation: *mut Boolean,
+) -> CStatus {
+    const FUNCTION: &str = "fmi3CompletedIntegratorStep";
+    // SAFETY: forwarded contract: both flags, checked for NULL, are writable.
+    unsafe {
+        if let Some(refused) = without_model_exchange(fmu, c, FUNCTION, NO_MODEL_EXCHANGE) {
+            return refused;
+        }
+        enter(fmu, c, FUNCTION, |instance| {
+            if enter_event_mode.is_null() || terminate_simulation.is_null() {
+                return Err("enterEventMode or terminateSimulation is NULL".to_owned());
+            }
+            instance.allow_model_exchange(machine::COMPLETED_INTEGRATOR_STEP)?;
+            answered(instance.completed_integrator_step(), |step| {
+                *enter_event_mode = boolean(step.enter_event_mode);
+                *terminate_simulation = boolean(step.terminate_simulation);
+            })
+        })
+    }
+}
+
+/// # Safety
+/// `c` as an importer passes it.
+pub unsafe fn set_time<M: Model>(fmu: &Fmu<M>, c: C, time: Float64) -> CStatus {
+    const FUNCTION: &str = "fmi3SetTime";
+    // SAFETY: forwarded contract.
+    unsafe {
+        if let Some(refused) = without_model_exchange(fmu, c, FUNCTION, NO_MODEL_EXCHANGE) {
+            return refused;
+        }
+        calls::set_time::<M>((&WORDS, &fmu.identity), c, FUNCTION, time) as CStatus
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them: `n` values behind `states`.
+pub unsafe fn set_continuous_states<M: Model>(
+    fmu: &Fmu<M>,
+    c: C,
+    states: *const Float64,
+    n: usize,
+) -> CStatus {
+    const FUNCTION: &str = "fmi3SetContinuousStates";
+    let front_end = (&WORDS, &fmu.identity);
+    // SAFETY: forwarded contract.
+    unsafe {
+        if let Some(refused) = without_model_exchange(fmu, c, FUNCTION, NO_MODEL_EXCHANGE) {
+            return refused;
+        }
+        let function = (FUNCTION, "continuousStates");
+        calls::set_continuous_states::<M>(front_end, c, function, states, n) as CStatus
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them: `n` writable values behind `derivatives`.
+pub unsafe fn get_derivatives<M: Model>(
+    fmu: &Fmu<M>,
+    c: C,
+    derivatives: *mut Float64,
+    n: usize,
+) -> CStatus {
+    const FUNCTION: &str = "fmi3GetContinuousStateDerivatives";
+    // SAFETY: forwarded contract.
+    unsafe {
+        if let Some(refused) = without_model_exchange(fmu, c, FUNCTION, NO_MODEL_EXCHANGE) {
+            return refused;
+        }
+        enter(fmu, c, FUNCTION, |instance| {
+            let out = slice_mut(derivatives, n, "derivatives")?;
+            instance.allow_model_exchange(machine::GET_DERIVATIVES)?;
+            instance.get_vector(OdeVector::Derivatives, out)
+        })
+    }
+}
+
+/// One of the model's other vectors into the `n` values behind `values`.
+///
+/// # Safety
+/// `c` as an importer passes it, `n` writable values behind `values` (or NULL).
+unsafe fn get_vector<M: Model>(
+    fmu: &Fmu<M>,
+    c: C,
+    function: (&'static str, &'static str),
+    vector: OdeVector,
+    out: (*mut Float64, usize),
+) -> CStatus {
+    let front_end = (&WORDS, &fmu.identity);
+    // SAFETY: forwarded contract.
+    unsafe {
+        if let Some(refused) = without_model_exchange(fmu, c, function.0, NO_MODEL_EXCHANGE) {
+            return refused;
+        }
+        calls::get_vector::<M>(front_end, c, function, vector, out) as CStatus
+    }
+}
+
+/// # Safety
+/// Arguments as an importer passes them: `n` writable values behind `indicators`.
+pub unsafe fn get_event_indicators<M: Model>(
+    fmu: &Fmu<M>,
+    c: C,
+    indicators: *mut Float64,
+    n: usize,
+) -> CStatus {
+    let function = ("fmi3GetEventIndicators", "eventIndicators");
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_vector(
             fmu,
             c,
-            "fmi3EnterContinuousTimeMode",
-            Needs::ModelExchange,
-            |i| i.enter_continuous_time_mode(),
+            function,
+            OdeVector::EventIndicators,
+            (indicators, n),
         )
     }
 }
 
-crate::exports::shared_model_exchange_functions! {
-    with_model_exchange, C, CStatus, Boolean;
-    "fmi3SetTime", "fmi3SetContinuousStates"("continuousStates"), "fmi3CompletedIntegratorStep";
-    ["fmi3GetContinuousStates"("continuousStates"), "fmi3GetContinuousStateDerivatives"("derivatives"),
-     "fmi3GetNominalsOfContinuousStates"("nominals"), "fmi3GetEventIndicators"("eventIndicators")]
+/// # Safety
+/// Arguments as an importer passes them: `n` writable values behind `states`.
+pub unsafe fn get_continuous_states<M: Model>(
+    fmu: &Fmu<M>,
+    c: C,
+    states: *mut Float64,
+    n: usize,
+) -> CStatus {
+    let function = ("fmi3GetContinuousStates", "continuousStates");
+    // SAFETY: forwarded contract.
+    unsafe { get_vector(fmu, c, function, OdeVector::States, (states, n)) }
 }
 
-/// `fmi3GetNumberOfContinuousStates` and `fmi3GetNumberOfEventIndicators`: the length of
-/// one vector into `*n`.
-macro_rules! number_functions {
-    ($($name:ident($c_name:literal, $argument:literal) => $vector:ident;)*) => {$(
-        /// # Safety
-        /// `n` NULL or writable; `c` as an importer passes it.
-        pub unsafe fn $name<M: Model>(fmu: &StaticFmu<M>, c: C, n: *mut usize) -> CStatus {
-            // SAFETY: forwarded contract.
-            unsafe {
-                with_model_exchange(fmu, c, $c_name, |instance| {
-                    if n.is_null() {
-                        return refuse(instance, $c_name, concat!($argument, " is NULL"));
-                    }
-                    let length = instance.vector_length($c_name, OdeVector::$vector);
-                    // SAFETY: non-NULL, and writable by contract.
-                    answered(length, |length| *n = length)
-                })
-            }
+/// # Safety
+/// Arguments as an importer passes them: `n` writable values behind `nominals`.
+pub unsafe fn get_nominals_of_continuous_states<M: Model>(
+    fmu: &Fmu<M>,
+    c: C,
+    nominals: *mut Float64,
+    n: usize,
+) -> CStatus {
+    let function = ("fmi3GetNominalsOfContinuousStates", "nominals");
+    // SAFETY: forwarded contract.
+    unsafe { get_vector(fmu, c, function, OdeVector::Nominals, (nominals, n)) }
+}
+
+/// The length of one vector into `*n`, for a Model Exchange instance in any state.
+///
+/// # Safety
+/// `n` NULL or writable; `c` as an importer passes it.
+unsafe fn vector_length<M: Model>(
+    fmu: &Fmu<M>,
+    c: C,
+    (function, argument): (&'static str, &'static str),
+    vector: OdeVector,
+    n: *mut usize,
+) -> CStatus {
+    // SAFETY: forwarded contract: `n`, checked for NULL, is writable.
+    unsafe {
+        if let Some(refused) = without_model_exchange(fmu, c, function, NO_MODEL_EXCHANGE) {
+            return refused;
         }
-    )*};
+        enter(fmu, c, function, |instance| {
+            if n.is_null() {
+                return Err(format!("{argument} is NULL"));
+            }
+            instance.allow_model_exchange(machine::VECTOR_LENGTH)?;
+            answered(instance.vector_length(vector), |length| *n = length)
+        })
+    }
 }
 
-number_functions! {
-    get_number_of_continuous_states("fmi3GetNumberOfContinuousStates", "nContinuousStates") => States;
-    get_number_of_event_indicators("fmi3GetNumberOfEventIndicators", "nEventIndicators") => EventIndicators;
+/// # Safety
+/// `n` NULL or writable; `c` as an importer passes it.
+pub unsafe fn get_number_of_continuous_states<M: Model>(
+    fmu: &Fmu<M>,
+    c: C,
+    n: *mut usize,
+) -> CStatus {
+    let function = ("fmi3GetNumberOfContinuousStates", "nContinuousStates");
+    // SAFETY: forwarded contract.
+    unsafe { vector_length(fmu, c, function, OdeVector::States, n) }
+}
+
+/// # Safety
+/// `n` NULL or writable; `c` as an importer passes it.
+pub unsafe fn get_number_of_event_indicators<M: Model>(
+    fmu: &Fmu<M>,
+    c: C,
+    n: *mut usize,
+) -> CStatus {
+    let function = ("fmi3GetNumberOfEventIndicators", "nEventIndicators");
+    // SAFETY: forwarded contract.
+    unsafe { vector_length(fmu, c, function, OdeVector::EventIndicators, n) }
 }
 
 /// The table entries of the Float64 arrays `value_references` name; `time` is refused.
 fn table_elements<M: Model>(
-    fmu: &StaticFmu<M>,
-    function: &str,
+    fmu: &Fmu<M>,
     value_references: &[ValueReference],
     length: (&str, usize),
-) -> Result<Vec<u32>, String> {
-    let elements = expand::<M>(
-        &fmu.fmi3,
-        function,
-        value_references,
-        BaseType::Real,
-        length,
-        false,
-    )?;
+) -> Result<Vec<u32>, Refusal> {
+    let elements = fmu
+        .interface
+        .elements::<M>(value_references, BaseType::Real, length, None)?;
     elements
         .into_iter()
         .collect::<Option<Vec<u32>>>()
         .ok_or_else(|| {
             "value reference 0 is time, the independent variable: neither a known nor an unknown \
-         of the directional derivatives"
+             of the directional derivatives"
                 .to_owned()
         })
 }
 
 /// `fmi3GetDirectionalDerivative` for Model Exchange and Co-Simulation instances: the
-/// arrays become their elements, then the instance does what `fmi2GetDirectionalDerivative`
-/// does.
+/// arrays become their elements, then the instance does what FMI 2.0's function does.
 ///
 /// # Safety
 /// Arguments as an importer passes them: `n_unknowns` value references behind `unknowns`,
@@ -227,7 +366,7 @@ fn table_elements<M: Model>(
 /// ones behind `sensitivity`.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn get_directional_derivative<M: Model>(
-    fmu: &StaticFmu<M>,
+    fmu: &Fmu<M>,
     c: C,
     unknowns: *const ValueReference,
     n_unknowns: usize,
@@ -244,34 +383,15 @@ pub unsafe fn get_directional_derivative<M: Model>(
         if M::DIRECTIONAL_DERIVATIVE.is_none() {
             return unsupported(fmu, c, FUNCTION, "providesDirectionalDerivatives=\"false\"");
         }
-        with_instance(fmu, c, FUNCTION, |instance| {
-            if state_allows(instance, FUNCTION, masks::DIRECTIONAL_DERIVATIVE) != Status::Ok {
-                return Status::Error;
-            }
-            let arrays = [
-                ("unknowns", n_unknowns, slice(unknowns, n_unknowns)),
-                ("knowns", n_knowns, slice(knowns, n_knowns)),
-            ];
-            let mut elements = Vec::with_capacity(2);
-            for ((name, n, value_references), length) in arrays
-                .into_iter()
-                .zip([("nSensitivity", n_sensitivity), ("nSeed", n_seed)])
-            {
-                let Ok(value_references) = value_references else {
-                    return null_argument(instance, FUNCTION, name, n);
-                };
-                match table_elements(fmu, FUNCTION, value_references, length) {
-                    Ok(table) => elements.push(table),
-                    Err(message) => return refuse(instance, FUNCTION, &message),
-                }
-            }
-            let Ok(seed) = slice(seed, n_seed) else {
-                return null_argument(instance, FUNCTION, "seed", n_seed);
-            };
-            let Ok(sensitivity) = slice_mut(sensitivity, n_sensitivity) else {
-                return null_argument(instance, FUNCTION, "sensitivity", n_sensitivity);
-            };
-            instance.get_directional_derivative(&elements[0], &elements[1], seed, sensitivity)
+        enter(fmu, c, FUNCTION, |instance| {
+            instance.allow(machine::DIRECTIONAL_DERIVATIVE)?;
+            let unknowns = slice(unknowns, n_unknowns, "unknowns")?;
+            let unknowns = table_elements(fmu, unknowns, ("nSensitivity", n_sensitivity))?;
+            let knowns = slice(knowns, n_knowns, "knowns")?;
+            let knowns = table_elements(fmu, knowns, ("nSeed", n_seed))?;
+            let seed = slice(seed, n_seed, "seed")?;
+            let sensitivity = slice_mut(sensitivity, n_sensitivity, "sensitivity")?;
+            instance.get_directional_derivative((&unknowns, &knowns), seed, sensitivity)
         })
     }
 }

@@ -3,7 +3,7 @@
 use std::ffi::{CStr, c_char, c_void};
 use std::sync::Mutex;
 
-use fmu_export::ffi::{CallbackFunctions, CallbackLogger, ComponentEnvironment, Status};
+use fmu_export::fmi2::ffi::{CallbackFunctions, CallbackLogger, ComponentEnvironment, Status};
 
 /// What the logger received: (status, category, message).
 pub type Lines = Mutex<Vec<(Status, String, String)>>;

@@ -72,7 +72,9 @@ mod tests {
     #[test]
     fn the_checked_in_model_description_is_current() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription.xml");
-        let generated = &fmu_export::Fmu::<super::Panicking>::new().description.xml;
+        let generated = &fmu_export::fmi2::Fmu::<super::Panicking>::new()
+            .description
+            .xml;
         let checked_in = std::fs::read_to_string(path).unwrap_or_default();
         if checked_in != *generated {
             if std::env::var_os("PANICKING_FMU_WRITE_DESCRIPTION").is_some() {

@@ -103,7 +103,7 @@ fn memory_of(fmu: &Arc<Fmu>) -> Memory {
 }
 
 fn size_of_instance<M: Model>() -> usize {
-    size_of::<fmu_export::instance::Instance<M>>()
+    size_of::<fmu_export::core::instance::Instance<M>>()
 }
 
 /// The memory figures, in this process (see [`memory_of`] for the tcache): the child's work.

@@ -3,7 +3,7 @@
 
 use serde::{Serialize, de::DeserializeOwned};
 
-use crate::variables::VariableTable;
+use crate::core::variables::{Variable, VariableTable};
 
 /// `<DefaultExperiment>`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -31,15 +31,16 @@ pub enum StepOutcome {
     /// The step reached `currentCommunicationPoint + h`.
     Complete,
     /// The model could not go on: it stopped `elapsed` seconds into the step and keeps its
-    /// last good state. The importer is told `fmi2Discard` with `fmi2Terminated = true`.
+    /// last good state. The importer is told that the simulation ended there (FMI 2.0:
+    /// `fmi2Discard` with `fmi2Terminated = true`).
     Terminated { elapsed: f64, reason: String },
     /// The model refuses this step before doing anything (e.g. it would take too long):
-    /// the importer is told `fmi2Error` with the reason, and the instance is unchanged.
+    /// the importer is told Error with the reason, and the instance is unchanged.
     Refused { reason: String },
 }
 
-/// A model behind an FMU. The whole struct is the FMU state: `fmi2GetFMUstate` clones it,
-/// `fmi2SerializeFMUstate` serializes it.
+/// A model behind an FMU. The whole struct is the FMU state: getting an FMU state clones it,
+/// serializing one serializes it.
 pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     const INFO: ModelInfo;
 
@@ -50,8 +51,8 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     fn declare_variables(table: &mut VariableTable<Self>);
 
     /// Checks the parameters and sets up what depends on them, at
-    /// `fmi2ExitInitializationMode`. `Ok` carries warnings for the log (the call then
-    /// returns `fmi2Warning`); `Err` refuses initialization with a message that says what
+    /// the exit from initialization mode. `Ok` carries warnings for the log (the call then
+    /// returns Warning); `Err` refuses initialization with a message that says what
     /// is wrong and what to change. By default there is nothing to check.
     fn exit_initialization_mode(&mut self, _start_time: f64) -> Result<Vec<String>, String> {
         Ok(Vec::new())
@@ -109,7 +110,8 @@ pub struct ModelExchange<M> {
 /// `fmi2GetDirectionalDerivative` (and `fmi3GetDirectionalDerivative`, its arrays expanded
 /// to their elements) of a model that provides it: the sensitivities of the
 /// `unknowns` (derivatives and outputs) along the `seed` of the `knowns` (states and
-/// inputs), by value reference. `Err` refuses the call with the reason.
+/// inputs), by table index (the FMI 2.0 value reference). `Err` refuses the call with the
+/// reason.
 pub type DirectionalDerivative<M> = fn(
     &M,
     &VariableTable<M>,
@@ -118,3 +120,29 @@ pub type DirectionalDerivative<M> = fn(
     seed: &[f64],
     sensitivity: &mut [f64],
 ) -> Result<(), String>;
+
+/// The declared variable `declared_name` of the table, element by element.
+pub fn elements<'a, M>(
+    table: &'a VariableTable<M>,
+    declared_name: &'a str,
+) -> impl Iterator<Item = &'a Variable<M>> {
+    table
+        .variables()
+        .iter()
+        .filter(move |v| v.declared_name == declared_name)
+}
+
+/// The number of state-vector elements of `M`, from its table.
+pub fn state_count<M: Model>(table: &VariableTable<M>) -> usize {
+    M::MODEL_EXCHANGE.map_or(0, |me| {
+        me.states
+            .iter()
+            .map(|s| elements(table, s.state).count())
+            .sum()
+    })
+}
+
+/// The number of event indicators of `M`: the elements of its indicator variable.
+pub fn event_indicator_count<M: Model>(table: &VariableTable<M>) -> usize {
+    M::MODEL_EXCHANGE.map_or(0, |me| elements(table, me.event_indicators).count())
+}

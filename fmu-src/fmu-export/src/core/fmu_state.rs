@@ -10,50 +10,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::Model;
+use super::machine::Phase;
+use super::model::Model;
+use super::words::Words;
 
 pub const MAGIC: &[u8; 8] = b"QTFMUST\0";
 pub const FORMAT_VERSION: u16 = 1;
-
-/// The FMI state an instance was in when a snapshot was taken.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Phase {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-    /// Model Exchange only, as the two below.
-    EventMode,
-    ContinuousTimeMode,
-}
-
-impl Phase {
-    pub const ALL: [Phase; 8] = [
-        Phase::Instantiated,
-        Phase::InitializationMode,
-        Phase::StepComplete,
-        Phase::StepFailed,
-        Phase::Terminated,
-        Phase::Error,
-        Phase::EventMode,
-        Phase::ContinuousTimeMode,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Phase::Instantiated => "Instantiated",
-            Phase::InitializationMode => "InitializationMode",
-            Phase::StepComplete => "StepComplete",
-            Phase::StepFailed => "StepFailed",
-            Phase::Terminated => "Terminated",
-            Phase::Error => "Error",
-            Phase::EventMode => "EventMode",
-            Phase::ContinuousTimeMode => "ContinuousTimeMode",
-        }
-    }
-}
 
 /// Everything that an instance restores from a saved state.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -144,14 +106,19 @@ impl<'a> Reader<'a> {
 }
 
 /// Reads a serialized snapshot, refusing bytes of another FMU, another format version, or
-/// that are truncated or corrupted.
-pub fn decode<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapshot<M>, DecodeError> {
+/// that are truncated or corrupted; the refusals name things in `words`.
+pub fn decode<M: Model>(
+    bytes: &[u8],
+    guid: &str,
+    words: &Words,
+) -> Result<Snapshot<M>, DecodeError> {
+    let serialize = words.serialize_fmu_state;
     let mut reader = Reader { bytes, position: 0 };
     let magic = reader.take(MAGIC.len(), "the magic number")?;
     if magic != MAGIC {
-        return Err(DecodeError(
-            "these bytes are not a serialized FMU state of quadtool-fmu (wrong magic number); pass bytes written by fmi2SerializeFMUstate".into(),
-        ));
+        return Err(DecodeError(format!(
+            "these bytes are not a serialized FMU state of quadtool-fmu (wrong magic number); pass bytes written by {serialize}"
+        )));
     }
     let version = reader.u16("the format version")?;
     if version != FORMAT_VERSION {
@@ -166,10 +133,11 @@ pub fn decode<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapshot<M>, DecodeE
             M::INFO.model_identifier
         )));
     }
-    let state_guid = reader.text("the GUID")?;
+    let state_guid = reader.text(&format!("the {}", words.identity))?;
     if state_guid != guid {
         return Err(DecodeError(format!(
-            "the serialized state was written by {identifier} with GUID {state_guid}, this FMU has GUID {guid}: its interface differs"
+            "the serialized state was written by {identifier} with {id} {state_guid}, this FMU has {id} {guid}: its interface differs",
+            id = words.identity
         )));
     }
     let b = reader.take(4, "the payload length")?;

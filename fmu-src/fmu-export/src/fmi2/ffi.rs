@@ -5,7 +5,7 @@
 //! must export the FMI functions and nothing else. They are proven against the official
 //! headers, as fmi-sys's bindgen reads them, at compile time in a test crate that ships
 //! nothing: `fmu-src/fmi-crate-tests/tests/c_abi.rs` checks every typedef, the signature of
-//! each of the 34 exports, `fmi2CallbackFunctions`' fields, size, alignment and offsets, and
+//! each of the 44 exports, `fmi2CallbackFunctions`' fields, size, alignment and offsets, and
 //! the values of the enums and `fmi2True`/`fmi2False`.
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
@@ -32,31 +32,9 @@ pub type Byte = c_char;
 pub const FMI2_TRUE: Boolean = 1;
 pub const FMI2_FALSE: Boolean = 0;
 
-/// `fmi2Status`, as returned across the C boundary.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-    Pending = 5,
-}
-
-impl Status {
-    /// The FMI spelling, for log lines.
-    pub fn name(self) -> &'static str {
-        match self {
-            Status::Ok => "fmi2OK",
-            Status::Warning => "fmi2Warning",
-            Status::Discard => "fmi2Discard",
-            Status::Error => "fmi2Error",
-            Status::Fatal => "fmi2Fatal",
-            Status::Pending => "fmi2Pending",
-        }
-    }
-}
+/// `fmi2Status`: the core's [`Status`](crate::core::status::Status), numbered as the
+/// standard numbers it.
+pub use crate::core::status::Status;
 
 /// `fmi2Type` values. Incoming enums arrive as plain integers: an importer may pass anything.
 /// The header's C enums are `unsigned int` under gcc and clang, `int` under MSVC: the same size

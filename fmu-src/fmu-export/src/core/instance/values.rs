@@ -1,11 +1,16 @@
-//! Value access: fmi2Get/fmi2Set of Reals, Integers, Booleans and Strings, with the checks of
-//! value references, types, values and settability.
+//! Value access: reading and writing Reals, Integers and Booleans by table index (the FMI
+//! 2.0 value reference; FMI 3.0's front end expands its arrays to these first), with the
+//! checks of value references, types, values and settability.
 
-use super::{Instance, Mask, Refusal, describe_real, masks};
-use crate::ffi::{self, Status};
-use crate::model::Model;
-use crate::state::Phase;
-use crate::variables::{Access, BaseType, Causality, Initial, RealReader, Variable};
+use super::{Instance, Refusal, describe_real};
+use crate::core::machine::Phase;
+use crate::core::model::Model;
+use crate::core::status::Status;
+use crate::core::variables::{Access, BaseType, Causality, Initial, RealReader, Variable};
+
+/// The C Boolean values, as both standards give them.
+const TRUE: i32 = 1;
+const FALSE: i32 = 0;
 
 /// What the read loop of [`Instance::get_values`] needs of a variable of one base type.
 trait Reader<M> {
@@ -34,7 +39,7 @@ impl<M> Reader<M> for &RealReader<M> {
 }
 
 /// The getter of an Integer or a Boolean variable, with [`Variable::is_computed`]. Both are
-/// read as C `int`: a Boolean as `fmi2Boolean`, 1 or 0 (`i32::from(bool)`).
+/// read as C `int`: a Boolean as 1 or 0 (`i32::from(bool)`).
 enum DiscreteReader<M> {
     Integer(fn(&M) -> i32, bool),
     Boolean(fn(&M) -> bool, bool),
@@ -92,37 +97,24 @@ impl<M: Model> Instance<M> {
                 self.table.len().saturating_sub(1)
             ),
             Some(variable) => {
-                let actual = variable.base_type().name();
+                let (words, actual) = (self.words, self.words.base_type(variable.base_type()));
                 format!(
-                    "value reference {value_reference} is {} of type {actual}, not {}: use fmi2Get{actual}/fmi2Set{actual}",
+                    "value reference {value_reference} is {} of type {actual}, not {}: use {p}Get{actual}/{p}Set{actual}",
                     variable.name,
-                    expected.name(),
+                    words.base_type(expected),
+                    p = words.prefix,
                 )
             }
         }
     }
 
-    /// `variable`, the table entry `value_reference`, for a log line: its name and its value
-    /// reference as the importer knows it, e.g. `y[1] (value reference 17)` for FMI 2.0 and
+    /// `variable`, the table entry `value_reference`, for a log line, as the front end's
+    /// importer knows it: e.g. `y[1] (value reference 17)` for FMI 2.0 and
     /// `y[1] (value reference 5, element 1 of 3)` for FMI 3.0, whose `y` is one array variable.
     #[cold]
     #[inline(never)]
-    pub(crate) fn describe_variable(&self, value_reference: u32, variable: &Variable<M>) -> String {
-        let name = &variable.name;
-        match self
-            .fmi3
-            .and_then(|interface| interface.locate(value_reference))
-        {
-            None => format!("{name} (value reference {value_reference})"),
-            Some((fmi3_reference, array, _)) if array.count == 1 => {
-                format!("{name} (value reference {fmi3_reference})")
-            }
-            Some((fmi3_reference, array, element)) => format!(
-                "{name} (value reference {fmi3_reference}, element {} of {})",
-                element + 1,
-                array.count
-            ),
-        }
+    fn describe_variable(&self, value_reference: u32, variable: &Variable<M>) -> String {
+        self.names.describe(value_reference, &variable.name)
     }
 
     /// Brings the computed variables up to date; `Err` carries the model's reason.
@@ -171,35 +163,31 @@ impl<M: Model> Instance<M> {
     #[inline(always)]
     fn get_values<R: Reader<M>>(
         &mut self,
-        function: &str,
         expected: BaseType,
         value_references: &[u32],
         values: &mut [R::Value],
         find: impl Fn(u32) -> Option<R>,
-    ) -> Status {
-        self.trace(|| format!("{function}(vr={value_references:?})"));
-        self.call(function, masks::GET_VALUES, |s| {
-            // The common case in one pass: one lookup per value reference, the model's
-            // calculation at the first computed variable if the values are dirty. Anything
-            // else (a value reference refused, a calculation that fails, a value that is not
-            // a finite number) is left to the careful reading, which starts over (reading
-            // has no effect) and refuses in the order it documents.
-            for (&value_reference, value) in value_references.iter().zip(values.iter_mut()) {
-                let Some(reader) = find(value_reference) else {
-                    return s.get_values_carefully(expected, value_references, values, find);
-                };
-                if reader.is_computed() && s.update_values().is_err() {
-                    return s.get_values_carefully(expected, value_references, values, find);
-                }
-                match reader.read(&s.model) {
-                    Ok(v) => *value = v,
-                    Err(_) => {
-                        return s.get_values_carefully(expected, value_references, values, find);
-                    }
+    ) -> Result<Status, Refusal> {
+        // The common case in one pass: one lookup per value reference, the model's
+        // calculation at the first computed variable if the values are dirty. Anything
+        // else (a value reference refused, a calculation that fails, a value that is not
+        // a finite number) is left to the careful reading, which starts over (reading
+        // has no effect) and refuses in the order it documents.
+        for (&value_reference, value) in value_references.iter().zip(values.iter_mut()) {
+            let Some(reader) = find(value_reference) else {
+                return self.get_values_carefully(expected, value_references, values, find);
+            };
+            if reader.is_computed() && self.update_values().is_err() {
+                return self.get_values_carefully(expected, value_references, values, find);
+            }
+            match reader.read(&self.model) {
+                Ok(v) => *value = v,
+                Err(_) => {
+                    return self.get_values_carefully(expected, value_references, values, find);
                 }
             }
-            Ok(Status::Ok)
-        })
+        }
+        Ok(Status::Ok)
     }
 
     /// [`Instance::get_values`] when something is refused: every value reference is checked
@@ -223,7 +211,7 @@ impl<M: Model> Instance<M> {
             computed_asked |= reader.is_computed();
         }
         // Only computed variables need the model's calculation, and only they are refused
-        // when it fails (a refused fmi2ExitInitializationMode leaves parameters that cannot
+        // when it fails (a refused exit from initialization leaves parameters that cannot
         // be computed with, but can be read back).
         let computed = if computed_asked {
             self.update_values()
@@ -243,10 +231,13 @@ impl<M: Model> Instance<M> {
         Ok(Status::Ok)
     }
 
-    pub fn get_real(&mut self, value_references: &[u32], values: &mut [f64]) -> Status {
+    pub fn get_reals(
+        &mut self,
+        value_references: &[u32],
+        values: &mut [f64],
+    ) -> Result<Status, Refusal> {
         let readers = self.table.real_readers();
         self.get_values(
-            "fmi2GetReal",
             BaseType::Real,
             value_references,
             values,
@@ -254,34 +245,31 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    pub fn get_integer(&mut self, value_references: &[u32], values: &mut [i32]) -> Status {
-        self.get_discrete(
-            "fmi2GetInteger",
-            BaseType::Integer,
-            value_references,
-            values,
-        )
+    pub fn get_integers(
+        &mut self,
+        value_references: &[u32],
+        values: &mut [i32],
+    ) -> Result<Status, Refusal> {
+        self.get_discrete(BaseType::Integer, value_references, values)
     }
 
-    /// Reads Booleans as `fmi2Boolean` (1 or 0).
-    pub fn get_boolean(&mut self, value_references: &[u32], values: &mut [ffi::Boolean]) -> Status {
-        self.get_discrete(
-            "fmi2GetBoolean",
-            BaseType::Boolean,
-            value_references,
-            values,
-        )
+    /// Reads Booleans as C `int`s, 1 or 0.
+    pub fn get_booleans(
+        &mut self,
+        value_references: &[u32],
+        values: &mut [i32],
+    ) -> Result<Status, Refusal> {
+        self.get_discrete(BaseType::Boolean, value_references, values)
     }
 
     /// [`Instance::get_values`] of the Integer or the Boolean variables (`expected`).
     #[inline(always)]
     fn get_discrete(
         &mut self,
-        function: &str,
         expected: BaseType,
         value_references: &[u32],
         values: &mut [i32],
-    ) -> Status {
+    ) -> Result<Status, Refusal> {
         let variables = self.table.variables();
         let find = move |value_reference: u32| {
             let variable = variables.get(value_reference as usize)?;
@@ -296,23 +284,16 @@ impl<M: Model> Instance<M> {
                 _ => None,
             }
         };
-        self.get_values(function, expected, value_references, values, find)
+        self.get_values(expected, value_references, values, find)
     }
 
-    /// This layer's FMUs have no String variables: every value reference is refused.
-    pub fn get_string(&mut self, value_references: &[u32]) -> Status {
-        self.no_strings("fmi2GetString", masks::GET_VALUES, value_references)
-    }
-
-    pub fn set_string(&mut self, value_references: &[u32]) -> Status {
-        self.no_strings("fmi2SetString", masks::SET_VALUES, value_references)
-    }
-
-    fn no_strings(&mut self, function: &str, mask: Mask, value_references: &[u32]) -> Status {
-        self.call(function, mask, |s| match value_references.first() {
+    /// Reading or writing Strings: this layer's FMUs have none, so every value reference
+    /// is refused.
+    pub fn no_strings(&self, value_references: &[u32]) -> Result<Status, Refusal> {
+        match value_references.first() {
             None => Ok(Status::Ok),
-            Some(&vr) => Err(s.no_string_variable(vr)),
-        })
+            Some(&vr) => Err(self.no_string_variable(vr)),
+        }
     }
 
     fn no_string_variable(&self, value_reference: u32) -> Refusal {
@@ -320,7 +301,7 @@ impl<M: Model> Instance<M> {
             Some(variable) => format!(
                 "value reference {value_reference} is {} of type {}, not String: {} has no String variables",
                 variable.name,
-                variable.base_type().name(),
+                self.words.base_type(variable.base_type()),
                 M::INFO.model_identifier
             ),
             None => format!(
@@ -330,8 +311,8 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// The settability rule (FMI 2.0, 2.2.7 and 4.2.4): `None` when `variable` may be
-    /// written now, else why not.
+    /// The settability rule (FMI 2.0, 2.2.7 and 4.2.4; FMI 3.0, 2.4.7.4): `None` when
+    /// `variable` may be written now, else why not.
     #[inline(always)]
     fn not_settable(&self, variable: &Variable<M>) -> Option<NotSettable> {
         let before_initialization =
@@ -355,16 +336,20 @@ impl<M: Model> Instance<M> {
         variable: &Variable<M>,
         reason: NotSettable,
     ) -> Refusal {
-        let named = self.describe_variable(value_reference, variable);
+        let (named, words) = (
+            self.describe_variable(value_reference, variable),
+            self.words,
+        );
+        let phase = words.phase(self.phase);
         match reason {
             NotSettable::FixedParameter => format!(
-                "{named} is a fixed parameter: it can be set only before fmi2ExitInitializationMode, and the instance is in {}; \
-                 call fmi2Reset to change it",
-                self.phase.name()
+                "{named} is a fixed parameter: it can be set only before {}, and the instance is in {phase}; \
+                 call {} to change it",
+                words.exit_initialization_mode, words.reset
             ),
             NotSettable::StartAfterInitialization => format!(
-                "{named} is an output; its start value can be set only before fmi2ExitInitializationMode, and the instance is in {}",
-                self.phase.name()
+                "{named} is an output; its start value can be set only before {}, and the instance is in {phase}",
+                words.exit_initialization_mode
             ),
             NotSettable::Computed => format!(
                 "{named} is {} computed by the FMU and cannot be set",
@@ -380,39 +365,38 @@ impl<M: Model> Instance<M> {
     /// Writes values of one base type, all or nothing: every value is checked first.
     fn set_values<T: Copy>(
         &mut self,
-        function: &str,
         expected: BaseType,
         value_references: &[u32],
         values: &[T],
         check: impl Fn(&Variable<M>, T) -> Result<(), Refusal>,
         write: impl Fn(&mut M, &Variable<M>, T),
-    ) -> Status {
-        self.call(function, masks::SET_VALUES, |s| {
-            for (i, (&value_reference, &value)) in value_references.iter().zip(values).enumerate() {
-                let variable = s.lookup(value_reference, expected)?;
-                check(variable, value).map_err(|message| {
-                    let named = s.describe_variable(value_reference, variable);
-                    format!("value[{i}]: {named} {message}")
-                })?;
-                if let Some(reason) = s.not_settable(variable) {
-                    return Err(s.refuse_setting(value_reference, variable, reason));
-                }
+    ) -> Result<Status, Refusal> {
+        for (i, (&value_reference, &value)) in value_references.iter().zip(values).enumerate() {
+            let variable = self.lookup(value_reference, expected)?;
+            check(variable, value).map_err(|message| {
+                let named = self.describe_variable(value_reference, variable);
+                format!("value[{i}]: {named} {message}")
+            })?;
+            if let Some(reason) = self.not_settable(variable) {
+                return Err(self.refuse_setting(value_reference, variable, reason));
             }
-            for (&value_reference, &value) in value_references.iter().zip(values) {
-                let variable = s.lookup(value_reference, expected)?;
-                write(&mut s.model, variable, value);
-            }
-            if !value_references.is_empty() {
-                s.values_dirty = true;
-            }
-            Ok(Status::Ok)
-        })
+        }
+        for (&value_reference, &value) in value_references.iter().zip(values) {
+            let variable = self.lookup(value_reference, expected)?;
+            write(&mut self.model, variable, value);
+        }
+        if !value_references.is_empty() {
+            self.values_dirty = true;
+        }
+        Ok(Status::Ok)
     }
 
-    pub fn set_real(&mut self, value_references: &[u32], values: &[f64]) -> Status {
-        self.trace(|| format!("fmi2SetReal(vr={value_references:?}, value={values:?})"));
+    pub fn set_reals(
+        &mut self,
+        value_references: &[u32],
+        values: &[f64],
+    ) -> Result<Status, Refusal> {
         self.set_values(
-            "fmi2SetReal",
             BaseType::Real,
             value_references,
             values,
@@ -439,10 +423,12 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    pub fn set_integer(&mut self, value_references: &[u32], values: &[i32]) -> Status {
-        self.trace(|| format!("fmi2SetInteger(vr={value_references:?}, value={values:?})"));
+    pub fn set_integers(
+        &mut self,
+        value_references: &[u32],
+        values: &[i32],
+    ) -> Result<Status, Refusal> {
         self.set_values(
-            "fmi2SetInteger",
             BaseType::Integer,
             value_references,
             values,
@@ -467,23 +453,24 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    /// Writes Booleans given as `fmi2Boolean`: anything but 1 or 0 is refused.
-    pub fn set_boolean(&mut self, value_references: &[u32], values: &[ffi::Boolean]) -> Status {
-        self.trace(|| format!("fmi2SetBoolean(vr={value_references:?}, value={values:?})"));
+    /// Writes Booleans given as C `int`s: anything but 1 or 0 is refused.
+    pub fn set_booleans(
+        &mut self,
+        value_references: &[u32],
+        values: &[i32],
+    ) -> Result<Status, Refusal> {
+        let words = self.words;
         self.set_values(
-            "fmi2SetBoolean",
             BaseType::Boolean,
             value_references,
             values,
             |_, value| match value {
-                ffi::FMI2_TRUE | ffi::FMI2_FALSE => Ok(()),
-                other => Err(format!(
-                    "= {other} is neither fmi2True (1) nor fmi2False (0)"
-                )),
+                TRUE | FALSE => Ok(()),
+                other => Err(format!("= {other} is neither {}", words.boolean_values)),
             },
             |model, variable, value| {
                 if let Access::Boolean { set: Some(set), .. } = variable.access {
-                    set(model, value == ffi::FMI2_TRUE);
+                    set(model, value == TRUE);
                 }
             },
         )

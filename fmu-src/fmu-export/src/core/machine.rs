@@ -1,9 +1,40 @@
-//! The states in which each FMI 2.0 function may be called (FMI 2.0, 3.2.3 for Model
-//! Exchange, 4.2.4 for Co-Simulation), following the Reference FMUs; `Error` is the state
-//! after a caught panic. A Co-Simulation instance never enters `EventMode` or
-//! `ContinuousTimeMode`, a Model Exchange instance never `StepComplete` or `StepFailed`.
+//! The state machine: the phases of an instance and, for each operation, the phases in
+//! which it may be called (FMI 2.0, 3.2.3 for Model Exchange and 4.2.4 for Co-Simulation;
+//! FMI 3.0, 3.2 and 4.2 name the same states otherwise), following the Reference FMUs.
+//! `Error` is the phase after a caught panic. A Co-Simulation instance never enters
+//! `EventMode` or `ContinuousTimeMode`, a Model Exchange instance never `StepComplete` or
+//! `StepFailed`.
 
-use crate::state::Phase;
+use serde::{Deserialize, Serialize};
+
+use super::words::Words;
+
+/// The FMI state an instance was in when a snapshot was taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    /// Model Exchange only, as the two below.
+    EventMode,
+    ContinuousTimeMode,
+}
+
+impl Phase {
+    pub const ALL: [Phase; 8] = [
+        Phase::Instantiated,
+        Phase::InitializationMode,
+        Phase::StepComplete,
+        Phase::StepFailed,
+        Phase::Terminated,
+        Phase::Error,
+        Phase::EventMode,
+        Phase::ContinuousTimeMode,
+    ];
+}
 
 /// A bit set of [`Phase`]s in which a function may be called.
 #[derive(Clone, Copy)]
@@ -29,11 +60,12 @@ impl Mask {
         self.0 & (1 << phase as u8) != 0
     }
 
-    pub(crate) fn describe(self) -> String {
+    /// The phases of the set, in `words`.
+    pub fn describe(self, words: &Words) -> String {
         let names: Vec<&str> = Phase::ALL
             .into_iter()
             .filter(|&p| self.contains(p))
-            .map(Phase::name)
+            .map(|p| words.phase(p))
             .collect();
         if names.is_empty() {
             "no state of a synchronously stepping FMU".to_owned()

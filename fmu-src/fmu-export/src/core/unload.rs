@@ -1,8 +1,8 @@
 //! What a loaded FMU binary gives back when the importer unloads it.
 //!
-//! A `cdylib` carries its own copy of std, with its own statics: the [`Fmu`] built on first
-//! use (variable table and modelDescription, about 31 KB for the plant) and the panic hook
-//! that `exports` installs. Rust never drops statics, so without this module every
+//! A `cdylib` carries its own copy of std, with its own statics: each front end's FMU,
+//! built on first use (variable table and modelDescription, about 31 KB for the plant), and
+//! the panic hook that [`boundary`](super::boundary) installs. Rust never drops statics, so without this module every
 //! `dlopen`/`dlclose` of a fresh copy of the file leaves them on the importer's heap.
 //! [`release`] frees both; [`on_unload!`](crate::on_unload) makes the loader run it when it
 //! unmaps the binary (`.fini_array`, run by `dlclose` and at process exit). Where there is no
@@ -19,26 +19,26 @@ use std::ptr;
 use std::sync::OnceLock;
 use std::sync::atomic::{AtomicPtr, AtomicUsize, Ordering};
 
-use crate::exports::Fmu;
-use crate::model::Model;
-
-/// The [`Fmu`] of a binary, built on first use and freed by [`release`].
-pub struct StaticFmu<M: Model> {
-    built: AtomicPtr<Fmu<M>>,
-    /// Builds, shares and drops an `Fmu<M>` on any thread, as a `OnceLock<Fmu<M>>` does:
+/// A front end's FMU (`T`) in a binary, built by `build` on first use and freed by
+/// [`release`].
+pub struct StaticFmu<T> {
+    built: AtomicPtr<T>,
+    build: fn() -> T,
+    /// Builds, shares and drops a `T` on any thread, as a `OnceLock<T>` does:
     /// `Send`/`Sync` only when that is.
-    _owns: PhantomData<OnceLock<Fmu<M>>>,
+    _owns: PhantomData<OnceLock<T>>,
 }
 
-impl<M: Model> StaticFmu<M> {
-    pub const fn new() -> Self {
+impl<T> StaticFmu<T> {
+    pub const fn new(build: fn() -> T) -> Self {
         StaticFmu {
             built: AtomicPtr::new(ptr::null_mut()),
+            build,
             _owns: PhantomData,
         }
     }
 
-    /// Frees the built [`Fmu`]; the next use builds it again.
+    /// Frees the built FMU; the next use builds it again.
     ///
     /// # Safety
     /// No reference obtained through `Deref` may be used afterwards.
@@ -51,23 +51,17 @@ impl<M: Model> StaticFmu<M> {
     }
 }
 
-impl<M: Model> Default for StaticFmu<M> {
-    fn default() -> Self {
-        Self::new()
-    }
-}
+impl<T> Deref for StaticFmu<T> {
+    type Target = T;
 
-impl<M: Model> Deref for StaticFmu<M> {
-    type Target = Fmu<M>;
-
-    fn deref(&self) -> &Fmu<M> {
+    fn deref(&self) -> &T {
         let built = self.built.load(Ordering::Acquire);
         if !built.is_null() {
             // SAFETY: set from `Box::into_raw` below and freed only by `release`, whose
             // contract excludes any use afterwards.
             return unsafe { &*built };
         }
-        let fresh = Box::into_raw(Box::new(Fmu::new()));
+        let fresh = Box::into_raw(Box::new((self.build)()));
         match self.built.compare_exchange(
             ptr::null_mut(),
             fresh,
@@ -87,7 +81,7 @@ impl<M: Model> Deref for StaticFmu<M> {
     }
 }
 
-/// Instances that `fmi2Instantiate` made and `fmi2FreeInstance` has not freed, in this binary.
+/// Instances that either front end made and has not freed, in this binary.
 static LIVE_INSTANCES: AtomicUsize = AtomicUsize::new(0);
 
 pub fn instance_created() {
@@ -98,19 +92,19 @@ pub fn instance_freed() {
     LIVE_INSTANCES.fetch_sub(1, Ordering::AcqRel);
 }
 
-/// Frees the binary's [`Fmu`] and panic hook, unless an instance is still alive: an importer
+/// Frees a front end's FMU and the binary's panic hook, unless an instance is still alive: an importer
 /// that unloads (or exits) without freeing its instances keeps what they point to, and a
 /// thread still stepping one at process exit finds it intact.
 ///
 /// # Safety
 /// Only for the loader's unload or exit: no FMI call may start afterwards.
-pub unsafe fn release<M: Model>(fmu: &StaticFmu<M>) {
+pub unsafe fn release<T>(fmu: &StaticFmu<T>) {
     if LIVE_INSTANCES.load(Ordering::Acquire) != 0 {
         return;
     }
     // Unwinding out of a loader callback is undefined: stop any panic here.
     let _ = panic::catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: by this function's contract nothing uses the `Fmu` again.
+        // SAFETY: by this function's contract nothing uses the FMU again.
         unsafe { fmu.release() };
         // Back to std's default hook (a unit struct, not allocated), freeing this layer's.
         drop(panic::take_hook());

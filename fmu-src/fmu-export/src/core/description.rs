@@ -1,16 +1,19 @@
-//! Writes `modelDescription.xml` from a model's variable table, and derives the GUID from
-//! it: the GUID is a fingerprint of the interface, so any change to it gives a new GUID.
+//! What the FMI 2.0 and FMI 3.0 modelDescription writers share: units, escaping, the
+//! `<ModelStructure>` predicates, the check of a variable table, and the fingerprint that
+//! is the GUID (FMI 2.0) or the instantiation token (FMI 3.0): a fingerprint of the
+//! interface, so any change to it gives a new one.
 
 use std::fmt::Write;
 use std::hash::Hasher;
 
 use fnv::FnvHasher;
 
-use crate::logging::Category;
-use crate::model::Model;
-use crate::variables::{
+use super::logging::Category;
+use super::model::Model;
+use super::variables::{
     Access, Causality, Dependencies, Initial, Input, Variable, VariableTable, format_real,
 };
+use super::words::Words;
 
 /// SI base-unit exponents `(kg, m, s, rad)` of every unit an FMU of this layer may use.
 const UNITS: &[(&str, [i32; 4])] = &[
@@ -91,12 +94,6 @@ pub fn fingerprint(text: &str) -> String {
         b >> 48,
         b & 0xFFFF_FFFF_FFFF
     )
-}
-
-/// The modelDescription.xml of `M` and its GUID.
-pub struct ModelDescription {
-    pub xml: String,
-    pub guid: String,
 }
 
 /// The generating tool, as written into the XML.
@@ -207,79 +204,6 @@ pub(crate) fn write_unit_and_range<M>(xml: &mut String, variable: &Variable<M>) 
     }
 }
 
-fn write_variable<M>(
-    xml: &mut String,
-    vr: usize,
-    variable: &Variable<M>,
-    defaults: &M,
-    derivative_of: Option<usize>,
-) {
-    let _ = write!(
-        xml,
-        "    <ScalarVariable name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
-        escape(&variable.name),
-        escape(&variable.description),
-        variable.causality.name(),
-        variable.variability.name()
-    );
-    if let Some(initial) = variable.initial {
-        let _ = write!(xml, " initial=\"{}\"", initial.name());
-    }
-    xml.push_str(">\n      <");
-    xml.push_str(variable.base_type().name());
-    if let Some(state) = derivative_of {
-        let _ = write!(xml, " derivative=\"{}\"", state + 1);
-    }
-    write_unit_and_range(xml, variable);
-    if variable.has_start() {
-        let _ = write!(xml, " start=\"{}\"", variable.start_text(defaults));
-    }
-    xml.push_str("/>\n    </ScalarVariable>\n");
-}
-
-/// One list of `<ModelStructure>`; an empty one is left out.
-fn write_unknowns<M: Model>(
-    xml: &mut String,
-    table: &VariableTable<M>,
-    list: &str,
-    indices: &[usize],
-    with_dependencies: bool,
-) {
-    if indices.is_empty() {
-        return;
-    }
-    let _ = writeln!(xml, "    <{list}>");
-    for &index in indices {
-        write_unknown(xml, table, index, with_dependencies);
-    }
-    let _ = writeln!(xml, "    </{list}>");
-}
-
-fn write_unknown<M: Model>(
-    xml: &mut String,
-    table: &VariableTable<M>,
-    index: usize,
-    with_dependencies: bool,
-) {
-    let _ = write!(xml, "      <Unknown index=\"{}\"", index + 1);
-    if with_dependencies {
-        let output = &table.variables()[index];
-        let dependencies: Vec<String> = table
-            .variables()
-            .iter()
-            .enumerate()
-            .filter(|(_, known)| is_known::<M>(known) && table.names(output, known))
-            .map(|(i, _)| (i + 1).to_string())
-            .collect();
-        let _ = write!(xml, " dependencies=\"{}\"", dependencies.join(" "));
-        if !dependencies.is_empty() {
-            let kinds = vec!["dependent"; dependencies.len()];
-            let _ = write!(xml, " dependenciesKind=\"{}\"", kinds.join(" "));
-        }
-    }
-    xml.push_str("/>\n");
-}
-
 /// `<UnitDefinitions>` of every unit the table uses, with their display units (the same in
 /// FMI 2.0 and 3.0).
 pub(crate) fn unit_definitions<M>(table: &VariableTable<M>) -> String {
@@ -325,18 +249,16 @@ pub(crate) fn unit_definitions<M>(table: &VariableTable<M>) -> String {
     xml
 }
 
-/// `<LogCategories>` and `<DefaultExperiment>` (the same elements in FMI 2.0 and 3.0);
-/// `words` puts the categories' descriptions into the version's words.
-pub(crate) fn log_categories_and_experiment<M: Model>(
-    words: impl Fn(&str) -> std::borrow::Cow<'_, str>,
-) -> String {
+/// `<LogCategories>` and `<DefaultExperiment>` (the same elements in FMI 2.0 and 3.0), the
+/// categories described in the front end's `words`.
+pub(crate) fn log_categories_and_experiment<M: Model>(words: &Words) -> String {
     let mut xml = String::from("  <LogCategories>\n");
     for category in Category::ALL {
         let _ = writeln!(
             xml,
             "    <Category name=\"{}\" description=\"{}\"/>",
             category.name(),
-            escape(&words(category.description()))
+            escape(&category.description(words))
         );
     }
     xml.push_str("  </LogCategories>\n");
@@ -364,68 +286,6 @@ generationTool=\"{GENERATION_TOOL_PLACEHOLDER}\"\n  version=\"{VERSION_PLACEHOLD
         escape(info.description),
         id = info.model_identifier,
     );
-}
-
-/// Writes the modelDescription of `M` from its variable table.
-pub fn model_description<M: Model>(table: &VariableTable<M>) -> ModelDescription {
-    let info = M::INFO;
-    let defaults = M::new();
-    let mut xml = String::with_capacity(64 * 1024);
-    write_root_start::<M>(&mut xml, "2.0", "guid");
-    let _ = writeln!(
-        xml,
-        "\n  numberOfEventIndicators=\"{}\">",
-        crate::instance::event_indicator_count(table),
-    );
-    let provides_directional_derivative = M::DIRECTIONAL_DERIVATIVE.is_some();
-    if M::MODEL_EXCHANGE.is_some() {
-        let _ = write!(
-            xml,
-            "  <ModelExchange\n    modelIdentifier=\"{}\"\n    completedIntegratorStepNotNeeded=\"true\"\n    \
-canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
-canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"{provides_directional_derivative}\"/>\n",
-            info.model_identifier
-        );
-    }
-    let _ = write!(
-        xml,
-        "  <CoSimulation\n    modelIdentifier=\"{}\"\n    canHandleVariableCommunicationStepSize=\"true\"\n    \
-canInterpolateInputs=\"false\"\n    maxOutputDerivativeOrder=\"0\"\n    canRunAsynchronuously=\"false\"\n    \
-canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
-canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDirectionalDerivative=\"{provides_directional_derivative}\"/>\n",
-        info.model_identifier
-    );
-
-    xml.push_str(&unit_definitions(table));
-
-    xml.push_str(&log_categories_and_experiment::<M>(|text| text.into()));
-
-    let pairs = state_derivative_pairs(table);
-    xml.push_str("  <ModelVariables>\n");
-    for (vr, variable) in table.variables().iter().enumerate() {
-        let _ = writeln!(xml, "    <!-- {} -->", vr + 1);
-        let derivative_of = pairs.iter().find(|(_, d)| *d == vr).map(|(s, _)| *s);
-        write_variable(&mut xml, vr, variable, &defaults, derivative_of);
-    }
-    xml.push_str("  </ModelVariables>\n");
-
-    xml.push_str("  <ModelStructure>\n");
-    let outputs: Vec<usize> = (0..table.len())
-        .filter(|&i| table.variables()[i].causality == Causality::Output)
-        .collect();
-    write_unknowns(&mut xml, table, "Outputs", &outputs, true);
-    let derivatives: Vec<usize> = pairs.iter().map(|&(_, derivative)| derivative).collect();
-    write_unknowns(&mut xml, table, "Derivatives", &derivatives, true);
-    // Their dependencies are left out, meaning "may depend on every known".
-    let initial_unknowns: Vec<usize> = (0..table.len())
-        .filter(|&i| is_initial_unknown::<M>(&table.variables()[i]))
-        .collect();
-    write_unknowns(&mut xml, table, "InitialUnknowns", &initial_unknowns, false);
-    xml.push_str("  </ModelStructure>\n");
-    xml.push_str("</fmiModelDescription>\n");
-
-    let (xml, guid) = seal(&xml);
-    ModelDescription { xml, guid }
 }
 
 /// Checks the table against FMI's rules that the builder cannot enforce by construction.
