@@ -41,14 +41,14 @@ G = 9.81
 MASS = 1.0
 INERTIA = np.diag([0.02, 0.02, 0.04])
 TOOL_OFFSET = np.array([0.3, 0.0, -0.2])
-H = 1e-3  # the design's communication step
+H = 1e-3  # the scenarios' communication step (docs/design.md, section 5)
 
 STATE = X + V + W + R
 REAL_OUTPUTS = STATE + Y + Y_DOT + ["roll", "pitch", "yaw"]
 
 
 def rotation_zyx(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """Rz(yaw) Ry(pitch) Rx(roll), the design's ZYX convention."""
+    """Rz(yaw) Ry(pitch) Rx(roll), the ZYX convention of docs/design.md, section 1."""
     cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch),
                               math.sin(pitch), math.cos(yaw), math.sin(yaw))
     rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])

@@ -1,5 +1,5 @@
-"""FMPy timing of the tracking scenario (DESIGN.md: tracking, Fig. 5; plant + tracker +
-trajectory, h = 1 ms, 20 s = 20,000 steps): our FMUs against the same scenario on the no-work
+"""FMPy timing of the tracking scenario (Fig. 5; docs/design.md, section 5; plant + tracker
++ trajectory, h = 1 ms, 20 s = 20,000 steps): our FMUs against the same scenario on the no-work
 fixture FMUs (the importer's own floor), in one run, three ways of driving FMPy:
 
 - ``simulate_ssp``: FMPy's own SSP master, through the scenario runner's

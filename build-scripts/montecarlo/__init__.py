@@ -1,4 +1,4 @@
-"""The Monte Carlo over the paper's uncertainty (issue 13; DESIGN.md).
+"""The Monte Carlo over the paper's uncertainty (issue 13; docs/design.md, section 5).
 
 - `draws`: draw i of seed S (the controllers' estimates, the start), from (S, i) alone; the three
   cases every draw runs and their scenarios;

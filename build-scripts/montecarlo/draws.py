@@ -1,5 +1,5 @@
-"""The draws of the Monte Carlo and the scenario each (draw, case) runs (DESIGN.md, "Monte Carlo
-over the paper's uncertainty").
+"""The draws of the Monte Carlo and the scenario each (draw, case) runs (docs/design.md, section 5;
+README, "Monte Carlo over the paper's uncertainty").
 
 A draw perturbs the controllers' model of the vehicle, independently and uniformly: m, each
 J[i,i] and each d[i] within +-3 % of the plant's value, the force sensor's gain in [0.95, 1.05];

@@ -2,7 +2,7 @@
 
 Everything else (the SSP files, the engine runs, the figures, the summary and the tests)
 is derived from `SCENARIOS`. Values are the paper's (Lee & Ha, Secs. 4.1-4.2, Figs. 3, 5-7)
-as fixed in DESIGN.md's "The paper's scenarios" table:
+as fixed in the scenarios table of docs/design.md, section 5:
 
 - plant: m = 1 kg, J = diag(0.02, 0.02, 0.04) kg m^2, d = (0.3, 0, -0.2) m, g = 9.81;
 - every controller carries its own estimates: m^ = 1.03 m, J^ = 1.03 J (3 % model error)
@@ -47,8 +47,8 @@ ROTORS = {"arm_length": 0.2, "yaw_coefficient": 0.016, "f_min": 0.0, "f_max": 6.
 """The rotor scenarios' mixer (issue #12): l = 0.2 m, c_tau = 0.016 m, 0 to 6 N per rotor
 (24 N in all, 2.4 times the hover thrust), motors with T_m = 20 ms."""
 
-# Signal shapes of Interfaces v1 and v2 (DESIGN.md): a vector is name[1..3], a matrix
-# name[i,j]; the rotor thrusts are f_rotor[1..4].
+# Signal shapes of Interfaces v1 and v2 (docs/design.md, section 4): a vector is name[1..3], a
+# matrix name[i,j]; the rotor thrusts are f_rotor[1..4].
 VECTORS = {"x", "v", "w", "y", "y_dot", "tau", "f_e", "tau_e", "y_d", "y_d_dot",
            "y_d_ddot", "u", "e", "w_dot_d", "d", "center", "target", "y_s", "tau_d"}
 MATRICES = {"R", "J"}

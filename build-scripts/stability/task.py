@@ -31,8 +31,8 @@ def read_fmus(fmu_dir: Path) -> dict[str, bytes]:
 
 
 def scenario_for(point: Point, stop_time: float):
-    """The tracking scenario (Fig. 5, DESIGN) with the point's d3 in plant and tracker, gains k, b
-    and swing damping c, run for `stop_time`."""
+    """The tracking scenario (Fig. 5; docs/design.md, section 5) with the point's d3 in plant and
+    tracker, gains k, b and swing damping c, run for `stop_time`."""
     from quadtool_scenarios import definition
 
     base = definition.tracking_system(

@@ -97,7 +97,7 @@ const PLANT: &str = "QuadrotorTool";
 const TRACKER: &str = "ToolTipTracker";
 const TRAJECTORY: &str = "ToolTipTrajectory";
 
-/// The design's communication step, s.
+/// The scenarios' communication step, s (docs/design.md, section 5).
 const H: f64 = 1e-3;
 
 // ---------------------------------------------------------------------------------------
@@ -432,9 +432,9 @@ fn the_plant_escape_is_discard_with_the_last_successful_time() {
     assert!(matches!(plant.do_step(t, H, true), Ok(Fmi2Res::OK)));
 }
 
-/// The plant, tool-tip tracker and trajectory of DESIGN.md's tracking scenarios, wired name to
-/// name and stepped by a fixed-step master: tracker outputs are read after its inputs are set
-/// (it has direct feedthrough), then all three step from t to t + h.
+/// The plant, tool-tip tracker and trajectory of the tracking scenarios (docs/design.md,
+/// section 5), wired name to name and stepped by a fixed-step master: tracker outputs are read
+/// after its inputs are set (it has direct feedthrough), then all three step from t to t + h.
 struct TrackingSystem {
     plant_fmu: Fmi2Import,
     tracker_fmu: Fmi2Import,

@@ -209,7 +209,7 @@ pub fn fmu_set(fmus: &[Arc<Fmu>]) -> FmuSet {
     fmus.iter().map(|f| (f.id.clone(), f.clone())).collect()
 }
 
-/// The closed loops of the paper (DESIGN.md, "The paper's scenarios").
+/// The closed loops of the paper (docs/design.md, section 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Scenario {
     /// Fig. 5: saddle trajectory → tracker → plant, with the controller's 3 % / 5 % errors.

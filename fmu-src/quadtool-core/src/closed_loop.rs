@@ -1,4 +1,4 @@
-//! The paper's closed loops (DESIGN, "The paper's scenarios") over the model core, stepped as a
+//! The paper's closed loops (docs/design.md, section 5) over the model core, stepped as a
 //! co-simulation master steps the FMUs. At each communication point `t` the models' outputs are
 //! passed along the loop in order (plant → worksite and trajectory → law → plant), so a law's
 //! direct feedthrough sees the plant's state at `t`, as in fmu-host's Gauss-Seidel exchange;
@@ -122,9 +122,10 @@ impl TrackingState {
 }
 
 impl TrackingLoop {
-    /// The tracking scenario (DESIGN, Fig. 5): the paper's vehicle, the saddle, and a law whose
-    /// estimates are the paper's (m̂ = 1.03 m, Ĵ = 1.03 J, force sensor 1.05, d̂ = d) with gains
-    /// `k`, `b`, swing damping `c` and the tool offset `d3` in plant and law alike.
+    /// The tracking scenario (Fig. 5; docs/design.md, section 5): the paper's vehicle, the
+    /// saddle, and a law whose estimates are the paper's (m̂ = 1.03 m, Ĵ = 1.03 J, force sensor
+    /// 1.05, d̂ = d) with gains `k`, `b`, swing damping `c` and the tool offset `d3` in plant
+    /// and law alike.
     pub fn tracking_scenario(k: f64, b: f64, c: f64, d3: f64) -> Self {
         let plant = PlantParameters {
             vehicle: VehicleModel {

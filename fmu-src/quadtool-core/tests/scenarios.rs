@@ -1,4 +1,4 @@
-//! The paper's closed loops (DESIGN, "The paper's scenarios"), run by the core's master
+//! The paper's closed loops (docs/design.md, section 5), run by the core's master
 //! (`closed_loop`) as a co-simulation master runs the FMUs: outputs sampled at each 1 ms
 //! communication point, inputs held over the step.
 
@@ -41,7 +41,8 @@ fn tracking_follows_the_saddle() {
         run.worst_late_error
     );
     assert!(run.escape.is_none(), "{:?}", run.escape);
-    // The internal pendulum mode keeps the error oscillating (DESIGN); it stays bounded.
+    // The internal pendulum mode keeps the error oscillating (docs/design.md, section 2.4);
+    // it stays bounded.
     assert!(run.worst_late_error < 0.15);
 }
 

@@ -169,7 +169,7 @@ pub struct Signals {
     pub outputs: &'static [&'static str],
 }
 
-/// The signals each FMU exchanges in the paper's scenarios (DESIGN.md, Interface v1).
+/// The signals each FMU exchanges in the paper's scenarios (docs/design.md, section 4).
 pub fn signals(id: &str) -> Signals {
     match id {
         "QuadrotorTool" => Signals {

@@ -1,5 +1,5 @@
-//! Section "scenario": the tracking scenario (DESIGN.md: tracking, Fig. 5) from a native
-//! loop, our FMUs against the no-work fixtures. The master is the host's closed loop,
+//! Section "scenario": the tracking scenario (Fig. 5; docs/design.md, section 5) from a
+//! native loop, our FMUs against the no-work fixtures. The master is the host's closed loop,
 //! `fmu_host::sim::Loop`: at each communication point it reads the plant's and the
 //! trajectory's outputs into one buffer, hands it to the tracker in one `fmi2SetReal`, reads
 //! the tracker's command, gives it to the plant and steps all three.
@@ -16,7 +16,8 @@ use crate::{Effort, H};
 const SECTION: &str = "scenario";
 
 /// The paper's law leaves the pendulum-like internal mode undamped: with the scenario's 3 %
-/// model error it is pumped up until the plant reports an escape at about 50 s (DESIGN.md).
+/// model error it is pumped up until the plant reports an escape at about 50 s
+/// (docs/design.md, section 2.4).
 /// Runs longer than the paper's 20 s switch on the tracker's swing damping `c` (beyond the
 /// paper; the same work per step: one more 3-vector term), which keeps the motion bounded.
 pub const LONG_RUN_SWING_DAMPING: f64 = 1.0;
