@@ -1,5 +1,5 @@
-//! The C types and function types of FMI 2.0 Co-Simulation (`fmi2TypesPlatform.h`,
-//! `fmi2FunctionTypes.h`), seen from the importer's side.
+//! The C types and function types of FMI 2.0, Co-Simulation and Model Exchange
+//! (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`), seen from the importer's side.
 //!
 //! Statuses are kept as the raw `c_int` the FMU returns: an importer cannot trust a foreign
 //! binary to return one of the enum's values, and turning an out-of-range integer into a Rust

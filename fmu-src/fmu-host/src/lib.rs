@@ -1,11 +1,11 @@
-//! `fmu-host`: a minimal FMI 2.0 Co-Simulation importer for this project's tests, fuzzing
-//! and benchmarks.
+//! `fmu-host`: a minimal FMI 2.0 and FMI 3.0 importer (Co-Simulation and Model Exchange) for
+//! this project's tests, fuzzing and benchmarks.
 //!
-//! It `dlopen`s a built FMU shared object ([`library`]), resolves its 34 functions as typed
-//! raw C function pointers (so that misuse is possible on purpose: NULL pointers, wrong
-//! states, random arguments), captures each instance's log lines through a C logger
-//! ([`log`], `src/logger.c`: FMI's logger is variadic, which stable Rust cannot define), and
-//! offers a thin convenience wrapper ([`instance`]), the project's workloads ([`sim`]), a
+//! It `dlopen`s a built FMU shared object ([`library`]), resolves its FMI 2.0 functions
+//! (and through `fmi-sys` its FMI 3.0 ones, [`fmi3`]) as typed raw C function pointers (so
+//! that misuse is possible on purpose: NULL pointers, wrong states, random arguments),
+//! captures each instance's log lines through a C logger ([`log`], `src/logger.c`: FMI 2.0's
+//! logger is variadic, which stable Rust cannot define), and offers a thin convenience wrapper ([`instance`]), the project's workloads ([`sim`]), a
 //! call-sequence fuzzer with a model of the FMI state machine ([`fuzz`]) and helpers for the
 //! serialized state format ([`state_bytes`]), and support for tests over the built FMUs
 //! ([`testing`]).

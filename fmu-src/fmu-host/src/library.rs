@@ -1,4 +1,5 @@
-//! Loading an FMU's shared object and resolving its 34 FMI 2.0 CS functions.
+//! Loading an FMU's shared object and resolving its FMI 2.0 functions: the 34 of
+//! Co-Simulation (with the common ones) and, where it exports them, the 10 of Model Exchange.
 
 use std::ffi::{CStr, OsStr};
 use std::path::{Path, PathBuf};
@@ -130,7 +131,8 @@ unsafe fn resolve<T: Copy>(library: &UnixLibrary, path: &Path, name: &str) -> Re
 }
 
 impl Library {
-    /// `dlopen`s `path` with `RTLD_NOW` and the given scope and resolves all 34 functions.
+    /// `dlopen`s `path` with `RTLD_NOW` and the given scope and resolves the 34 Co-Simulation
+    /// functions (each one required) and the 10 Model Exchange ones (if all are exported).
     pub fn load(path: &Path, mode: LoadMode) -> Result<Library, String> {
         let flags = RTLD_NOW
             | match mode {

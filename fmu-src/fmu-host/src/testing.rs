@@ -1,5 +1,5 @@
 //! Support for the integration tests (`tests/*.rs`) and for other crates' tests over the
-//! built FMUs: the five FMUs loaded once, instances brought into each FMI state, and
+//! built FMUs: the six FMUs loaded once, instances brought into each FMI state, and
 //! assertions on statuses and log lines.
 
 use std::ffi::c_int;
@@ -15,7 +15,7 @@ use crate::{FMU_IDS, Fmu, Instance, LogLine, Status};
 /// The communication step of the tests.
 pub const H: f64 = 1e-3;
 
-/// The five FMUs, loaded once per test binary (they fail with the build hint if missing).
+/// The six FMUs, loaded once per test binary (they fail with the build hint if missing).
 pub fn fmus() -> &'static [Arc<Fmu>] {
     static FMUS: OnceLock<Vec<Arc<Fmu>>> = OnceLock::new();
     FMUS.get_or_init(Fmu::all)

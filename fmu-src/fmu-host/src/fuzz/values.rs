@@ -1,5 +1,6 @@
 //! The calls on values: fmi2Get/Set of Reals, Integers, Booleans and Strings, and the
-//! derivative functions (not supported by these FMUs).
+//! derivative functions (`fmi2GetDirectionalDerivative` only where the modelDescription
+//! provides it, the plant; the input and output derivatives by no FMU).
 
 use std::ffi::c_int;
 use std::ptr;
