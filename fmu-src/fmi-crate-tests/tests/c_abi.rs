@@ -1,5 +1,6 @@
-//! The export layer's C ABI proven against the official FMI 2.0 headers, as `fmi-sys`'s
-//! bindgen translates them (`fmi2Functions.h`, `fmi2FunctionTypes.h`, `fmi2TypesPlatform.h`).
+//! The export layer's C ABI proven against the official FMI 2.0 and FMI 3.0 headers, as
+//! `fmi-sys`'s bindgen translates them (`fmi2Functions.h`, `fmi2FunctionTypes.h`,
+//! `fmi2TypesPlatform.h`; for FMI 3.0 `fmi3Functions.h`).
 //!
 //! The proof is the compilation of this file: `export_fmi2!` instantiates the 44 functions
 //! here for the plant, exactly as in the shipped `QuadrotorTool` cdylib, and each one must

@@ -1,7 +1,9 @@
 //! Model core of the tool-operating quadrotor of Lee & Ha, "Mechanics and control of
-//! quadrotors for tool operation": the plant (1), (2), (4), the tool-tip tracking law of
-//! Sec. 4.1, the tool-rotation laws of Sec. 4.2, reference trajectories and a spring-damper
-//! worksite, and the closed loops of the paper's scenarios over them.
+//! quadrotors for tool operation": the plant (1), (2), (4), also as an ODE for Model Exchange
+//! (`plant_ode`), the tool-tip tracking law of Sec. 4.1, the tool-rotation laws of Sec. 4.2,
+//! reference trajectories, a spring-damper worksite, a rotor mixer (beyond the paper), and the
+//! closed loops of the paper's scenarios over them. Equations and the paper's slips:
+//! docs/design.md.
 //!
 //! Frames follow the paper: the inertial frame {O} is North-East-Down (`e3` points down,
 //! gravity is `+g e3`), the body frame {B} is forward-right-down, `R` maps {B} to {O}, `w` is

@@ -13,7 +13,7 @@ pub const MATRIX: Shape = Shape::Matrix(3, 3);
 /// The display unit of every angle (declared in `rad`).
 pub const DEGREES: &str = "deg";
 
-/// The identity of one of the five FMUs: all start at 0 with steps of 1 ms, and their
+/// The identity of one of the six FMUs: all start at 0 with steps of 1 ms, and their
 /// documentation is `doc/<model identifier>.html`.
 macro_rules! model_info {
     ($model_identifier:literal, $stop_time:expr, $description:expr) => {
@@ -75,7 +75,8 @@ impl Elements for Matrix3<f64> {
     }
 }
 
-/// The message of a refused parameter, as `fmi2ExitInitializationMode` logs it.
+/// The message of a refused parameter, as `fmi2ExitInitializationMode` and
+/// `fmi3ExitInitializationMode` log it.
 pub fn refusal(error: ParameterError) -> String {
     format!("parameter {} refused: {}", error.parameter, error.message)
 }

@@ -21,7 +21,8 @@ use crate::common::{
     THRUST, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, TORQUE, VECTOR, calculated, parameter, refusal,
 };
 
-/// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
+/// The most RK4 sub-steps one communication step (`fmi2DoStep`, `fmi3DoStep`) may take (about
+/// 4 s of computing).
 const MAX_SUB_STEPS: u64 = 10_000_000;
 
 /// What the plant reports besides its state, each group computed from the state at its
