@@ -1,7 +1,8 @@
 //! The `min`/`max` of every parameter against the model's own checks. The export layer
-//! refuses a value outside them when it is set (`fmi2SetReal`, `fmi3SetFloat64`, ...); the model (through its
-//! Rust API, which has no such gate) must refuse the same values at initialization, naming
-//! the parameter, so that the modelDescription says no more and no less than the model.
+//! refuses a value outside them when it is set (`fmi2SetReal`, `fmi3SetFloat64`, ...); the
+//! model (through its Rust API, which has no such gate) must refuse the same values at
+//! initialization, naming the parameter, so that the modelDescription says no more and no
+//! less than the model.
 
 use fmu_export::variables::{Access, Causality, Variable};
 use fmu_export::{Fmu, Model};

@@ -91,8 +91,8 @@ impl QuadrotorTool {
 }
 
 /// The states' derivatives, `q` and the escape's event indicator, after the variables of the
-/// Co-Simulation interface (so that no value reference moves). Their dependencies are those of (1), (2), (4) and
-/// `q̇ = ½ q ⊗ (0, w)` for every parameter value.
+/// Co-Simulation interface (so that no value reference moves). Their dependencies are those
+/// of (1), (2), (4) and `q̇ = ½ q ⊗ (0, w)` for every parameter value.
 pub(super) fn declare_ode_variables(table: &mut VariableTable<QuadrotorTool>) {
     // q̇ = ½ q ⊗ (0, w): element i does not involve q_i.
     const QUATERNION_RATE: Dependencies = Dependencies::PerElement(&[
@@ -170,9 +170,10 @@ pub(super) fn declare_ode_variables(table: &mut VariableTable<QuadrotorTool>) {
         );
 }
 
-/// `fmi2GetDirectionalDerivative` and `fmi3GetDirectionalDerivative`: the tangent of the derivatives and outputs along the
-/// seed of states and inputs, from [`plant_ode::derivatives_tangent`] and
-/// [`plant_ode::outputs_tangent`] (exact, no differencing).
+/// `fmi2GetDirectionalDerivative` and `fmi3GetDirectionalDerivative`: the tangent of the
+/// derivatives and outputs along the seed of states and inputs, from
+/// [`plant_ode::derivatives_tangent`] and [`plant_ode::outputs_tangent`] (exact, no
+/// differencing).
 pub(super) fn directional_derivative(
     m: &QuadrotorTool,
     table: &VariableTable<QuadrotorTool>,
