@@ -151,7 +151,7 @@ pub struct TrackerOutputs {
     pub torque: Vector3<f64>,
     /// `ẇ^d`, rad/s², in {B}.
     pub desired_angular_acceleration: Vector3<f64>,
-    /// `u` of (14), N, in {O}.
+    /// `u`, N, in {O}: (14) minus the measured force `f̂_e`, plus the swing term if `c ≠ 0`.
     pub desired_force: Vector3<f64>,
     /// `e = y − y_d`, m.
     pub tracking_error: Vector3<f64>,
@@ -188,7 +188,7 @@ pub fn tracking_law(
     }
 
     // (8), in {B}: m S(d) ẇ + λ e3 = Rᵀ(−u + m g e3) + m S²(w) d =: v'
-    // (the paper's text has a stray R before S²(w); see docs/design.md, section 3).
+    // (Sec. 4.1's rewriting of (8) has a stray R before S²(w); see docs/design.md, section 3).
     let v =
         r.transpose() * (m * p.vehicle.gravity * e3 - desired_force) + m * w.cross(&w.cross(&d));
     // Rows of m S(d) ẇ: m(d2 ẇ3 − d3 ẇ2), m(d3 ẇ1 − d1 ẇ3), m(d1 ẇ2 − d2 ẇ1); ẇ3 is given.
