@@ -69,7 +69,7 @@ impl QuadrotorTool {
         (self.state, self.attitude_coordinates) = plant_ode::from_vector(x);
     }
 
-    /// `R` (Sec. 3), computed at its first read after a change.
+    /// `R`, body to inertial (Sec. 2), computed at its first read after a change.
     fn rotation(&self) -> &Matrix3<f64> {
         self.outputs.rotation.get_or_init(|| self.state.rotation())
     }
@@ -88,7 +88,7 @@ impl QuadrotorTool {
         })
     }
 
-    /// Their time derivatives.
+    /// The time derivatives of the continuous states.
     fn derivatives(&self) -> OdeState {
         plant_ode::derivatives(&self.parameters, &self.inputs, &self.ode_state())
     }
