@@ -83,7 +83,7 @@ pub fn check_attitude_coordinates(x: &OdeState) -> Result<(), String> {
     }
 }
 
-/// `ẋ` of (1), (2), (4): [`Dynamics::rate`] at the state vector.
+/// The time derivative of the state vector by (1), (2), (4): [`Dynamics::rate`] at it.
 pub fn derivatives(p: &PlantParameters, u: &PlantInputs, x: &OdeState) -> OdeState {
     let point = Point::new(
         vector(x, POSITION),
