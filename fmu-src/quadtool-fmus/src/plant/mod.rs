@@ -1,5 +1,5 @@
 //! `QuadrotorTool`: the plant, a rigid body on SE(3) carrying the tool, (1), (2), (4), as
-//! Co-Simulation; its Model Exchange face is the child module [`model_exchange`].
+//! Co-Simulation; its Model Exchange face is the child module `model_exchange`.
 
 mod model_exchange;
 
