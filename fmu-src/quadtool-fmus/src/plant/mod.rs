@@ -1,5 +1,5 @@
 //! `QuadrotorTool`: the plant, a rigid body on SE(3) carrying the tool, (1), (2), (4), as
-//! Co-Simulation; its Model Exchange face is the child module [`model_exchange`].
+//! Co-Simulation; its Model Exchange face is the child module `model_exchange`.
 
 mod model_exchange;
 
@@ -21,7 +21,8 @@ use crate::common::{
     THRUST, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, TORQUE, VECTOR, calculated, parameter, refusal,
 };
 
-/// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
+/// The most RK4 sub-steps one communication step (`fmi2DoStep`, `fmi3DoStep`) may take (about
+/// 4 s of computing).
 const MAX_SUB_STEPS: u64 = 10_000_000;
 
 /// What the plant reports besides its state, each group computed from the state at its
@@ -68,7 +69,7 @@ impl QuadrotorTool {
         (self.state, self.attitude_coordinates) = plant_ode::from_vector(x);
     }
 
-    /// `R` (Sec. 3), computed at its first read after a change.
+    /// `R`, body to inertial (Sec. 2), computed at its first read after a change.
     fn rotation(&self) -> &Matrix3<f64> {
         self.outputs.rotation.get_or_init(|| self.state.rotation())
     }
@@ -87,7 +88,7 @@ impl QuadrotorTool {
         })
     }
 
-    /// Their time derivatives.
+    /// The time derivatives of the continuous states.
     fn derivatives(&self) -> OdeState {
         plant_ode::derivatives(&self.parameters, &self.inputs, &self.ode_state())
     }
