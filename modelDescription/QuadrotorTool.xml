@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorTool"
-  guid="{ca62859c-47e7-65ed-eb23-6220394a8952}"
+  guid="{fd925e3a-4c60-8a6d-4eed-5887d8a36cd0}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -375,6 +375,42 @@
     <!-- 75 -->
     <ScalarVariable name="escape_indicator" valueReference="74" description="Event indicator of the escape (Prop. 2), max_angular_rate - |w|: where it reaches 0 the simulation ends" causality="local" variability="continuous">
       <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- 76 -->
+    <ScalarVariable name="x_start[1]" valueReference="75" description="Initial centre-of-mass position, in {O} (NED); a start value written to x[i] wins over x_start[i]" causality="parameter" variability="fixed">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 77 -->
+    <ScalarVariable name="x_start[2]" valueReference="76" description="Initial centre-of-mass position, in {O} (NED); a start value written to x[i] wins over x_start[i]" causality="parameter" variability="fixed">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 78 -->
+    <ScalarVariable name="x_start[3]" valueReference="77" description="Initial centre-of-mass position, in {O} (NED); a start value written to x[i] wins over x_start[i]" causality="parameter" variability="fixed">
+      <Real unit="m" start="-1"/>
+    </ScalarVariable>
+    <!-- 79 -->
+    <ScalarVariable name="v_start[1]" valueReference="78" description="Initial centre-of-mass velocity, in {O}; a start value written to v[i] wins over v_start[i]" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 80 -->
+    <ScalarVariable name="v_start[2]" valueReference="79" description="Initial centre-of-mass velocity, in {O}; a start value written to v[i] wins over v_start[i]" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 81 -->
+    <ScalarVariable name="v_start[3]" valueReference="80" description="Initial centre-of-mass velocity, in {O}; a start value written to v[i] wins over v_start[i]" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 82 -->
+    <ScalarVariable name="w_start[1]" valueReference="81" description="Initial angular velocity of {B}, in {B}; a start value written to w[i] wins over w_start[i]" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 83 -->
+    <ScalarVariable name="w_start[2]" valueReference="82" description="Initial angular velocity of {B}, in {B}; a start value written to w[i] wins over w_start[i]" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- 84 -->
+    <ScalarVariable name="w_start[3]" valueReference="83" description="Initial angular velocity of {B}, in {B}; a start value written to w[i] wins over w_start[i]" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

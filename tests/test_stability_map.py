@@ -125,7 +125,7 @@ def test_a_point_sets_its_gains_and_offset_in_plant_and_tracker():
     scenario = task.scenario_for(grid.Point("damped", 16.0, 8.0, 4.0, -0.3), 12.0)
     tracker, plant = scenario.component("tracker").values, scenario.component("plant").values
     assert (tracker["k"], tracker["b"], tracker["swing_damping"], tracker["d[3]"]) == (16.0, 8.0, 4.0, -0.3)
-    assert plant["d[3]"] == -0.3 and plant["x[3]"] == pytest.approx(-1.0 + 0.3)  # y(0) = (0, 0, -1)
+    assert plant["d[3]"] == -0.3 and plant["x_start[3]"] == pytest.approx(-1.0 + 0.3)  # y(0) = (0, 0, -1)
     assert scenario.stop_time == 12.0
 
 

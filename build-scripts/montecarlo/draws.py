@@ -102,12 +102,12 @@ def scenario(case: Case, d: Draw, stop_time: float | None = None,
     base = definition.scenario(case.scenario)
     plant = base.component("plant").values
     d_plant = np.array([plant[f"d[{i}]"] for i in (1, 2, 3)])
-    x0 = np.array([plant[f"x[{i}]"] for i in (1, 2, 3)])
+    x0 = np.array([plant[f"x_start[{i}]"] for i in (1, 2, 3)])
     tip0 = x0 + d_plant  # the nominal start is at R = I
     R0 = rotation(d.roll_start, d.pitch_start)
     x0 = tip0 + np.array(d.tip_offset) - R0 @ d_plant
     changes = {
-        "plant": {**definition.vector("x", x0), "roll_start": d.roll_start, "pitch_start": d.pitch_start},
+        "plant": {**definition.vector("x_start", x0), "roll_start": d.roll_start, "pitch_start": d.pitch_start},
         case.controller: {"m": d.m_hat, **definition.diagonal("J", d.J_hat), **definition.vector("d", d.d_hat),
                           "force_sensor_gain": d.force_sensor_gain},
     }

@@ -124,9 +124,11 @@ def plant(d=TOOL_OFFSET, x0=None) -> Component:
         x0 = (-d[0], -d[1], -1.0 - d[2])  # y(0) = x(0) + d = (0, 0, -1)
     values: dict[str, float | int] = {"m": MASS, **diagonal("J", INERTIA_DIAGONAL), **vector("d", d), "g": G,
                                       "roll_start": 0.0, "pitch_start": 0.0, "yaw_start": 0.0}
-    values.update(vector("x", x0))
-    values.update(vector("v", (0, 0, 0)))
-    values.update(vector("w", (0, 0, 0)))
+    # The initial state through the parameters x_start, v_start, w_start, which every SSP
+    # engine's bindings reach (the outputs x, v, w only some engines set).
+    values.update(vector("x_start", x0))
+    values.update(vector("v_start", (0, 0, 0)))
+    values.update(vector("w_start", (0, 0, 0)))
     return Component("plant", PLANT_FMU, values)
 
 

@@ -33,11 +33,32 @@ struct Outputs {
     tool_tip_velocity: OnceCell<Vector3<f64>>,
 }
 
+/// The initial position, velocity and angular rate as the parameters `x_start`, `v_start`,
+/// `w_start` give them, and which elements the importer wrote as start values of the
+/// outputs `x`, `v`, `w` themselves. A written output element wins over its parameter,
+/// whatever the order of the writes: an SSP binds the parameters (every SSP engine applies
+/// bindings to parameters), and a script that sets `x[1]` before initialization keeps
+/// its value.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct StartState {
+    position: Vector3<f64>,
+    velocity: Vector3<f64>,
+    angular_velocity: Vector3<f64>,
+    /// `[x, v, w][element]` written directly.
+    written: [[bool; 3]; 3],
+}
+
+/// Indices of `StartState::written`.
+const STATE_X: usize = 0;
+const STATE_V: usize = 1;
+const STATE_W: usize = 2;
+
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct QuadrotorTool {
     pub(crate) parameters: PlantParameters,
     /// ZYX Euler angles of the initial attitude; they set `state.attitude` when written.
     attitude_start: [f64; 3],
+    start: StartState,
     pub(crate) state: PlantState,
     /// The attitude quaternion `q` of Model Exchange as the importer's solver left it (any
     /// norm); `state.attitude` is its normalised value.
@@ -54,6 +75,24 @@ impl QuadrotorTool {
         let [roll, pitch, yaw] = self.attitude_start;
         self.state.attitude = so3::attitude_from_euler_zyx(roll, pitch, yaw);
         self.attitude_coordinates = self.state.attitude.into_inner();
+    }
+
+    /// `x_start[i]`, `v_start[i]` or `w_start[i]` (`which`: STATE_X, STATE_V, STATE_W)
+    /// written: it sets the state unless the importer wrote that
+    /// element of `x`, `v` or `w` itself.
+    fn set_start(&mut self, which: usize, i: usize, value: f64) {
+        let (start, state) = match which {
+            STATE_X => (&mut self.start.position, &mut self.state.position),
+            STATE_V => (&mut self.start.velocity, &mut self.state.velocity),
+            _ => (
+                &mut self.start.angular_velocity,
+                &mut self.state.angular_velocity,
+            ),
+        };
+        start[i] = value;
+        if !self.start.written[which][i] {
+            state[i] = value;
+        }
     }
 
     /// The continuous states of Model Exchange.
@@ -97,10 +136,17 @@ impl Model for QuadrotorTool {
     const INFO: ModelInfo = model_info!("QuadrotorTool", 10.0, DESCRIPTION);
 
     fn new() -> Self {
+        let state = PlantState::default();
         calculated(QuadrotorTool {
             parameters: PlantParameters::default(),
             attitude_start: [0.0; 3],
-            state: PlantState::default(),
+            start: StartState {
+                position: state.position,
+                velocity: state.velocity,
+                angular_velocity: state.angular_velocity,
+                written: [[false; 3]; 3],
+            },
+            state,
             attitude_coordinates: Quaternion::identity(),
             inputs: PlantInputs::default(),
             diverged: false,
@@ -155,14 +201,17 @@ impl Model for QuadrotorTool {
             CONTACT_FORCE => inputs.contact_force,
             CONTACT_TORQUE => inputs.contact_torque,
         );
-        // A state as an output, written at initialization: under Model Exchange element i
-        // depends on element i of the state itself.
+        // A state as an output, written at initialization (it then wins over its `_start`
+        // parameter): under Model Exchange element i depends on element i of the state itself.
         macro_rules! state {
-            ($declaration:expr, $name:literal, $field:ident) => {
+            ($declaration:expr, $name:literal, $field:ident, $which:ident) => {
                 $declaration
                     .state_output()
                     .dependencies(Dependencies::Inputs(&[SameElement($name)]))
-                    .set_real(|s, i, v| s.state.$field[i] = v)
+                    .set_real(|s, i, v| {
+                        s.state.$field[i] = v;
+                        s.start.written[$which][i] = true;
+                    })
             };
         }
         let position = Declaration::real(
@@ -178,12 +227,13 @@ impl Model for QuadrotorTool {
             |s: &Self, i| s.state.velocity[i],
         );
         table
-            .add(state!(position.unit("m"), "x", position))
-            .add(state!(velocity.unit("m/s"), "v", velocity))
+            .add(state!(position.unit("m"), "x", position, STATE_X))
+            .add(state!(velocity.unit("m/s"), "v", velocity, STATE_V))
             .add(state!(
                 ANGULAR_VELOCITY.declaration(|s: &Self, i| s.state.angular_velocity[i]),
                 "w",
-                angular_velocity
+                angular_velocity,
+                STATE_W
             ))
             .add(
                 ROTATION
@@ -227,6 +277,47 @@ impl Model for QuadrotorTool {
                 .output(Dependencies::None),
             );
         crate::plant_exchange::declare_ode_variables(table);
+        // The initial state as parameters, which SSP bindings reach in every engine (see
+        // `StartState` for how they combine with start values written to x, v, w). Declared
+        // last, so that the value references of the earlier variables stay as they were.
+        macro_rules! state_start {
+            ($declaration:expr, $which:ident) => {
+                $declaration
+                    .parameter()
+                    .set_real(|s: &mut Self, i, v| s.set_start($which, i, v))
+            };
+        }
+        table
+            .add(state_start!(
+                Declaration::real(
+                    "x_start",
+                    VECTOR,
+                    "Initial centre-of-mass position, in {O} (NED); a start value written to x[i] wins over x_start[i]",
+                    |s: &Self, i| s.start.position[i],
+                )
+                .unit("m"),
+                STATE_X
+            ))
+            .add(state_start!(
+                Declaration::real(
+                    "v_start",
+                    VECTOR,
+                    "Initial centre-of-mass velocity, in {O}; a start value written to v[i] wins over v_start[i]",
+                    |s: &Self, i| s.start.velocity[i],
+                )
+                .unit("m/s"),
+                STATE_V
+            ))
+            .add(state_start!(
+                Declaration::real(
+                    "w_start",
+                    VECTOR,
+                    "Initial angular velocity of {B}, in {B}; a start value written to w[i] wins over w_start[i]",
+                    |s: &Self, i| s.start.angular_velocity[i],
+                )
+                .unit("rad/s"),
+                STATE_W
+            ));
     }
 
     const MODEL_EXCHANGE: Option<ModelExchange<Self>> = Some(crate::plant_exchange::MODEL_EXCHANGE);
