@@ -116,8 +116,13 @@ def test_every_fmi2_declaration_is_one_fmi3_variable_with_the_same_attributes(fm
             assert shape == [3, 3], f"{base} is 3x3"
         first = elements[0]
         assert v3.type == types[first.type], base
-        for attribute in ("causality", "variability", "initial", "unit", "displayUnit"):
+        for attribute in ("causality", "variability", "initial"):
             assert getattr(v3, attribute) == getattr(first, attribute), (base, attribute)
+        # FMI 3.0 declares units through a <Float64Type> (the fmi crate's reader refuses them
+        # on a variable): a variable's unit and display unit are its declared type's.
+        for attribute in ("unit", "displayUnit"):
+            declared = getattr(v3.declaredType, attribute) if v3.declaredType is not None else None
+            assert (getattr(v3, attribute) or declared) == getattr(first, attribute), (base, attribute)
         # The same description, in FMI 3.0's words (fmi2Discard is fmi3Discard there).
         assert v3.description == first.description.replace("fmi2", "fmi3"), base
         if first.type != "Boolean":

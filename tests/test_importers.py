@@ -46,6 +46,22 @@ def test_fmutool_check_is_clean(fmu_name):
     assert not re.search(r"^(ERROR|WARNING|CRITICAL)", text, re.MULTILINE), text
 
 
+def test_fmutool_check_of_the_fmi3_plant_is_clean():
+    """The FMI 3.0 plant, whose units and display units are declared through <Float64Type>s
+    and which has every kind of variable the FMI 3.0 writer emits (Model Exchange included).
+    One FMU: a check takes about 10 s; the XSD and `fmpy validate` check all six
+    (test_fmi3.py)."""
+    fmu = DIST / "fmi3" / "QuadrotorTool.fmu"
+    if not fmu.exists():
+        pytest.fail(f"{fmu} not built: run ./build-scripts/build-fmus.sh")
+    done = fmutool_check(fmu)
+    text = done.stdout + done.stderr
+    assert done.returncode == 0, text
+    assert "This FMU seems to be compliant with FMI-3.0." in text
+    assert "No semantic error against the FMI-3 standard." in text
+    assert not re.search(r"^(ERROR|WARNING|CRITICAL)", text, re.MULTILINE), text
+
+
 def test_fmutool_check_finds_a_broken_model_description(tmp_path):
     """The check is not vacuous: a parameter declared continuous (not allowed in FMI 2.0's
     causality/variability table) fails it."""

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="QuadrotorTool"
-  instantiationToken="{2637d0e8-ad1e-349f-41ca-19d92e86faf8}"
+  instantiationToken="{394f33a9-867f-939c-88b9-f326d65a53ef}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -71,6 +71,20 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="1/s" unit="1/s"/>
+    <Float64Type name="N" unit="N"/>
+    <Float64Type name="N.m" unit="N.m"/>
+    <Float64Type name="kg" unit="kg"/>
+    <Float64Type name="kg.m2" unit="kg.m2"/>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="m/s" unit="m/s"/>
+    <Float64Type name="m/s2" unit="m/s2"/>
+    <Float64Type name="rad, displayed in deg" unit="rad" displayUnit="deg"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="rad/s2" unit="rad/s2"/>
+    <Float64Type name="s" unit="s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, steps that end early, state save and restore"/>
     <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
@@ -82,69 +96,78 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous"/>
-    <Float64 name="m" valueReference="1" description="Mass of the vehicle with its tool" causality="parameter" variability="fixed" unit="kg" min="0" start="1"/>
-    <Float64 name="J" valueReference="2" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed" unit="kg.m2" start="0.02 0 0 0 0.02 0 0 0 0.04">
+    <Float64 name="m" valueReference="1" description="Mass of the vehicle with its tool" causality="parameter" variability="fixed" declaredType="kg" min="0" start="1"/>
+    <Float64 name="J" valueReference="2" description="Rotational inertia J about the centre of mass, in {B}; symmetric positive definite" causality="parameter" variability="fixed" declaredType="kg.m2" start="0.02 0 0 0 0.02 0 0 0 0.04">
       <Dimension start="3"/>
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="d" valueReference="3" description="Tool-tip offset d from the centre of mass, in {B} (d3 &lt; 0: tool tip above the centre of mass)" causality="parameter" variability="fixed" unit="m" start="0.3 0 -0.2">
+    <Float64 name="d" valueReference="3" description="Tool-tip offset d from the centre of mass, in {B} (d3 &lt; 0: tool tip above the centre of mass)" causality="parameter" variability="fixed" declaredType="m" start="0.3 0 -0.2">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="g" valueReference="4" description="Gravitational acceleration, along +D" causality="parameter" variability="fixed" unit="m/s2" min="0" start="9.81"/>
-    <Float64 name="roll_start" valueReference="5" description="Initial roll angle (ZYX Euler)" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
-    <Float64 name="pitch_start" valueReference="6" description="Initial pitch angle (ZYX Euler)" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
-    <Float64 name="yaw_start" valueReference="7" description="Initial yaw angle (ZYX Euler)" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0"/>
-    <Float64 name="max_angular_rate" valueReference="8" description="Escape threshold: |w| above it ends the simulation with fmi3Discard and diverged = true" causality="parameter" variability="fixed" unit="rad/s" min="0" start="50"/>
-    <Float64 name="max_internal_step" valueReference="9" description="Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this" causality="parameter" variability="fixed" unit="s" min="1e-7" start="0.001"/>
-    <Float64 name="lambda" valueReference="10" description="Thrust, along -D of {B}" causality="input" variability="continuous" unit="N" start="0"/>
-    <Float64 name="tau" valueReference="11" description="Control torque, in {B}" causality="input" variability="continuous" unit="N.m" start="0 0 0">
+    <Float64 name="g" valueReference="4" description="Gravitational acceleration, along +D" causality="parameter" variability="fixed" declaredType="m/s2" min="0" start="9.81"/>
+    <Float64 name="roll_start" valueReference="5" description="Initial roll angle (ZYX Euler)" causality="parameter" variability="fixed" declaredType="rad, displayed in deg" start="0"/>
+    <Float64 name="pitch_start" valueReference="6" description="Initial pitch angle (ZYX Euler)" causality="parameter" variability="fixed" declaredType="rad, displayed in deg" start="0"/>
+    <Float64 name="yaw_start" valueReference="7" description="Initial yaw angle (ZYX Euler)" causality="parameter" variability="fixed" declaredType="rad, displayed in deg" start="0"/>
+    <Float64 name="max_angular_rate" valueReference="8" description="Escape threshold: |w| above it ends the simulation with fmi3Discard and diverged = true" causality="parameter" variability="fixed" declaredType="rad/s" min="0" start="50"/>
+    <Float64 name="max_internal_step" valueReference="9" description="Longest internal RK4 step; each communication step is split into equal sub-steps no longer than this" causality="parameter" variability="fixed" declaredType="s" min="1e-7" start="0.001"/>
+    <Float64 name="lambda" valueReference="10" description="Thrust, along -D of {B}" causality="input" variability="continuous" declaredType="N" start="0"/>
+    <Float64 name="tau" valueReference="11" description="Control torque, in {B}" causality="input" variability="continuous" declaredType="N.m" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="f_e" valueReference="12" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous" unit="N" start="0 0 0">
+    <Float64 name="f_e" valueReference="12" description="Worksite force on the tool tip, in {O}" causality="input" variability="continuous" declaredType="N" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="tau_e" valueReference="13" description="Worksite torque on the tool, in {O}" causality="input" variability="continuous" unit="N.m" start="0 0 0">
+    <Float64 name="tau_e" valueReference="13" description="Worksite torque on the tool, in {O}" causality="input" variability="continuous" declaredType="N.m" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="x" valueReference="14" description="Centre-of-mass position, in {O} (NED)" causality="output" variability="continuous" initial="exact" unit="m" start="0 0 -1">
+    <Float64 name="x" valueReference="14" description="Centre-of-mass position, in {O} (NED)" causality="output" variability="continuous" initial="exact" declaredType="m" start="0 0 -1">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="v" valueReference="15" description="Centre-of-mass velocity, in {O}" causality="output" variability="continuous" initial="exact" unit="m/s" start="0 0 0">
+    <Float64 name="v" valueReference="15" description="Centre-of-mass velocity, in {O}" causality="output" variability="continuous" initial="exact" declaredType="m/s" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="w" valueReference="16" description="Angular velocity of {B} relative to {O}, in {B}" causality="output" variability="continuous" initial="exact" unit="rad/s" start="0 0 0">
+    <Float64 name="w" valueReference="16" description="Angular velocity of {B} relative to {O}, in {B}" causality="output" variability="continuous" initial="exact" declaredType="rad/s" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="R" valueReference="17" description="Rotation from {B} to {O}, row-major" causality="output" variability="continuous" initial="calculated">
       <Dimension start="3"/>
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="y" valueReference="18" description="Tool-tip position y = x + R d, in {O}" causality="output" variability="continuous" initial="calculated" unit="m">
+    <Float64 name="y" valueReference="18" description="Tool-tip position y = x + R d, in {O}" causality="output" variability="continuous" initial="calculated" declaredType="m">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="y_dot" valueReference="19" description="Tool-tip velocity, in {O}" causality="output" variability="continuous" initial="calculated" unit="m/s">
+    <Float64 name="y_dot" valueReference="19" description="Tool-tip velocity, in {O}" causality="output" variability="continuous" initial="calculated" declaredType="m/s">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="roll" valueReference="20" description="Roll angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="pitch" valueReference="21" description="Pitch angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="yaw" valueReference="22" description="Yaw angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="roll" valueReference="20" description="Roll angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" declaredType="rad, displayed in deg"/>
+    <Float64 name="pitch" valueReference="21" description="Pitch angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" declaredType="rad, displayed in deg"/>
+    <Float64 name="yaw" valueReference="22" description="Yaw angle (ZYX Euler) of R" causality="output" variability="continuous" initial="calculated" declaredType="rad, displayed in deg"/>
     <Boolean name="diverged" valueReference="23" description="True once the motion escaped (non-finite state or |w| &gt; max_angular_rate); the state is the last good one" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="q" valueReference="24" description="Attitude quaternion (scalar first) as integrated; R is the rotation of q/|q|" causality="local" variability="continuous">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="der(x)" valueReference="25" description="Time derivative of x" causality="local" variability="continuous" derivative="14" unit="m/s">
+    <Float64 name="der(x)" valueReference="25" description="Time derivative of x" causality="local" variability="continuous" derivative="14" declaredType="m/s">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="der(v)" valueReference="26" description="Time derivative of v, (1)" causality="local" variability="continuous" derivative="15" unit="m/s2">
+    <Float64 name="der(v)" valueReference="26" description="Time derivative of v, (1)" causality="local" variability="continuous" derivative="15" declaredType="m/s2">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="der(q)" valueReference="27" description="Time derivative of q: ½ q ⊗ (0, w)" causality="local" variability="continuous" derivative="24" unit="1/s">
+    <Float64 name="der(q)" valueReference="27" description="Time derivative of q: ½ q ⊗ (0, w)" causality="local" variability="continuous" derivative="24" declaredType="1/s">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="der(w)" valueReference="28" description="Time derivative of w, (2) with (4)" causality="local" variability="continuous" derivative="16" unit="rad/s2">
+    <Float64 name="der(w)" valueReference="28" description="Time derivative of w, (2) with (4)" causality="local" variability="continuous" derivative="16" declaredType="rad/s2">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="escape_indicator" valueReference="29" description="Event indicator of the escape (Prop. 2), max_angular_rate - |w|: where it reaches 0 the simulation ends" causality="local" variability="continuous" unit="rad/s"/>
+    <Float64 name="escape_indicator" valueReference="29" description="Event indicator of the escape (Prop. 2), max_angular_rate - |w|: where it reaches 0 the simulation ends" causality="local" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="x_start" valueReference="30" description="Initial centre-of-mass position, in {O} (NED); a start value written to x[i] wins over x_start[i]" causality="parameter" variability="fixed" declaredType="m" start="0 0 -1">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="v_start" valueReference="31" description="Initial centre-of-mass velocity, in {O}; a start value written to v[i] wins over v_start[i]" causality="parameter" variability="fixed" declaredType="m/s" start="0 0 0">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="w_start" valueReference="32" description="Initial angular velocity of {B}, in {B}; a start value written to w[i] wins over w_start[i]" causality="parameter" variability="fixed" declaredType="rad/s" start="0 0 0">
+      <Dimension start="3"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="14" dependencies="14" dependenciesKind="dependent"/>

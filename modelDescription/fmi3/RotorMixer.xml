@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="RotorMixer"
-  instantiationToken="{7b14fff9-5492-550d-c9db-138a079b461a}"
+  instantiationToken="{02db5978-367e-5a10-5490-c07cd1e6eac1}"
   description="Rotor mixer (beyond the paper): four rotors in an X layout with thrust limits and a first-order motor lag, between controller and plant"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -36,6 +36,12 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="N" unit="N"/>
+    <Float64Type name="N.m" unit="N.m"/>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="s" unit="s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, steps that end early, state save and restore"/>
     <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
@@ -47,20 +53,20 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous"/>
-    <Float64 name="arm_length" valueReference="1" description="Distance l of each rotor from the centre of mass; rotor i at l (cos psi_i, sin psi_i, 0) in {B}, psi_i = 45, 135, 225, 315 deg" causality="parameter" variability="fixed" unit="m" min="0" start="0.2"/>
-    <Float64 name="yaw_coefficient" valueReference="2" description="Drag torque per unit thrust c_tau: rotor i turns the body about D with s_i c_tau f_i, s = (+1, -1, +1, -1)" causality="parameter" variability="fixed" unit="m" min="0" start="0.016"/>
-    <Float64 name="f_min" valueReference="3" description="Least thrust of one rotor (below 0: rotors that pull too, accepted with a warning)" causality="parameter" variability="fixed" unit="N" start="0"/>
-    <Float64 name="f_max" valueReference="4" description="Greatest thrust of one rotor, above f_min" causality="parameter" variability="fixed" unit="N" start="6"/>
-    <Float64 name="motor_time_constant" valueReference="5" description="Motor time constant T_m of the first-order lag f(t+h) = f_c + (f(t) - f_c) exp(-h/T_m); 0: the rotors follow at once" causality="parameter" variability="fixed" unit="s" min="0" start="0.02"/>
-    <Float64 name="lambda_d" valueReference="6" description="Commanded thrust, along -D of {B}" causality="input" variability="continuous" unit="N" start="0"/>
-    <Float64 name="tau_d" valueReference="7" description="Commanded torque, in {B}" causality="input" variability="continuous" unit="N.m" start="0 0 0">
+    <Float64 name="arm_length" valueReference="1" description="Distance l of each rotor from the centre of mass; rotor i at l (cos psi_i, sin psi_i, 0) in {B}, psi_i = 45, 135, 225, 315 deg" causality="parameter" variability="fixed" declaredType="m" min="0" start="0.2"/>
+    <Float64 name="yaw_coefficient" valueReference="2" description="Drag torque per unit thrust c_tau: rotor i turns the body about D with s_i c_tau f_i, s = (+1, -1, +1, -1)" causality="parameter" variability="fixed" declaredType="m" min="0" start="0.016"/>
+    <Float64 name="f_min" valueReference="3" description="Least thrust of one rotor (below 0: rotors that pull too, accepted with a warning)" causality="parameter" variability="fixed" declaredType="N" start="0"/>
+    <Float64 name="f_max" valueReference="4" description="Greatest thrust of one rotor, above f_min" causality="parameter" variability="fixed" declaredType="N" start="6"/>
+    <Float64 name="motor_time_constant" valueReference="5" description="Motor time constant T_m of the first-order lag f(t+h) = f_c + (f(t) - f_c) exp(-h/T_m); 0: the rotors follow at once" causality="parameter" variability="fixed" declaredType="s" min="0" start="0.02"/>
+    <Float64 name="lambda_d" valueReference="6" description="Commanded thrust, along -D of {B}" causality="input" variability="continuous" declaredType="N" start="0"/>
+    <Float64 name="tau_d" valueReference="7" description="Commanded torque, in {B}" causality="input" variability="continuous" declaredType="N.m" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="lambda" valueReference="8" description="Thrust the rotors deliver, sum of f_rotor" causality="output" variability="continuous" initial="calculated" unit="N"/>
-    <Float64 name="tau" valueReference="9" description="Torque the rotors deliver (M f), in {B}" causality="output" variability="continuous" initial="calculated" unit="N.m">
+    <Float64 name="lambda" valueReference="8" description="Thrust the rotors deliver, sum of f_rotor" causality="output" variability="continuous" initial="calculated" declaredType="N"/>
+    <Float64 name="tau" valueReference="9" description="Torque the rotors deliver (M f), in {B}" causality="output" variability="continuous" initial="calculated" declaredType="N.m">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="f_rotor" valueReference="10" description="Thrust of each rotor" causality="output" variability="continuous" initial="calculated" unit="N">
+    <Float64 name="f_rotor" valueReference="10" description="Thrust of each rotor" causality="output" variability="continuous" initial="calculated" declaredType="N">
       <Dimension start="4"/>
     </Float64>
     <Boolean name="saturated" valueReference="11" description="True when the allocation of the current command had to give part of it up (yaw, roll/pitch, thrust)" causality="output" variability="discrete" initial="calculated"/>

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ToolTipTrajectory"
-  instantiationToken="{cce5ac30-38cd-63dd-38a1-aaa0f4e8bbc0}"
+  instantiationToken="{d81fed24-fdbf-4e7c-e7be-32e26151de69}"
   description="Desired tool-tip trajectory: saddle (Fig. 5), hold, or minimum-jerk approach; analytic derivatives"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -39,6 +39,13 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="m/s" unit="m/s"/>
+    <Float64Type name="m/s2" unit="m/s2"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="s" unit="s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, steps that end early, state save and restore"/>
     <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
@@ -51,23 +58,23 @@
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous"/>
     <Int32 name="shape" valueReference="1" description="1 = saddle (Fig. 5), 2 = hold at center, 3 = minimum-jerk approach from center to target" causality="parameter" variability="fixed" min="1" max="3" start="1"/>
-    <Float64 name="center" valueReference="2" description="Centre of the saddle; hold point; start of the approach, in {O}" causality="parameter" variability="fixed" unit="m" start="0 0 -1">
+    <Float64 name="center" valueReference="2" description="Centre of the saddle; hold point; start of the approach, in {O}" causality="parameter" variability="fixed" declaredType="m" start="0 0 -1">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="radius" valueReference="3" description="Saddle radius r" causality="parameter" variability="fixed" unit="m" min="0" start="0.5"/>
-    <Float64 name="omega" valueReference="4" description="Saddle angular frequency" causality="parameter" variability="fixed" unit="rad/s" start="1"/>
-    <Float64 name="amplitude" valueReference="5" description="Saddle height amplitude a: y_d[3] = center[3] - a cos(2 omega t)" causality="parameter" variability="fixed" unit="m" start="0.2"/>
-    <Float64 name="target" valueReference="6" description="End point of the approach, in {O}" causality="parameter" variability="fixed" unit="m" start="0.5 0 -1.5">
+    <Float64 name="radius" valueReference="3" description="Saddle radius r" causality="parameter" variability="fixed" declaredType="m" min="0" start="0.5"/>
+    <Float64 name="omega" valueReference="4" description="Saddle angular frequency" causality="parameter" variability="fixed" declaredType="rad/s" start="1"/>
+    <Float64 name="amplitude" valueReference="5" description="Saddle height amplitude a: y_d[3] = center[3] - a cos(2 omega t)" causality="parameter" variability="fixed" declaredType="m" start="0.2"/>
+    <Float64 name="target" valueReference="6" description="End point of the approach, in {O}" causality="parameter" variability="fixed" declaredType="m" start="0.5 0 -1.5">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="duration" valueReference="7" description="Duration of the approach (shape 3; &gt; 0 there)" causality="parameter" variability="fixed" unit="s" start="5"/>
-    <Float64 name="y_d" valueReference="8" description="Desired tool-tip position, in {O}" causality="output" variability="continuous" initial="calculated" unit="m">
+    <Float64 name="duration" valueReference="7" description="Duration of the approach (shape 3; &gt; 0 there)" causality="parameter" variability="fixed" declaredType="s" start="5"/>
+    <Float64 name="y_d" valueReference="8" description="Desired tool-tip position, in {O}" causality="output" variability="continuous" initial="calculated" declaredType="m">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="y_d_dot" valueReference="9" description="Desired tool-tip velocity, in {O}" causality="output" variability="continuous" initial="calculated" unit="m/s">
+    <Float64 name="y_d_dot" valueReference="9" description="Desired tool-tip velocity, in {O}" causality="output" variability="continuous" initial="calculated" declaredType="m/s">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="y_d_ddot" valueReference="10" description="Desired tool-tip acceleration, in {O}" causality="output" variability="continuous" initial="calculated" unit="m/s2">
+    <Float64 name="y_d_ddot" valueReference="10" description="Desired tool-tip acceleration, in {O}" causality="output" variability="continuous" initial="calculated" declaredType="m/s2">
       <Dimension start="3"/>
     </Float64>
   </ModelVariables>

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="Worksite"
-  instantiationToken="{35fc3622-58cc-73bb-46f4-681978122612}"
+  instantiationToken="{c1f0725b-ce75-d594-41a5-a2f8471e964f}"
   description="Worksite contact of Lee &amp; Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -48,6 +48,16 @@
       <BaseUnit s="-1" rad="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="N" unit="N"/>
+    <Float64Type name="N.m" unit="N.m"/>
+    <Float64Type name="N.m.s" unit="N.m.s"/>
+    <Float64Type name="N.s/m" unit="N.s/m"/>
+    <Float64Type name="N/m" unit="N/m"/>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="m/s" unit="m/s"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, steps that end early, state save and restore"/>
     <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
@@ -59,29 +69,29 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous"/>
-    <Float64 name="K" valueReference="1" description="Contact stiffness" causality="parameter" variability="fixed" unit="N/m" min="0" start="500"/>
-    <Float64 name="B" valueReference="2" description="Contact damping" causality="parameter" variability="fixed" unit="N.s/m" min="0" start="20"/>
-    <Float64 name="y_s" valueReference="3" description="Anchor of the contact (the keyed hole's end), in {O}" causality="parameter" variability="fixed" unit="m" start="0 0 0">
+    <Float64 name="K" valueReference="1" description="Contact stiffness" causality="parameter" variability="fixed" declaredType="N/m" min="0" start="500"/>
+    <Float64 name="B" valueReference="2" description="Contact damping" causality="parameter" variability="fixed" declaredType="N.s/m" min="0" start="20"/>
+    <Float64 name="y_s" valueReference="3" description="Anchor of the contact (the keyed hole's end), in {O}" causality="parameter" variability="fixed" declaredType="m" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="B_rot" valueReference="4" description="Rotational friction of the tool in the work site" causality="parameter" variability="fixed" unit="N.m.s" min="0" start="0"/>
-    <Float64 name="y" valueReference="5" description="Tool-tip position y = x + R d, in {O}" causality="input" variability="continuous" unit="m" start="0 0 0">
+    <Float64 name="B_rot" valueReference="4" description="Rotational friction of the tool in the work site" causality="parameter" variability="fixed" declaredType="N.m.s" min="0" start="0"/>
+    <Float64 name="y" valueReference="5" description="Tool-tip position y = x + R d, in {O}" causality="input" variability="continuous" declaredType="m" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="y_dot" valueReference="6" description="Tool-tip velocity, in {O}" causality="input" variability="continuous" unit="m/s" start="0 0 0">
+    <Float64 name="y_dot" valueReference="6" description="Tool-tip velocity, in {O}" causality="input" variability="continuous" declaredType="m/s" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="R" valueReference="7" description="Rotation from {B} to {O}, row-major" causality="input" variability="continuous" start="1 0 0 0 1 0 0 0 1">
       <Dimension start="3"/>
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="w" valueReference="8" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous" unit="rad/s" start="0 0 0">
+    <Float64 name="w" valueReference="8" description="Angular velocity of {B} relative to {O}, in {B}" causality="input" variability="continuous" declaredType="rad/s" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="f_e" valueReference="9" description="Worksite force on the tool tip, in {O}" causality="output" variability="continuous" initial="calculated" unit="N">
+    <Float64 name="f_e" valueReference="9" description="Worksite force on the tool tip, in {O}" causality="output" variability="continuous" initial="calculated" declaredType="N">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="tau_e" valueReference="10" description="Worksite torque on the tool, in {O}" causality="output" variability="continuous" initial="calculated" unit="N.m">
+    <Float64 name="tau_e" valueReference="10" description="Worksite torque on the tool, in {O}" causality="output" variability="continuous" initial="calculated" declaredType="N.m">
       <Dimension start="3"/>
     </Float64>
   </ModelVariables>

@@ -9,9 +9,9 @@ use super::{ArrayVariable, Interface, TIME_VALUE_REFERENCE};
 use crate::model::Model;
 use crate::model_description::{
     GUID_PLACEHOLDER, escape, fingerprint, is_event_indicator, is_initial_unknown, is_known,
-    log_categories_and_experiment, unit_definitions, write_root_start, write_unit_and_range,
+    log_categories_and_experiment, unit_definitions, write_root_start,
 };
-use crate::variables::{BaseType, Causality, Shape, VariableTable};
+use crate::variables::{BaseType, Causality, Shape, Variable, VariableTable, format_real};
 
 /// The FMI 3.0 element name of a base type.
 pub(crate) fn type_name(base_type: BaseType) -> &'static str {
@@ -20,6 +20,47 @@ pub(crate) fn type_name(base_type: BaseType) -> &'static str {
         BaseType::Integer => "Int32",
         BaseType::Boolean => "Boolean",
     }
+}
+
+/// The `<Float64Type>` that carries a variable's unit and display unit, named after them.
+/// In FMI 3.0 a variable without its own `unit` has its declared type's. The `fmi` crate's
+/// reader (fmi-schema 0.8) refuses `unit` and `displayUnit` on a variable but reads them on a
+/// type, so the FMI 3.0 description declares them there.
+fn declared_type<M>(variable: &Variable<M>) -> Option<String> {
+    let unit = variable.unit?;
+    Some(match variable.display_unit {
+        Some(display_unit) => format!("{unit}, displayed in {display_unit}"),
+        None => unit.to_owned(),
+    })
+}
+
+/// `<TypeDefinitions>`: one `<Float64Type>` per unit and display unit in use.
+fn type_definitions<M>(table: &VariableTable<M>) -> String {
+    let mut types: Vec<(String, &str, Option<&str>)> = table
+        .variables()
+        .iter()
+        .filter_map(|v| Some((declared_type(v)?, v.unit?, v.display_unit)))
+        .collect();
+    types.sort_unstable();
+    types.dedup();
+    if types.is_empty() {
+        return String::new();
+    }
+    let mut xml = String::from("  <TypeDefinitions>\n");
+    for (name, unit, display_unit) in types {
+        let _ = write!(
+            xml,
+            "    <Float64Type name=\"{}\" unit=\"{}\"",
+            escape(&name),
+            escape(unit)
+        );
+        if let Some(display_unit) = display_unit {
+            let _ = write!(xml, " displayUnit=\"{}\"", escape(display_unit));
+        }
+        xml.push_str("/>\n");
+    }
+    xml.push_str("  </TypeDefinitions>\n");
+    xml
 }
 
 fn write_variable<M>(
@@ -46,7 +87,15 @@ fn write_variable<M>(
     if let Some(state) = derivative_of {
         let _ = write!(xml, " derivative=\"{state}\"");
     }
-    write_unit_and_range(xml, first);
+    if let Some(declared_type) = declared_type(first) {
+        let _ = write!(xml, " declaredType=\"{}\"", escape(&declared_type));
+    }
+    if let Some(min) = first.min {
+        let _ = write!(xml, " min=\"{}\"", format_real(min));
+    }
+    if let Some(max) = first.max {
+        let _ = write!(xml, " max=\"{}\"", format_real(max));
+    }
     if first.has_start() {
         let starts: Vec<String> = table.variables()[array.first..array.first + array.count]
             .iter()
@@ -153,6 +202,7 @@ maxOutputDerivativeOrder=\"0\"\n    providesIntermediateUpdate=\"false\"\n    mi
 canReturnEarlyAfterIntermediateUpdate=\"false\"\n    hasEventMode=\"false\"\n    providesEvaluateDiscreteStates=\"false\"/>\n"
     );
     xml.push_str(&unit_definitions(table));
+    xml.push_str(&type_definitions(table));
     xml.push_str(&log_categories_and_experiment::<M>(translate));
 
     xml.push_str("  <ModelVariables>\n");
