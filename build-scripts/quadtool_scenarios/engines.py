@@ -25,11 +25,11 @@ FMPy 0.3.32, `fmpy.ssp.simulation.simulate_ssp`
     and runs the system again up to that time, so the result stops at the last good point.
 
 libcosim (libcosimpy 0.0.6), `CosimExecution.from_ssp_file`
-  - reads the component ParameterBindings but applies values only to variables of
-    causality parameter or input: the plant's initial state (x, v, w: outputs with
-    initial="exact") is dropped with a warning ("Non-input causality"). The runner applies
-    those values from the same SSV with `real_initial_value`, which libcosim sets before
-    fmi2SetupExperiment as the SSP intends;
+  - reads the component ParameterBindings and applies values to variables of causality
+    parameter or input only (a bound output would be dropped with a warning, "Non-input
+    causality"), before fmi2SetupExperiment. Our SSPs bind only parameters (the plant's
+    initial state through x_start, v_start, w_start), so the runner adds nothing to what
+    the loader does;
   - propagates initial values: in initialization mode it runs N rounds of "set inputs, get
     outputs, transfer" (N = number of FMUs), then exits initialization and transfers again,
     so the first step sees the consistent initial outputs;
@@ -183,18 +183,20 @@ def read_system(ssp: Path) -> SystemInfo:
 # -- FMPy --------------------------------------------------------------------------------
 
 def fmpy_parameter_set(ssp: Path):
-    """The SSD's component ParameterBindings as the one parameter set `simulate_ssp` applies
-    (it ignores the bindings themselves): names `<component>.<variable>`."""
-    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+    """Every value the SSP's component ParameterBindings bind, as the one parameter set that
+    FMPy's `simulate_ssp(path, ..., parameter_set=...)` applies (it ignores the bindings
+    themselves): names `<component>.<variable>`, each SSV read with FMPy's own `read_ssv`
+    (which validates it against the SSP 1.0 XSD). For users: README.md, docs/importers.md."""
+    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssv
 
-    ssd = read_ssd(str(ssp))  # validates the SSD and every SSV against the SSP 1.0 XSD
+    with zipfile.ZipFile(ssp) as z:
+        root = etree.fromstring(z.read("SystemStructure.ssd"))
     parameter_set = ParameterSet(name="bindings")
-    for component in ssd.system.elements:
-        for binding in component.parameterBindings:
-            for values in binding.parameterValues:
-                for p in values.parameters:
-                    parameter_set.parameters.append(
-                        Parameter(name=f"{component.name}.{p.name}", type=p.type, value=p.value, unit=p.unit))
+    for component in root.iterfind("ssd:System/ssd:Elements/ssd:Component", NS):
+        for binding in component.iterfind("ssd:ParameterBindings/ssd:ParameterBinding", NS):
+            for p in read_ssv(str(ssp), resource=binding.get("source")).parameters:
+                parameter_set.parameters.append(
+                    Parameter(name=f"{component.get('name')}.{p.name}", type=p.type, value=p.value, unit=p.unit))
     return parameter_set
 
 
@@ -282,19 +284,6 @@ def _libcosim_child(ssp: Path, stop_time: float, out: Path, chunk: int) -> None:
     index = {s.name.decode(): s.index for s in execution.slave_infos()}
     variables = {name: {v.name.decode(): v for v in execution.slave_variables(i)} for name, i in index.items()}
 
-    # libcosim drops binding values of variables that are neither parameters nor inputs
-    # (the plant's initial state); apply them from the same SSV.
-    applied = []
-    for component, values in info.bindings.items():
-        for name, typed, value in values:
-            v = variables[component][name]
-            if v.causality not in (1, 0):  # CosimVariableCausality.PARAMETER, INPUT
-                assert typed == "Real", (component, name, typed)
-                if not execution.real_initial_value(index[component], v.reference, float(value)):
-                    raise RuntimeError(f"libcosim refused the initial value of {component}.{name}")
-                applied.append(f"{component}.{name}")
-    print("@applied " + json.dumps(applied), flush=True)
-
     n_steps = int(round(stop_time / info.step_size))
     observer = CosimObserver.create_time_series(buffer_size=n_steps + 2)
     execution.add_observer(observer)
@@ -343,7 +332,6 @@ class _ChildResult:
 
     done: dict | None
     """Its `@done` report; None if the process died before writing it."""
-    applied: list[str]
     stepped: bool
     """Whether any step was reported (a death before that is one in initialization)."""
     console: list[str]
@@ -370,7 +358,7 @@ def _run_child(kind: str, ssp: Path, stop_time: float, chunk: int, progress, go_
                 [sys.executable, "-m", "quadtool_scenarios.engines", f"{kind}-child", str(ssp),
                  repr(float(stop_time)), str(out), str(chunk)],
                 stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=err, text=True, env=env, cwd=tmp)
-            done, applied, console, stepped = None, [], [], False
+            done, console, stepped = None, [], False
             for line in child.stdout:
                 if not line.startswith("@"):
                     console.append(line.rstrip("\n"))
@@ -381,8 +369,6 @@ def _run_child(kind: str, ssp: Path, stop_time: float, chunk: int, progress, go_
                 elif line.startswith("@initialized"):
                     child.stdin.write("go\n" if go_on is None or go_on(console) else "stop\n")
                     child.stdin.flush()
-                elif line.startswith("@applied "):
-                    applied = json.loads(line[len("@applied "):])
                 elif line.startswith("@done "):
                     done = json.loads(line[len("@done "):])
             child.stdin.close()
@@ -392,7 +378,7 @@ def _run_child(kind: str, ssp: Path, stop_time: float, chunk: int, progress, go_
         if done is not None and returncode == 0:
             with np.load(out) as result:
                 arrays = {k: result[k] for k in result.files}
-    return _ChildResult(done, applied, stepped, console, stderr, returncode, arrays)
+    return _ChildResult(done, stepped, console, stderr, returncode, arrays)
 
 
 def run_libcosim(ssp: Path, stop_time: float | None = None, progress=None, chunk: int = 500) -> Run:
@@ -432,9 +418,6 @@ def run_libcosim(ssp: Path, stop_time: float | None = None, progress=None, chunk
         else:
             status, message = "failed", done["error"]
         log.append(f"engine: {done['error'].strip()}")
-    if child.applied:
-        log.append("engine: applied from the SSV through the API (libcosim's SSP loader drops them): "
-                   + ", ".join(child.applied))
     return Run(info.name, "libcosim", status, message, steps, time_axis, data, h,
                done["current_time_ns"] * 1e-9, log, clock.perf_counter() - started)
 
@@ -547,9 +530,11 @@ def run_ecos(ssp: Path, stop_time: float | None = None, progress=None, chunk: in
 
 # -- ssp-master ---------------------------------------------------------------------------
 
-def run_ssp_master(ssp: Path, stop_time: float | None = None, progress=None) -> Run:
+def run_ssp_master(ssp: Path, stop_time: float | None = None, progress=None, time_base: str = "nanoseconds") -> Run:
     """Runs `ssp` in the project's Rust master (the `ssp_master` module, built by
-    ./build-scripts/python-env.sh) in this process."""
+    ./build-scripts/python-env.sh) in this process, with `time_base` libcosim's clock
+    ("nanoseconds") or FMPy's and Ecos's ("accumulated", t += h: what a difference to Ecos owes
+    to the clock)."""
     try:
         import ssp_master
     except ImportError as e:
@@ -558,7 +543,7 @@ def run_ssp_master(ssp: Path, stop_time: float | None = None, progress=None) -> 
     info = read_system(ssp)
     stop_time = info.stop_time if stop_time is None else stop_time
     started = clock.perf_counter()
-    out = ssp_master.run(str(ssp), float(stop_time))
+    out = ssp_master.run(str(ssp), float(stop_time), time_base)
     rows, names = out["rows"], out["names"]
     values = np.frombuffer(out["values"], dtype="<f8").reshape(rows, len(names))
     data = {name: values[:, i].copy() for i, name in enumerate(names)}
