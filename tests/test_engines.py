@@ -253,11 +253,19 @@ def test_fmpy_ignores_the_ssd_parameter_bindings(ssp_dir):
     assert abs(bound["plant.x[1]"][0] + 0.3) < 1e-6
 
 
-def test_libcosim_drops_bound_start_values_of_outputs(ssp_dir):
-    """libcosim's SSP loader applies bindings to parameters and inputs only: the plant's bound
-    initial state (outputs with initial="exact") is dropped with a warning, so the runner
-    applies it through the API. Seen here without the runner, in a child process."""
-    path = write(ssp_dir, "tracking")
+def test_libcosim_applies_bound_parameters_and_drops_bound_outputs(ssp_dir):
+    """libcosim's SSP loader applies bindings to parameters and inputs only: a value bound to
+    the output x[1] (initial="exact") is dropped with a warning, which is why the plant's
+    initial state is in the parameters x_start, v_start, w_start. Seen here without the
+    runner, in a child process, on the tracking SSP with x[1] = 0.5 bound besides
+    x_start[1] = -0.3."""
+    base = definition.scenario("tracking")
+    plant = base.component("plant")
+    scenario = dataclasses.replace(
+        base, id="tracking_bound_output",
+        components=tuple(dataclasses.replace(c, values={**c.values, "x[1]": 0.5}) if c is plant else c
+                         for c in base.components))
+    path = ssp.write_ssp(scenario, DIST, ssp_dir)
     script = f"""
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimObserver import CosimObserver
@@ -273,11 +281,14 @@ print("x1", observer.last_real_values(plant, [ref["x[1]"]])[0], "m", observer.la
     assert done.returncode == 0, done.stderr
     line = next(line for line in done.stdout.splitlines() if line.startswith("x1 "))
     values = dict(zip(*[iter(line.split())] * 2))
-    assert float(values["x1"]) == pytest.approx(0.0, abs=1e-6)  # the FMU default, not -0.3
+    assert float(values["x1"]) == pytest.approx(-0.3, abs=1e-6)  # x_start[1], not the dropped 0.5
     assert float(values["m"]) == 1.0
     assert "Non-input causality for variable plant:x[1]" in done.stdout + done.stderr
-    applied = engines.run_libcosim(path, 0.001)
-    assert applied["plant.x[1]"][0] == -0.3
+    # The scenario's own SSP binds parameters only: nothing dropped.
+    plain = subprocess.run([sys.executable, "-c", script.replace(str(path), str(write(ssp_dir, "tracking")))],
+                           capture_output=True, text=True, timeout=60)
+    assert plain.returncode == 0, plain.stderr
+    assert "Non-input causality" not in plain.stdout + plain.stderr
 
 
 def test_libcosim_aborts_the_process_when_an_fmu_refuses_initialization(ssp_dir):
