@@ -166,3 +166,41 @@ def test_the_readmes_fmpy_call_runs_the_scenario(ssps, monkeypatch):
     runner = engines.run_fmpy(ssps["tracking"], 0.2)
     for name in PLANT_OUTPUTS:
         assert np.array_equal(namespace["result"][f"plant.{name}"][:len(runner.steps)], runner[f"plant.{name}"]), name
+
+
+# -- what the engines cannot run: FMI 3.0 --------------------------------------------------
+
+def test_libcosim_cannot_load_an_fmi3_fmu():
+    """libcosimpy 0.0.6 imports FMI 1.0 and 2.0 only (FMI 3.0 is libcosim's open issue #741):
+    adding an FMI 3.0 FMU as a slave kills the process (SIGSEGV), so it is tried in a child."""
+    script = f"""
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimSlave import CosimLocalSlave
+execution = CosimExecution.from_step_size(step_size=1_000_000)
+slave = CosimLocalSlave(fmu_path={str(DIST / "fmi3" / "Worksite.fmu")!r}, instance_name="worksite")
+print("added", execution.add_local_slave(local_slave=slave), flush=True)
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert done.returncode != 0 and "added" not in done.stdout, (done.returncode, done.stdout[-500:])
+
+
+def test_ecos_sees_no_element_of_an_fmi3_array():
+    """Ecos 0.7.2 loads an FMI 3.0 FMU but knows each variable as one scalar under its base
+    name: the Worksite's `f_e` (3 elements) has no `f_e[1]`, so its elements cannot be read
+    or connected one by one (and our SSPs connect element by element)."""
+    script = f"""
+from ecospy import EcosSimulation, EcosSimulationStructure
+structure = EcosSimulationStructure()
+structure.add_model("worksite", {str(DIST / "fmi3" / "Worksite.fmu")!r})
+simulation = EcosSimulation(structure=structure, step_size=1e-3)
+simulation.init()
+print("f_e", simulation.get_real("worksite::f_e"), flush=True)
+try:
+    simulation.get_real("worksite::f_e[1]")
+    print("element found", flush=True)
+except Exception as e:
+    print("no element:", e, flush=True)
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "no element: No real property worksite::f_e[1] found!" in done.stdout, done.stdout[-2000:]
