@@ -212,23 +212,29 @@ POSITIONS = ("plant.y", "plant.x", "trajectory.y_d")
 
 
 @pytest.mark.parametrize("scenario_id", RUNNING)
-def test_ecos_moves_the_plant_as_libcosim_does(runs, scenario_id):
-    """Ecos couples the FMUs as libcosim does (test_engines.py pins both); its clock
-    (t += h) and libcosim's (integer nanoseconds) differ by a few ulp of t, which the stable
-    loops carry as round-off: measured at most 1.4e-11 m (y) and 3.2e-11 m (x) over 10-20 s
-    (5.7e-16 m up to the escape). 1e-9 m leaves room for that; any coupling difference (FMPy's start is one) is
-    1e-4 m or more. The commands are not compared: Ecos records them after setting the next
-    inputs."""
+def test_ecos_moves_the_plant_as_libcosim_does_up_to_its_clock(runs, scenario_id):
+    """Ecos couples the FMUs as libcosim does (test_engines.py pins both); only its clock
+    differs: t += h in double where libcosim counts integer nanoseconds. The project's master
+    on Ecos's clock (`ssp_master.run(..., clock="accumulated")`) gives Ecos's plant bit for bit
+    over the whole horizon, so the whole Ecos-libcosim difference is what the clock explains:
+    it is bounded by, and equal to, the master's difference between its two clocks. That is
+    round-off (1e-11 m) in the stable loops and grows only where a saturating mixer tumbles
+    the vehicle (docs/rotors.md), which amplifies any round-off. The commands are not
+    compared: Ecos records them after setting the next inputs."""
     lc, ec = runs("libcosim", scenario_id), runs("ecos", scenario_id)
-    assert (ec.status, ec.last_time) == (lc.status, lc.last_time)
-    assert np.array_equal(ec.steps, lc.steps)
-    # A saturating mixer tumbles the vehicle (docs/rotors.md): that motion amplifies the clocks'
-    # round-off without bound, so those runs are compared over their first second.
-    compared = slice(None) if scenario_id in KICK_BOUNDED else lc.time <= 1.0
+    on_ecos_clock = engines.run_ssp_master(runs.paths[scenario_id], time_base="accumulated")
+    assert (ec.status, ec.last_time) == (lc.status, lc.last_time) == (on_ecos_clock.status, on_ecos_clock.last_time)
+    assert np.array_equal(ec.steps, lc.steps) and np.array_equal(ec.steps, on_ecos_clock.steps)
     for name in POSITIONS:
         if f"{name}[1]" in lc.data:
-            difference = float(np.max(np.linalg.norm(ec.vector(name)[compared] - lc.vector(name)[compared], axis=1)))
-            assert difference <= 1e-9, (name, difference)
+            assert np.array_equal(ec.vector(name), on_ecos_clock.vector(name)), name
+            difference = float(np.max(np.linalg.norm(ec.vector(name) - lc.vector(name), axis=1)))
+            clock_explains = float(np.max(np.linalg.norm(on_ecos_clock.vector(name) - lc.vector(name), axis=1)))
+            print(f"{scenario_id}: Ecos against libcosim, max |Δ{name}| {difference:.3e} m "
+                  f"(the clocks alone: {clock_explains:.3e} m)")
+            assert difference <= clock_explains, (name, difference, clock_explains)
+            if scenario_id in KICK_BOUNDED:  # no tumbling: round-off only
+                assert difference <= 1e-9, (name, difference)
     if scenario_id == "escape":  # the plant discards the same step in both
         ec_stop, lc_stop = (float(engines._STOPPED_AT.search(r.message).group(1)) for r in (ec, lc))
         assert ec_stop == pytest.approx(lc_stop, abs=1e-9)

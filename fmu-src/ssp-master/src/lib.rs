@@ -3,14 +3,16 @@
 //!
 //! The semantics are libcosim's as `tests/test_engines.py` pins them (docs/scenarios.md):
 //! - every bound value of the SSP's SSVs is set after fmi2Instantiate and before
-//!   fmi2SetupExperiment (start 0, no stop time), parameters and initial outputs alike (what
-//!   the Python libcosim runner does through `real_initial_value`);
+//!   fmi2SetupExperiment (start 0, no stop time), parameters and initial outputs alike
+//!   (libcosim's SSP loader sets only parameters and inputs; our SSPs bind nothing else);
 //! - initial outputs are propagated: in initialization mode, N rounds (N components) of "set
 //!   every component's inputs, then read every output"; then each component gets its inputs
 //!   and leaves initialization mode, and the outputs are read again: sample 0;
 //! - each step is a Jacobi exchange: every component sets its inputs and steps, then every
 //!   output is read (the sample of that communication point) and becomes the next inputs;
-//! - the clock is integer nanoseconds: t_n = n h_ns / 1e9, the step t_{n+1} - t_n in double;
+//! - the clock is integer nanoseconds: t_n = n h_ns / 1e9, the step t_{n+1} - t_n in double
+//!   ([`Clock::Nanoseconds`]); [`Clock::Accumulated`] is FMPy's and Ecos's instead, t += h with
+//!   h the step size, which tells how much of a difference between engines the clock explains;
 //! - a component's fmi2Discard ends the run at the last good point ("escape"), an fmi2Error
 //!   of fmi2DoStep ends it as "failed", one in instantiation or initialization as "refused".
 
@@ -259,14 +261,37 @@ fn set_binding(slave: &mut Slave, import_vr: (u32, Type), value: Value) -> Resul
     }
 }
 
+/// How the master counts time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Clock {
+    /// libcosim's: t_n = n h_ns / 1e9 from integer nanoseconds, the step t_{n+1} - t_n.
+    Nanoseconds,
+    /// FMPy's and Ecos's: t_{n+1} = t_n + h in double, the step h.
+    Accumulated,
+}
+
 /// Runs the SSP file at `path` up to `stop_time` (the SSD's DefaultExperiment if `None`).
 pub fn run(path: &Path, stop_time: Option<f64>) -> Result<Outcome, Error> {
+    run_with_clock(path, stop_time, Clock::Nanoseconds)
+}
+
+/// [`run`] on the given clock.
+pub fn run_with_clock(path: &Path, stop_time: Option<f64>, clock: Clock) -> Result<Outcome, Error> {
     let system = ssp::read(path)?;
-    run_system(&system, stop_time)
+    run_system_with_clock(&system, stop_time, clock)
 }
 
 /// Runs a read SSP.
 pub fn run_system(system: &ssp::System, stop_time: Option<f64>) -> Result<Outcome, Error> {
+    run_system_with_clock(system, stop_time, Clock::Nanoseconds)
+}
+
+/// [`run_system`] on the given clock.
+pub fn run_system_with_clock(
+    system: &ssp::System,
+    stop_time: Option<f64>,
+    clock: Clock,
+) -> Result<Outcome, Error> {
     capture_fmu_messages();
     let stop_time = stop_time.unwrap_or(system.stop_time);
     // libcosim's duration: the step size rounded to whole nanoseconds.
@@ -426,10 +451,17 @@ pub fn run_system(system: &ssp::System, stop_time: Option<f64>) -> Result<Outcom
     values.extend_from_slice(&row);
     let mut rows = 1;
 
-    // The Jacobi steps on the nanosecond clock.
+    // The Jacobi steps.
+    let mut accumulated = 0.0;
     'steps: for n in 0..n_steps {
-        let t = (n * step_size_ns) as f64 / 1e9;
-        let h = ((n + 1) * step_size_ns) as f64 / 1e9 - t;
+        let (t, h) = match clock {
+            Clock::Nanoseconds => {
+                let t = (n * step_size_ns) as f64 / 1e9;
+                (t, ((n + 1) * step_size_ns) as f64 / 1e9 - t)
+            }
+            Clock::Accumulated => (accumulated, system.step_size),
+        };
+        accumulated += system.step_size;
         for slave in &mut slaves {
             let stepped = slave
                 .set_inputs(&row)

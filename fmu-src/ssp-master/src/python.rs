@@ -1,20 +1,35 @@
 //! The Python module `ssp_master` (built by maturin with the `python` feature): `run(path,
-//! stop_time=None)` returns a dict of the outcome, the values as little-endian f64 bytes
+//! stop_time=None, clock="nanoseconds")` returns a dict of the outcome, the values as little-endian f64 bytes
 //! (rows × names, row-major) for `numpy.frombuffer`.
 
 use std::path::PathBuf;
 
-use pyo3::exceptions::PyRuntimeError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
-/// Runs the SSP file at `path` up to `stop_time` (s; the SSD's DefaultExperiment if None).
+/// Runs the SSP file at `path` up to `stop_time` (s; the SSD's DefaultExperiment if None) on
+/// the `clock` "nanoseconds" (libcosim's) or "accumulated" (t += h: FMPy's and Ecos's).
 #[pyfunction]
-#[pyo3(signature = (path, stop_time=None))]
-fn run(py: Python<'_>, path: PathBuf, stop_time: Option<f64>) -> PyResult<Bound<'_, PyDict>> {
+#[pyo3(signature = (path, stop_time=None, clock="nanoseconds"))]
+fn run<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    stop_time: Option<f64>,
+    clock: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let clock = match clock {
+        "nanoseconds" => crate::Clock::Nanoseconds,
+        "accumulated" => crate::Clock::Accumulated,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "clock {other:?}: use \"nanoseconds\" (libcosim's) or \"accumulated\" (t += h)"
+            )));
+        }
+    };
     // The run holds no Python object: other Python threads go on meanwhile.
     let outcome = py
-        .detach(|| crate::run(&path, stop_time))
+        .detach(|| crate::run_with_clock(&path, stop_time, clock))
         .map_err(|e| PyRuntimeError::new_err(format!("{}: {e}", path.display())))?;
     let bytes: Vec<u8> = outcome
         .values
