@@ -12,7 +12,7 @@ What each engine does, and how we read it (details and evidence in docs/scenario
 FMPy 0.3.32, `fmpy.ssp.simulation.simulate_ssp`
   - ignores the SSD's ParameterBindings; it applies only the `parameter_set` argument (names
     `<component>.<variable>`) after fmi2SetupExperiment. `fmpy_parameter_set` builds that set
-    from the SSD's own bindings, read with FMPy's `read_ssd`, so the values come from the
+    from the SSD's own bindings, each SSV read with FMPy's `read_ssv`, so the values come from the
     SSP file and nowhere else;
   - starts every connector at 0.0 and does not propagate initial outputs: in the first step
     every FMU sees zero inputs;
