@@ -9,8 +9,9 @@ What each reader needs, and where this file puts it:
   `ssc:Enumeration`);
 - parameter values: one `ParameterBinding source="resources/<scenario>.<component>.ssv"` per
   component holding every parameter of that FMU (the scenario's value, else the FMU's start
-  value) and the plant's initial state `x`, `v`, `w` (outputs with `initial="exact"`). Every
-  SSV's ParameterSet is named after the scenario, so one name applies them all. libcosim and
+  value), the plant's initial state included (the parameters `x_start`, `v_start`,
+  `w_start`: libcosim applies bindings to parameters and inputs only). Every SSV's
+  ParameterSet is named after the scenario, so one name applies them all. libcosim and
   OMSimulator read every binding; Ecos applies the one set named in `init` (see
   `engines.run_ecos`); FMPy's `simulate_ssp` ignores them and takes a parameter set argument
   instead (see `engines.fmpy_parameter_set`);

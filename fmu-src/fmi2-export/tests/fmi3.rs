@@ -152,7 +152,9 @@ fn each_declaration_is_one_fmi3_variable_and_the_token_fingerprints_the_xml() {
     assert!(xml.contains("fmiVersion=\"3.0\""));
     assert!(xml.contains(&format!("instantiationToken=\"{}\"", FMU.fmi3.token)));
     assert!(xml.contains("<Float64 name=\"time\" valueReference=\"0\""));
-    assert!(xml.contains("<Float64 name=\"x\" valueReference=\"4\" description=\"state\" causality=\"output\" variability=\"continuous\" initial=\"exact\" unit=\"m\" start=\"1 -2\">\n      <Dimension start=\"2\"/>"));
+    assert!(xml.contains("<Float64 name=\"x\" valueReference=\"4\" description=\"state\" causality=\"output\" variability=\"continuous\" initial=\"exact\" declaredType=\"m\" start=\"1 -2\">\n      <Dimension start=\"2\"/>"));
+    // The unit through a declared type (the fmi crate's FMI 3 reader refuses `unit` on a variable).
+    assert!(xml.contains("<TypeDefinitions>\n    <Float64Type name=\"1/s\" unit=\"1/s\"/>\n    <Float64Type name=\"m\" unit=\"m\"/>\n  </TypeDefinitions>"));
     assert!(xml.contains("<Int32 name=\"mode\" valueReference=\"2\""));
     assert!(xml.contains(
         "<Output valueReference=\"5\" dependencies=\"3\" dependenciesKind=\"dependent\"/>"
