@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Panicking"
-  guid="{8385519e-1091-b646-d100-a4ab4f78148b}"
+  guid="{3743bf11-287d-8a95-8b24-87b8c68e6d5c}"
   description="A test fixture: fmi2DoStep panics while trigger &gt; 0"
-  generationTool="quadtool-fmu fmu-export 0.1.0"
+  generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
