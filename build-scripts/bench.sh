@@ -29,8 +29,8 @@ step "Python environment (.venv)"
 
 step "build the FMUs (dist/) and the no-work fixtures (target/bench/fmus/)"
 ./build-scripts/build-fmus.sh >&2
-fixtures=(no-work-quadrotor-tool-fmu no-work-tool-tip-tracker-fmu no-work-tool-rotator-fmu
-          no-work-tool-tip-trajectory-fmu no-work-worksite-fmu)
+# One fixture per registered FMU (fmu-src/fmus.txt): the crate no-work-<package>.
+mapfile -t fixtures < <(awk '{ sub(/#.*/, "") } NF { print "no-work-" $2 }' fmu-src/fmus.txt)
 # The fixtures are linked as the shipped FMUs are (build-fmus.sh: cargo zigbuild, glibc 2.17),
 # into the same directory, where the driver (fmu_host::fmu::library_dir) loads both from.
 shipped=$target/x86_64-unknown-linux-gnu/release

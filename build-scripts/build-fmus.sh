@@ -13,7 +13,9 @@ cd "$(dirname "$0")/.."
 ./build-scripts/python-env.sh
 export PATH="$PWD/.venv/bin:$PATH"
 shipped_target=x86_64-unknown-linux-gnu
-fmus=(quadrotor-tool-fmu tool-tip-tracker-fmu tool-rotator-fmu tool-tip-trajectory-fmu worksite-fmu rotor-mixer-fmu)
+# The cargo packages of the registered FMUs (column 2 of the registry fmu-src/fmus.txt).
+mapfile -t fmus < <(awk '{ sub(/#.*/, "") } NF { print $2 }' fmu-src/fmus.txt)
+[[ ${#fmus[@]} -gt 0 ]] || { echo "build-fmus.sh: no FMU in fmu-src/fmus.txt" >&2; exit 1; }
 # The Panicking test fixture (fmu-src/test-fixtures) is built the same way, for the unload
 # tests, and never packaged.
 cargo zigbuild --release --locked --target "$shipped_target.2.17" $(printf -- '-p %s ' "${fmus[@]}" panicking-fmu)

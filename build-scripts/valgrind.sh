@@ -24,7 +24,8 @@ if ! command -v valgrind >/dev/null; then
 fi
 # The shipped binaries, where build-fmus.sh puts them (fmu_host::fmu::library_dir).
 shipped=${CARGO_TARGET_DIR:-target}/x86_64-unknown-linux-gnu/release
-for id in QuadrotorTool ToolTipTracker ToolRotator ToolTipTrajectory Worksite; do
+# Every registered FMU (column 1 of fmu-src/fmus.txt).
+for id in $(awk '{ sub(/#.*/, "") } NF { print $1 }' fmu-src/fmus.txt); do
     if [[ ! -f "$shipped/lib$id.so" ]]; then
         echo "valgrind.sh: $shipped/lib$id.so is missing: run ./build-scripts/build-fmus.sh first" >&2
         exit 2

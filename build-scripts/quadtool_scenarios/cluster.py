@@ -26,13 +26,15 @@ _EXTRACTED: dict[str, Path] = {}
 
 
 def code_archive(directory: Path) -> Path:
-    """A zip of `PACKAGES` (their .py files) for `Client.upload_file`."""
+    """A zip of `PACKAGES` (their .py files) and the FMU registry for `Client.upload_file`."""
     root = Path(__file__).resolve().parent.parent
     path = directory / "quadtool_sweep_code.zip"
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
         for package in PACKAGES:
             for source in sorted((root / package).rglob("*.py")):
                 z.write(source, source.relative_to(root).as_posix())
+        # The FMU registry, read by quadtool_scenarios.registry.
+        z.write(root.parent / "fmu-src" / "fmus.txt", "quadtool_scenarios/fmus.txt")
     return path
 
 

@@ -21,6 +21,8 @@ import math
 import dataclasses
 from dataclasses import dataclass, field
 
+from . import registry
+
 STEP_SIZE = 1e-3
 """Communication step of every scenario, s."""
 
@@ -33,14 +35,15 @@ MODEL_ERROR = 1.03
 FORCE_SENSOR_GAIN = 1.05
 """The controllers' force sensor reads 5 % high."""
 
-# Model identifiers of the six FMUs (dist/<id>.fmu).
+# Model identifiers of the FMUs by their role in the scenarios (dist/<id>.fmu).
 PLANT_FMU = "QuadrotorTool"
 TRACKER_FMU = "ToolTipTracker"
 ROTATOR_FMU = "ToolRotator"
 TRAJECTORY_FMU = "ToolTipTrajectory"
 WORKSITE_FMU = "Worksite"
 MIXER_FMU = "RotorMixer"
-FMU_IDS = (PLANT_FMU, TRACKER_FMU, ROTATOR_FMU, TRAJECTORY_FMU, WORKSITE_FMU, MIXER_FMU)
+FMU_IDS = registry.MODEL_IDENTIFIERS
+"""Every FMU of the registry fmu-src/fmus.txt, in its order."""
 
 ROTORS = {"arm_length": 0.2, "yaw_coefficient": 0.016, "f_min": 0.0, "f_max": 6.0,
           "motor_time_constant": 0.02}

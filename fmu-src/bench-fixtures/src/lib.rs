@@ -14,11 +14,6 @@
 
 use fmu_export::variables::{Access, Causality, Initial, Variability, Variable};
 use fmu_export::{Declaration, Dependencies, Model, ModelInfo, VariableTable};
-use quadtool_fmus::plant::QuadrotorTool;
-use quadtool_fmus::rotator::ToolRotator;
-use quadtool_fmus::tracker::ToolTipTracker;
-use quadtool_fmus::trajectory::ToolTipTrajectory;
-use quadtool_fmus::worksite::Worksite;
 
 /// A fixture type: a `#[repr(transparent)]` wrapper of a real model.
 ///
@@ -233,10 +228,11 @@ pub fn mirror<W: Fixture>(table: &mut VariableTable<W>) {
     }
 }
 
-/// One fixture: the wrapper `$fixture` of `$real`, exported under model identifier `$fixture`.
+/// One fixture: the wrapper `$fixture` of `$real` (model identifier `$id`), exported under
+/// model identifier `$fixture`.
 macro_rules! fixture {
-    ($fixture:ident, $real:ty) => {
-        #[doc = concat!("The no-work fixture of `", stringify!($real), "`, model identifier `", stringify!($fixture), "`.")]
+    ($fixture:ident, $id:ident, $real:ty) => {
+        #[doc = concat!("The no-work fixture of `", stringify!($id), "`, model identifier `", stringify!($fixture), "`.")]
         #[derive(Clone, serde::Serialize, serde::Deserialize)]
         #[serde(transparent)]
         #[repr(transparent)]
@@ -252,13 +248,13 @@ macro_rules! fixture {
                 model_identifier: stringify!($fixture),
                 description: concat!(
                     "Benchmark fixture: the variable table of ",
-                    stringify!($real),
+                    stringify!($id),
                     " with no equations (initialization, calculate_values and do_step do nothing)"
                 ),
                 default_experiment: <$real as Model>::INFO.default_experiment,
                 documentation_html: concat!(
                     "<p>A benchmark fixture, not a model: the variables of ",
-                    stringify!($real),
+                    stringify!($id),
                     " and none of its equations. It measures the FMI export layer's own cost.</p>"
                 ),
             };
@@ -274,12 +270,13 @@ macro_rules! fixture {
     };
 }
 
-/// The fixtures and [`model_descriptions`] from one list.
+/// The fixture of every FMU of the registry (`fmu-src/fmus.txt`) and [`model_descriptions`].
 macro_rules! fixtures {
-    ($($fixture:ident: $real:ident),+ $(,)?) => {
-        $(fixture!($fixture, $real);)+
+    ($($id:ident $fixture:ident $snake:ident $real:ty;)+) => {
+        $(fixture!($fixture, $id, $real);)+
 
-        /// The modelDescription.xml of each fixture, by model identifier.
+        /// The modelDescription.xml of each fixture, by model identifier, in the order of
+        /// the registry.
         pub fn model_descriptions() -> Vec<(&'static str, String)> {
             fn xml<M: Model>() -> (&'static str, String) {
                 (
@@ -292,13 +289,7 @@ macro_rules! fixtures {
     };
 }
 
-fixtures! {
-    NoWorkQuadrotorTool: QuadrotorTool,
-    NoWorkToolTipTracker: ToolTipTracker,
-    NoWorkToolRotator: ToolRotator,
-    NoWorkToolTipTrajectory: ToolTipTrajectory,
-    NoWorkWorksite: Worksite,
-}
+fmu_registry::for_each_fmu!(fixtures);
 
 #[cfg(test)]
 mod tests {
@@ -354,11 +345,22 @@ mod tests {
 
     #[test]
     fn every_fixture_has_the_real_interface() {
-        same_interface::<NoWorkQuadrotorTool>();
-        same_interface::<NoWorkToolTipTracker>();
-        same_interface::<NoWorkToolRotator>();
-        same_interface::<NoWorkToolTipTrajectory>();
-        same_interface::<NoWorkWorksite>();
+        macro_rules! check {
+            ($($id:ident $fixture:ident $snake:ident $real:ty;)+) => {
+                $(same_interface::<$fixture>();)+
+            };
+        }
+        fmu_registry::for_each_fmu!(check);
+    }
+
+    #[test]
+    fn there_is_one_fixture_per_registered_fmu() {
+        let ids: Vec<&str> = model_descriptions().iter().map(|(id, _)| *id).collect();
+        let expected: Vec<String> = fmu_registry::FMUS
+            .iter()
+            .map(|fmu| fmu.fixture_identifier())
+            .collect();
+        assert_eq!(ids, expected);
     }
 
     #[test]
@@ -366,7 +368,7 @@ mod tests {
         // Reading a fixture reads the wrapped real model: the start values agree.
         let fixture = fmu_export::Fmu::<NoWorkQuadrotorTool>::new();
         let model = NoWorkQuadrotorTool::new();
-        let real = fmu_export::Fmu::<QuadrotorTool>::new();
+        let real = fmu_export::Fmu::<quadtool_fmus::plant::QuadrotorTool>::new();
         for variable in fixture.table.variables() {
             if let Access::Real { get, .. } = variable.access {
                 let vr = real

@@ -12,23 +12,23 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use fmu_build::{Entry, entry, read_library, write_fmu};
-use quadtool_fmus::plant::QuadrotorTool;
-use quadtool_fmus::rotator::ToolRotator;
-use quadtool_fmus::rotor_mixer::RotorMixer;
-use quadtool_fmus::tracker::ToolTipTracker;
-use quadtool_fmus::trajectory::ToolTipTrajectory;
-use quadtool_fmus::worksite::Worksite;
 
-/// Every FMU this workspace builds.
+/// Every FMU of the registry (`fmu-src/fmus.txt`), in its order.
 fn entries() -> Vec<Entry> {
-    vec![
-        entry::<QuadrotorTool>(),
-        entry::<ToolTipTracker>(),
-        entry::<ToolRotator>(),
-        entry::<ToolTipTrajectory>(),
-        entry::<Worksite>(),
-        entry::<RotorMixer>(),
-    ]
+    macro_rules! entries {
+        ($($id:ident $fixture:ident $snake:ident $model:ty;)*) => {
+            vec![$(entry::<$model>()),*]
+        };
+    }
+    let entries = fmu_registry::for_each_fmu!(entries);
+    for (entry, fmu) in entries.iter().zip(fmu_registry::FMUS) {
+        assert_eq!(
+            entry.model_identifier, fmu.model_identifier,
+            "{} exports the model identifier {}: fix its line in fmu-src/fmus.txt",
+            fmu.model, entry.model_identifier
+        );
+    }
+    entries
 }
 
 fn workspace_root() -> PathBuf {

@@ -6,15 +6,9 @@ use std::sync::Arc;
 use crate::library::{Library, LoadMode};
 use crate::model_description::ModelDescription;
 
-/// The model identifiers of the project's six FMUs.
-pub const FMU_IDS: [&str; 6] = [
-    "QuadrotorTool",
-    "ToolTipTracker",
-    "ToolRotator",
-    "ToolTipTrajectory",
-    "Worksite",
-    "RotorMixer",
-];
+/// The model identifiers of the project's FMUs, in the order of the registry
+/// (`fmu-src/fmus.txt`); the fuzzer's foreign instance of FMU `k` is FMU `k + 1`.
+pub const FMU_IDS: [&str; fmu_registry::FMUS.len()] = fmu_registry::MODEL_IDENTIFIERS;
 
 /// What to do when the binaries are missing.
 pub const BUILD_HINT: &str = "build the FMUs first: ./build-scripts/build-fmus.sh";

@@ -85,13 +85,25 @@ macro_rules! fuzz_tests {
     )*};
 }
 
+/// The FMI 3.0 CS run of every FMU of the registry (`fmu-src/fmus.txt`), one test each:
+/// `fmi3_co_simulation::<snake_case name>`.
+mod fmi3_co_simulation {
+    use super::*;
+
+    macro_rules! fmi3_tests {
+        ($($id:ident $fixture:ident $snake:ident $model:ty;)*) => {$(
+            #[test]
+            fn $snake() {
+                fuzz_one(stringify!($id), Interface::Fmi3CoSimulation);
+            }
+        )*};
+    }
+
+    fmu_registry::for_each_fmu!(fmi3_tests);
+}
+
+// Model Exchange: driven on the plant, and the refusal of a sample of the others.
 fuzz_tests! {
-    fmi3_quadrotor_tool: "QuadrotorTool", Fmi3CoSimulation;
-    fmi3_tool_tip_tracker: "ToolTipTracker", Fmi3CoSimulation;
-    fmi3_tool_rotator: "ToolRotator", Fmi3CoSimulation;
-    fmi3_tool_tip_trajectory: "ToolTipTrajectory", Fmi3CoSimulation;
-    fmi3_worksite: "Worksite", Fmi3CoSimulation;
-    fmi3_rotor_mixer: "RotorMixer", Fmi3CoSimulation;
     model_exchange_quadrotor_tool: "QuadrotorTool", Fmi2ModelExchange;
     model_exchange_refused_by_tool_tip_tracker: "ToolTipTracker", Fmi2ModelExchange;
     model_exchange_refused_by_rotor_mixer: "RotorMixer", Fmi2ModelExchange;

@@ -3,7 +3,6 @@
 //! (`fmu_host::fuzz`). Seeded: the same calls every run. The long run (>= 10^6 calls per
 //! FMU) is `cargo run --release -p fmu-host --bin fuzz -- --calls 1000000`.
 
-use fmu_host::FMU_IDS;
 use fmu_host::fuzz::{self, FuzzConfig, Phase};
 use fmu_host::testing;
 
@@ -74,21 +73,15 @@ fn fuzz_one(id: &str) {
     println!("{id}: every (function, state) pair called at least {least} times");
 }
 
-/// One test per FMU, so that they run in parallel and fail apart.
+/// One test per FMU of the registry (`fmu-src/fmus.txt`), so that they run in parallel and
+/// fail apart, each named as the FMU in snake case (`quadrotor_tool`).
 macro_rules! fuzz_tests {
-    ($($name:ident: $k:literal),* $(,)?) => {$(
+    ($($id:ident $fixture:ident $snake:ident $model:ty;)*) => {$(
         #[test]
-        fn $name() {
-            fuzz_one(FMU_IDS[$k]);
+        fn $snake() {
+            fuzz_one(stringify!($id));
         }
     )*};
 }
 
-fuzz_tests!(
-    fuzz_quadrotor_tool: 0,
-    fuzz_tool_tip_tracker: 1,
-    fuzz_tool_rotator: 2,
-    fuzz_tool_tip_trajectory: 3,
-    fuzz_worksite: 4,
-    fuzz_rotor_mixer: 5,
-);
+fmu_registry::for_each_fmu!(fuzz_tests);
