@@ -58,17 +58,13 @@ pub fn section(fmus: &Fmus, effort: Effort, rows: &mut Rows) -> Summary {
             "QuadrotorTool, max_internal_step = 0.1 ms (10 RK4 sub-steps)",
         ),
     ] {
-        let real = plant_with_step(&fmus.plant, max_internal_step, false);
-        let fixture = plant_with_step(&fmus.plant, max_internal_step, true);
+        let real = plant_with_step(fmus.plant(), max_internal_step, false);
+        let fixture = plant_with_step(fmus.plant(), max_internal_step, true);
         let (s, _) = do_step(label, &real, &fixture, effort, rows);
         plant_step.get_or_insert(s);
     }
-    for pair in [
-        &fmus.tracker,
-        &fmus.rotator,
-        &fmus.trajectory,
-        &fmus.worksite,
-    ] {
+    // Every other FMU of the registry.
+    for pair in fmus.pairs().iter().filter(|p| p.real.id != "QuadrotorTool") {
         let id = pair.real.id.clone();
         let real = instance_for(&pair.real, &id);
         let fixture = instance_for(&pair.fixture, &id);

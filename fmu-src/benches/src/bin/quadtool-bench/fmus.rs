@@ -30,19 +30,16 @@ fn load_fixture(id: &str, xml: &str) -> Result<Arc<Fmu>, String> {
     }))
 }
 
+/// Every FMU of the registry (`fmu-src/fmus.txt`) with its no-work fixture.
 pub struct Fmus {
-    pub plant: Pair,
-    pub tracker: Pair,
-    pub rotator: Pair,
-    pub trajectory: Pair,
-    pub worksite: Pair,
+    pairs: Vec<Pair>,
 }
 
 impl Fmus {
     pub fn load() -> Result<Fmus, String> {
         let xml: Vec<(&str, String)> = bench_fixtures::model_descriptions();
         let pair = |real: &str| -> Result<Pair, String> {
-            let fixture_id = format!("NoWork{real}");
+            let fixture_id = format!("{}{real}", fmu_registry::FIXTURE_PREFIX);
             let (_, text) = xml
                 .iter()
                 .find(|(id, _)| *id == fixture_id)
@@ -52,30 +49,36 @@ impl Fmus {
                 fixture: load_fixture(&fixture_id, text)?,
             })
         };
-        Ok(Fmus {
-            plant: pair("QuadrotorTool")?,
-            tracker: pair("ToolTipTracker")?,
-            rotator: pair("ToolRotator")?,
-            trajectory: pair("ToolTipTrajectory")?,
-            worksite: pair("Worksite")?,
-        })
+        let pairs = fmu_registry::MODEL_IDENTIFIERS
+            .into_iter()
+            .map(pair)
+            .collect::<Result<_, _>>()?;
+        Ok(Fmus { pairs })
     }
 
-    pub fn pairs(&self) -> [&Pair; 5] {
-        [
-            &self.plant,
-            &self.tracker,
-            &self.rotator,
-            &self.trajectory,
-            &self.worksite,
-        ]
+    /// Every pair, in the order of the registry.
+    pub fn pairs(&self) -> &[Pair] {
+        &self.pairs
+    }
+
+    /// The pair of FMU `id`.
+    pub fn pair(&self, id: &str) -> &Pair {
+        self.pairs
+            .iter()
+            .find(|pair| pair.real.id == id)
+            .unwrap_or_else(|| panic!("{id} is not in fmu-src/fmus.txt"))
+    }
+
+    pub fn plant(&self) -> &Pair {
+        self.pair("QuadrotorTool")
     }
 
     /// The FMUs of the tracking scenario by the role they play: ours, or the no-work
     /// fixtures in their places.
     pub fn tracking_set(&self, fixtures: bool) -> FmuSet {
-        [&self.plant, &self.tracker, &self.trajectory]
+        ["QuadrotorTool", "ToolTipTracker", "ToolTipTrajectory"]
             .into_iter()
+            .map(|id| self.pair(id))
             .map(|pair| {
                 let fmu = if fixtures { &pair.fixture } else { &pair.real };
                 (pair.real.id.clone(), fmu.clone())
@@ -150,8 +153,10 @@ fn expand(signals: &[&str]) -> Vec<String> {
                 (1..=3)
                     .flat_map(|i| (1..=3).map(move |j| format!("{s}[{i},{j}]")))
                     .collect::<Vec<_>>()
-            } else if ["lambda", "theta", "theta_d", "omega_n"].contains(s) {
+            } else if ["lambda", "lambda_d", "theta", "theta_d", "omega_n"].contains(s) {
                 vec![(*s).to_owned()]
+            } else if *s == "f_rotor" {
+                (1..=4).map(|i| format!("{s}[{i}]")).collect()
             } else {
                 (1..=3).map(|i| format!("{s}[{i}]")).collect()
             }
@@ -192,16 +197,21 @@ pub fn signals(id: &str) -> Signals {
             inputs: &["y", "y_dot", "R", "w"],
             outputs: &["f_e", "tau_e"],
         },
+        "RotorMixer" => Signals {
+            inputs: &["lambda_d", "tau_d"],
+            outputs: &["lambda", "tau", "f_rotor"],
+        },
         other => panic!("unknown FMU {other}"),
     }
 }
 
 /// Inputs that keep each model in a sensible state while it is stepped alone: the plant
-/// hovers, the controllers see a level vehicle (R = I), the worksite a tool tip near its anchor.
+/// hovers, the mixer shares the hover thrust, the controllers see a level vehicle (R = I), the worksite a tool tip near its anchor.
 pub fn input_values(id: &str, n: usize) -> Vec<f64> {
     let mut values = vec![0.0; n];
     match id {
-        "QuadrotorTool" => values[0] = 9.81,
+        // The plant hovers; the mixer is asked for the hover thrust.
+        "QuadrotorTool" | "RotorMixer" => values[0] = 9.81,
         "ToolTipTracker" | "Worksite" => {
             // y (0..3), y_dot (3..6), R (6..15) = I, w, ...
             values[2] = -1.2;

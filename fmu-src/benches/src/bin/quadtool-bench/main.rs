@@ -77,7 +77,7 @@ fn native(out: &Path, effort: Effort) -> Result<(), String> {
     eprintln!("fmi2DoStep: done");
     values::section(&fmus, effort, &mut rows);
     eprintln!("values: done");
-    compute_floor::section(&fmus.plant.real, effort, plant_step, &mut rows);
+    compute_floor::section(&fmus.plant().real, effort, plant_step, &mut rows);
     eprintln!("floor: done");
     scenario::section(&fmus, effort, &mut rows);
     eprintln!("scenario: done");
@@ -185,9 +185,9 @@ fn profile(kind: &str, seconds: f64) -> Result<(), String> {
         }
         "overhead" | "get18" | "set27" => {
             let (pair, id) = if kind == "set27" {
-                (&fmus.tracker, "ToolTipTracker")
+                (fmus.pair("ToolTipTracker"), "ToolTipTracker")
             } else {
-                (&fmus.plant, "QuadrotorTool")
+                (fmus.plant(), "QuadrotorTool")
             };
             let instance = instance_for(&pair.fixture, id);
             let raw = Raw::of(&instance);

@@ -109,16 +109,15 @@ fn size_of_instance<M: Model>() -> usize {
 /// The memory figures, in this process (see [`memory_of`] for the tcache): the child's work.
 pub fn memory(out: &Path) -> Result<(), String> {
     let fmus = Fmus::load()?;
-    let sizes = [
-        size_of_instance::<quadtool_fmus::plant::QuadrotorTool>(),
-        size_of_instance::<quadtool_fmus::tracker::ToolTipTracker>(),
-        size_of_instance::<quadtool_fmus::rotator::ToolRotator>(),
-        size_of_instance::<quadtool_fmus::trajectory::ToolTipTrajectory>(),
-        size_of_instance::<quadtool_fmus::worksite::Worksite>(),
-    ];
+    macro_rules! sizes {
+        ($($id:ident $fixture:ident $snake:ident $model:ty;)*) => {
+            [$(size_of_instance::<$model>()),*]
+        };
+    }
+    let sizes = fmu_registry::for_each_fmu!(sizes);
     let mut rows = Rows(Vec::new());
     let section = "memory";
-    for (pair, size) in fmus.pairs().into_iter().zip(sizes) {
+    for (pair, size) in fmus.pairs().iter().zip(sizes) {
         let m = memory_of(&pair.real);
         let id = &pair.real.id;
         rows.value(
