@@ -13,8 +13,10 @@ from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
 from fmi2_harness import ERROR, OK, WARNING, fmu_path
+from quadtool_scenarios.definition import FMU_IDS, PLANT_FMU
 
-CONTROLLERS = ["ToolTipTracker", "ToolRotator", "ToolTipTrajectory", "Worksite", "RotorMixer"]
+CONTROLLERS = [f for f in FMU_IDS if f != PLANT_FMU]
+"""Every registered FMU (fmu-src/fmus.txt) but the plant."""
 G = 9.81
 R_NAMES = [f"R[{i},{j}]" for i in (1, 2, 3) for j in (1, 2, 3)]
 
