@@ -27,10 +27,10 @@ fn names(manifest: &str) -> BTreeMap<String, String> {
     for line in manifest.lines().map(str::trim) {
         if line.starts_with('[') {
             section = line.to_owned();
-        } else if let Some(value) = line.strip_prefix("name") {
-            if let Some(value) = value.trim_start().strip_prefix('=') {
-                names.insert(section.clone(), value.trim().trim_matches('"').to_owned());
-            }
+        } else if let Some(value) = line.strip_prefix("name")
+            && let Some(value) = value.trim_start().strip_prefix('=')
+        {
+            names.insert(section.clone(), value.trim().trim_matches('"').to_owned());
         }
     }
     names
