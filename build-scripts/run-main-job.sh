@@ -6,5 +6,7 @@ cd "$(dirname "$0")/.."
 ./build-scripts/python-env.sh
 ./build-scripts/build-fmus.sh
 .venv/bin/python build-scripts/run_scenarios.py
+./build-scripts/replay-env.sh
+.venv/bin/python build-scripts/replay.py --main-job
 .venv/bin/python build-scripts/stability_map.py --small --no-progress
 .venv/bin/python build-scripts/monte_carlo.py --runs 40 --no-progress --summary out/summary.md

@@ -35,5 +35,8 @@ cargo test --workspace --locked --release
 step "robustness: a short fuzz run through the C ABI, valgrind memcheck"
 ./build-scripts/robustness-tests.sh
 
-step "pytest (FMPy, libcosim)"
+step "replay pages' toolchain (npm ci in replay/, the viewer bundle)"
+./build-scripts/replay-env.sh
+
+step "pytest (FMPy, libcosim; the replay pages in headless Chromium)"
 .venv/bin/python -m pytest tests -q -p no:cacheprovider
