@@ -119,16 +119,15 @@ def browsed(written):
                       {"vehicle": False}, {"shot": str(shot.with_name(shot.stem + "-without-vehicle.png"))},
                       {"vehicle": True}, {"overlays": True},
                       {"shot": str(shot.with_name(shot.stem + "-as-seen.png"))}]
+        steps += [{"viewport": list(replay.THUMBNAIL_SIZE)}, {"seek": replay.poster_time(out / f"{scenario_id}.csv")},
+                  {"shot": str(ARTEFACTS / f"{scenario_id}-reference-view.png")}]
         pages.append({"url": url, "viewport": list(VIEWPORT), "steps": steps})
-        pages.append({"url": url, "viewport": list(replay.THUMBNAIL_SIZE),
-                      "steps": [{"seek": replay.poster_time(out / f"{scenario_id}.csv")},
-                                {"shot": str(ARTEFACTS / f"{scenario_id}-reference-view.png")}]})
     index = (out / "replay" / "index.html").resolve().as_uri()
     pages.append({"url": index, "viewport": [1100, 900], "steps": [{"eval": "[...document.images].map(i => [i.getAttribute('src'), i.complete && i.naturalWidth])"}]})
     result = replay.browse({"pages": pages}, ARTEFACTS / ".browse")
-    timing = {p["url"].rsplit("/", 1)[-1]: round(p["loadMilliseconds"]) for p in result["pages"][:-1:2]}
+    timing = {p["url"].rsplit("/", 1)[-1]: round(p["loadMilliseconds"]) for p in result["pages"][:-1]}
     (ARTEFACTS / "load-times.json").write_text(json.dumps(timing, indent=1))
-    by_id = {scenario_id: (result["pages"][2 * k], result["pages"][2 * k + 1]) for k, scenario_id in enumerate(IDS)}
+    by_id = {scenario_id: result["pages"][k] for k, scenario_id in enumerate(IDS)}
     return by_id, result["pages"][-1], result["chromium"]
 
 
@@ -187,17 +186,17 @@ def pixels(path: str | Path) -> np.ndarray:
 
 @pytest.mark.parametrize("scenario_id", IDS)
 def test_the_page_loads_from_disk_with_no_console_error_and_no_network(browsed, scenario_id):
-    for seen in browsed[0][scenario_id]:
-        assert seen["pageErrors"] == []
-        assert [m for m in seen["console"] if m["type"] in ("error", "warning")] == []
-        assert seen["requests"] == [seen["url"].split("#")[0]], "the page requested more than itself"
-        assert seen["failedRequests"] == []
+    seen = browsed[0][scenario_id]
+    assert seen["pageErrors"] == []
+    assert [m for m in seen["console"] if m["type"] in ("error", "warning")] == []
+    assert seen["requests"] == [seen["url"].split("#")[0]], "the page requested more than itself"
+    assert seen["failedRequests"] == []
 
 
 @pytest.mark.parametrize("scenario_id", IDS)
 def test_seek_shows_the_csvs_numbers_at_frame_times(browsed, written, scenario_id):
     out, _ = written
-    seen = browsed[0][scenario_id][0]
+    seen = browsed[0][scenario_id]
     header, table = read_csv(out / f"{scenario_id}.csv")
     duration, times, text = seen["results"][:3]
     assert times == [float(t) for t in frame_times(out, scenario_id)]
@@ -238,7 +237,7 @@ def test_seek_shows_the_csvs_numbers_at_frame_times(browsed, written, scenario_i
 
 @pytest.mark.parametrize("scenario_id", IDS)
 def test_the_vehicle_is_on_screen_and_moves(browsed, scenario_id):
-    seen = browsed[0][scenario_id][0]
+    seen = browsed[0][scenario_id]
     boxes = [r for r in seen["results"] if isinstance(r, dict) and "left" in r]
     assert len(boxes) == 2
     images = {}
@@ -256,7 +255,7 @@ def test_the_vehicle_is_on_screen_and_moves(browsed, scenario_id):
         assert inside.sum() >= max(30, 0.1 * area), f"{label}: only {inside.sum()} of {area} pixels show the vehicle"
         # And nothing outside its box (and the tool's) changes when it is hidden: what is drawn there is it.
         images[label] = with_vehicle
-    if browsed[0][scenario_id][0]["results"][0] == 0:
+    if seen["results"][0] == 0:
         return  # refused: one pose only
     moved = np.abs(images["a"] - images["b"]).max(axis=2) > 0.1
     assert moved.sum() > 200, f"the views at two times differ in only {moved.sum()} pixels"

@@ -263,7 +263,7 @@ def legend(data: dict) -> str:
     if data["work_site"] is not None:
         parts.append(f'<span style="background:#8a93a0"></span>work site {_fmt_vector(data["work_site"])}')
     if "f_e" in frames:
-        parts.append(f'<span style="background:#c0392b"></span>f<sub>e</sub> (0.1 m = {units["force"]:g} N)')
+        parts.append(f'<span style="background:#9b2fae"></span>f<sub>e</sub> (0.1 m = {units["force"]:g} N)')
     if "f_rotor" in frames:
         parts.append(f'<span style="background:#1f6fb2"></span>rotor thrusts (0.1 m = {units["rotor"]:g} N)')
     elif "lambda" in frames:
@@ -271,7 +271,7 @@ def legend(data: dict) -> str:
     sizes = f"arm l = {data['arm_length']:g} m"
     if data["tool_offset"] is not None:
         sizes = f"d = {_fmt_vector(data['tool_offset'])} m, " + sizes
-    return " · ".join(parts) + f"<br>N-E-D, D down (red N, blue E on the ground) · {sizes}"
+    return " · ".join(parts) + f"<br>N-E-D, D down (ground arrows: N red, E grey) · {sizes}"
 
 
 def render_page(data: dict, meta: PageMeta, bundle: str) -> str:

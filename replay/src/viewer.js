@@ -3,15 +3,16 @@
 // numbers as they are: a frame is a CSV row, nothing is interpolated or recomputed, so
 // `window.replay.state()` after `seek(t)` holds the CSV's values at the frame time.
 import {
-  AmbientLight, ArrowHelper, BoxGeometry, BufferAttribute, BufferGeometry, Color, CylinderGeometry,
-  DirectionalLight, GridHelper, Group, Line, LineBasicMaterial, LineDashedMaterial, Matrix4, Mesh,
-  MeshLambertMaterial, PerspectiveCamera, Scene, SphereGeometry, Vector3, WebGLRenderer,
+  AmbientLight, BoxGeometry, BufferAttribute, BufferGeometry, Color, ConeGeometry, CylinderGeometry,
+  DirectionalLight, GridHelper, Group, Line, LineBasicMaterial, Matrix4, Mesh,
+  MeshLambertMaterial, PerspectiveCamera, Quaternion, Scene, SphereGeometry, Vector3, WebGLRenderer,
 } from "three";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 
 const BACKGROUND = 0xe9eef3;
 const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 4];
 
+const scriptStart = performance.now();
 const data = JSON.parse(document.getElementById("replay-data").textContent);
 const frames = data.frames;
 const count = frames.t.length;
@@ -20,6 +21,7 @@ const duration = count ? frames.t[count - 1] - frames.t[0] : 0;
 // -- the scene --------------------------------------------------------------------------
 const view = document.getElementById("view");
 const renderer = new WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+const rendererMade = performance.now();
 renderer.setPixelRatio(1);
 renderer.setClearColor(BACKGROUND);
 view.appendChild(renderer.domElement);
@@ -37,27 +39,50 @@ const extent = data.extent; // {min: [n,e,d], max: [n,e,d]} of everything drawn,
 const centre = new Vector3().fromArray(extent.min).add(new Vector3().fromArray(extent.max)).multiplyScalar(0.5);
 const size = new Vector3().fromArray(extent.max).sub(new Vector3().fromArray(extent.min)).length();
 
+// An arrow: a shaft and a cone (one Lambert shader for every mesh keeps the software
+// renderer's shader compiles, most of a page's start-up, few).
+const shaftGeometry = new CylinderGeometry(1, 1, 1, 10).translate(0, 0.5, 0);
+const headGeometry = new ConeGeometry(1, 1, 14).translate(0, -0.5, 0);
+const yAxis = new Vector3(0, 1, 0);
+class Arrow extends Group {
+  constructor(color, radius = 0.008) {
+    super();
+    const material = new MeshLambertMaterial({ color });
+    this.shaft = new Mesh(shaftGeometry, material);
+    this.head = new Mesh(headGeometry, material);
+    this.radius = radius;
+    this.add(this.shaft, this.head);
+  }
+
+  set(origin, direction, length) {
+    const head = Math.min(0.06, 0.4 * length);
+    this.position.copy(origin);
+    this.quaternion.copy(new Quaternion().setFromUnitVectors(yAxis, direction.clone().normalize()));
+    this.shaft.scale.set(this.radius, length - head, this.radius);
+    this.head.scale.set(2.6 * this.radius, head, 2.6 * this.radius);
+    this.head.position.set(0, length, 0);
+    return this;
+  }
+}
+
 // The ground: a grid at D = ground (below everything drawn), 0.5 m cells.
 const cells = Math.max(8, 2 * Math.ceil(size / 0.5));
 const grid = new GridHelper(cells * 0.5, cells, 0x9aa7b4, 0xc9d2db);
 grid.rotation.x = Math.PI / 2; // GridHelper lies in x-z; turn it into the N-E plane
 grid.position.set(Math.round(centre.x * 2) / 2, Math.round(centre.y * 2) / 2, data.ground);
 scene.add(grid);
-const northArrow = new ArrowHelper(new Vector3(1, 0, 0), new Vector3(centre.x, centre.y, data.ground), 0.5, 0xb03030, 0.08, 0.05);
-const eastArrow = new ArrowHelper(new Vector3(0, 1, 0), new Vector3(centre.x, centre.y, data.ground), 0.5, 0x3070b0, 0.08, 0.05);
-scene.add(northArrow, eastArrow);
+const origin = new Vector3(grid.position.x, grid.position.y, data.ground);
+scene.add(new Arrow(0xb03030, 0.004).set(origin, new Vector3(1, 0, 0), 0.4), new Arrow(0x606a74, 0.004).set(origin, new Vector3(0, 1, 0), 0.4));
 
 function polyline(points, material) {
   const geometry = new BufferGeometry();
   geometry.setAttribute("position", new BufferAttribute(new Float32Array(points.flat()), 3));
-  const line = new Line(geometry, material);
-  line.computeLineDistances();
-  return line;
+  return new Line(geometry, material);
 }
 
 // The desired path (the trajectory's y_d, if recorded) and the tool tip's trail so far.
 if (data.desired_path) {
-  scene.add(polyline(data.desired_path, new LineDashedMaterial({ color: 0x2f8f3a, dashSize: 0.04, gapSize: 0.025 })));
+  scene.add(polyline(data.desired_path, new LineBasicMaterial({ color: 0x2f8f3a })));
 }
 const trail = count ? polyline(frames.y, new LineBasicMaterial({ color: 0xd0661c })) : null;
 if (trail) scene.add(trail);
@@ -66,14 +91,14 @@ if (trail) scene.add(trail);
 const metal = new MeshLambertMaterial({ color: 0x5d6670 });
 if (data.work_site) {
   const site = new Vector3().fromArray(data.work_site);
-  const marker = new Mesh(new BoxGeometry(0.12, 0.12, 0.12), new MeshLambertMaterial({ color: 0x8a93a0, transparent: true, opacity: 0.55 }));
+  const marker = new Mesh(new BoxGeometry(0.07, 0.07, 0.07), new MeshLambertMaterial({ color: 0x8a93a0, transparent: true, opacity: 0.55 }));
   marker.position.copy(site);
   scene.add(marker);
   const height = data.ground - site.z;
-  if (height > 0.07) {
-    const post = new Mesh(new CylinderGeometry(0.012, 0.012, height - 0.06, 8), metal);
+  if (height > 0.05) {
+    const post = new Mesh(new CylinderGeometry(0.008, 0.008, height - 0.035, 8), metal);
     post.rotation.x = Math.PI / 2;
-    post.position.set(site.x, site.y, site.z + 0.06 + (height - 0.06) / 2);
+    post.position.set(site.x, site.y, site.z + 0.035 + (height - 0.035) / 2);
     scene.add(post);
   }
 }
@@ -115,26 +140,19 @@ scene.add(tip);
 
 // Force arrows: each scale fixed per page (legend), so lengths compare across frames.
 function arrow(color) {
-  const a = new ArrowHelper(new Vector3(1, 0, 0), new Vector3(), 1, color, 0.06, 0.035);
+  const a = new Arrow(color);
   a.visible = false;
   scene.add(a);
   return a;
 }
-const contactArrow = arrow(0xc0392b);
+const contactArrow = arrow(0x9b2fae);
 const thrustArrows = frames.f_rotor ? [0, 1, 2, 3].map(() => arrow(0x1f6fb2)) : [];
 const lambdaArrow = !frames.f_rotor && frames.lambda ? arrow(0x1f6fb2) : null;
 
 function setArrow(a, origin, direction, magnitude, scale) {
   const length = Math.abs(magnitude) * scale;
-  if (!(length > 1e-4)) {
-    a.visible = false;
-    return;
-  }
-  const dir = direction.clone().multiplyScalar(Math.sign(magnitude)).normalize();
-  a.position.copy(origin);
-  a.setDirection(dir);
-  a.setLength(length, Math.min(0.06, 0.4 * length), Math.min(0.035, 0.25 * length));
-  a.visible = true;
+  a.visible = length > 1e-4;
+  if (a.visible) a.set(origin, direction.clone().multiplyScalar(Math.sign(magnitude)), length);
 }
 
 // -- a frame ------------------------------------------------------------------------------
@@ -387,8 +405,10 @@ window.replay = {
   timing: {},
 };
 
+const sceneBuilt = performance.now();
 resize();
 show(0);
 // Milliseconds since navigation start: the page's script ran, the first frame was drawn.
 window.replay.timing.firstFrame = performance.now();
+Object.assign(window.replay.timing, { scriptStart, rendererMade, sceneBuilt });
 if (count > 1 && !/[#&]paused\b/.test(location.hash)) setPlaying(true);

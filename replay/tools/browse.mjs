@@ -6,7 +6,7 @@
 // JOB: {"pages": [{"url": "file:///...", "viewport": [w, h], "steps": [STEP, ...]}, ...]}
 // STEP: {"seek": t} -> the frame time shown | {"state": true} -> window.replay.state()
 //     | {"box": true} -> the vehicle's screen box | {"vehicle": false|true} (hide/show it)
-//     | {"overlays": false|true} (hide/show readout and legend) | {"shot": "/path.png"} (a screenshot of the 3D view) | {"duration": true} | {"eval": "js"}
+//     | {"viewport": [w, h]} (resize the page) | {"overlays": false|true} (hide/show readout and legend) | {"shot": "/path.png"} (a screenshot of the 3D view) | {"duration": true} | {"eval": "js"}
 // RESULT: per page {url, console: [{type, text}], pageErrors, requests (every URL requested),
 //   loadMilliseconds (goto to window.replay ready; measured, for the report), results: [per step]}.
 import { readFileSync, writeFileSync, mkdirSync } from "node:fs";
@@ -63,7 +63,10 @@ try {
       else if (step.state) value = await page.evaluate(() => window.replay.state());
       else if (step.box) value = await page.evaluate(() => window.replay.vehicleBox());
       else if (step.duration) value = await page.evaluate(() => window.replay.duration);
-      else if ("overlays" in step) await page.evaluate((on) => window.replay.setOverlays(on), step.overlays);
+      else if (step.viewport) {
+        await page.setViewportSize({ width: step.viewport[0], height: step.viewport[1] });
+        value = await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => done(innerWidth))));
+      } else if ("overlays" in step) await page.evaluate((on) => window.replay.setOverlays(on), step.overlays);
       else if ("vehicle" in step) await page.evaluate((on) => window.replay.setVehicleVisible(on), step.vehicle);
       else if (step.eval) value = await page.evaluate(step.eval);
       else if (step.shot) {
