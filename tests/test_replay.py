@@ -119,7 +119,7 @@ def browsed(written):
                       {"vehicle": False}, {"shot": str(shot.with_name(shot.stem + "-without-vehicle.png"))},
                       {"vehicle": True}, {"overlays": True},
                       {"shot": str(shot.with_name(shot.stem + "-as-seen.png"))}]
-        steps += [{"viewport": list(replay.THUMBNAIL_SIZE)}, {"seek": replay.poster_time(out / f"{scenario_id}.csv")},
+        steps += [{"viewport": list(replay.THUMBNAIL_SIZE)}, {"overlays": False}, {"seek": replay.poster_time(out / f"{scenario_id}.csv")},
                   {"shot": str(ARTEFACTS / f"{scenario_id}-reference-view.png")}]
         pages.append({"url": url, "viewport": list(VIEWPORT), "steps": steps})
     index = (out / "replay" / "index.html").resolve().as_uri()

@@ -286,9 +286,10 @@ def render_page(data: dict, meta: PageMeta, bundle: str) -> str:
     return re.sub(r"\{\{(\w+)\}\}", lambda m: values[m.group(1)], TEMPLATE.read_text())
 
 
-def write_page(csv_path: Path, out: Path, meta: PageMeta, bundle: str | None = None) -> list[str]:
-    """Writes the replay page of `csv_path` to `out`; returns the notes (also shown on the page)."""
-    header, table = read_csv(csv_path)
+def write_page(csv_path: Path, out: Path, meta: PageMeta, bundle: str | None = None, table=None) -> list[str]:
+    """Writes the replay page of `csv_path` (or of its already read `(header, table)`) to `out`;
+    returns the notes (also shown on the page)."""
+    header, table = table if table is not None else read_csv(csv_path)
     data, notes = page_data(header, table, meta, source=str(csv_path))
     if not data["frames"]["t"] and meta.start_pose is None:
         raise ValueError(f"{csv_path} has no rows: nothing to replay")
@@ -299,7 +300,7 @@ def write_page(csv_path: Path, out: Path, meta: PageMeta, bundle: str | None = N
 
 # -- the main job's pages -------------------------------------------------------------------
 
-def scenario_meta(scenario: definition.Scenario, csv_path: Path) -> PageMeta:
+def scenario_meta(scenario: definition.Scenario, csv_path: Path, table=None) -> PageMeta:
     plant = scenario.component("plant").values
     d = tuple(float(plant[f"d[{i}]"]) for i in (1, 2, 3))
     arm = float(scenario.component("mixer").values["arm_length"]) if definition.has_rotors(scenario) else DEFAULT_ARM_LENGTH
@@ -308,8 +309,8 @@ def scenario_meta(scenario: definition.Scenario, csv_path: Path) -> PageMeta:
     if "worksite" in names:
         w = scenario.component("worksite").values
         site = tuple(float(w[f"y_s[{i}]"]) for i in (1, 2, 3))
-    header, table = read_csv(csv_path)
-    outcome = {"complete": "", "escape": "", "refused": ""}[scenario.expected]
+    header, table = table if table is not None else read_csv(csv_path)
+    outcome = ""
     if scenario.expected == "escape" and len(table):
         outcome = (f"Escape: the plant returned fmi2Discard after t = {table[-1, 0]:.3f} s; "
                    f"the replay ends at its last good state.")
@@ -325,9 +326,9 @@ def scenario_meta(scenario: definition.Scenario, csv_path: Path) -> PageMeta:
     return PageMeta(scenario.title, subtitle, outcome, d, arm, site, start_pose, source=csv_path.name)
 
 
-def poster_time(csv_path: Path) -> float:
+def poster_time(csv_path: Path, table=None) -> float:
     """The thumbnail's time: the frame of the largest tilt (angle of b3 from D), the telling one."""
-    header, table = read_csv(csv_path)
+    header, table = table if table is not None else read_csv(csv_path)
     if len(table) == 0:
         return 0.0
     prefix = plant_prefix(header, str(csv_path))
@@ -394,10 +395,11 @@ def write_all(out: Path, scenarios=None) -> list[Path]:
         if not csv_path.exists():
             continue
         page = replay_dir / f"{scenario.id}.html"
-        write_page(csv_path, page, scenario_meta(scenario, csv_path), bundle)
+        table = read_csv(csv_path)
+        write_page(csv_path, page, scenario_meta(scenario, csv_path, table), bundle, table)
         thumb = thumbs / f"{scenario.id}.png"
         shots.append({"url": page.resolve().as_uri() + "#paused", "viewport": list(THUMBNAIL_SIZE),
-                      "steps": [{"seek": poster_time(csv_path)}, {"shot": str(thumb.resolve())}]})
+                      "steps": [{"overlays": False}, {"seek": poster_time(csv_path, table)}, {"shot": str(thumb.resolve())}]})
         pages.append((scenario, page.name, f"thumbnails/{thumb.name}"))
         written.append(page)
     if shots:

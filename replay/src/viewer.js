@@ -228,16 +228,19 @@ SPEEDS.forEach((s) => {
   speedSelect.appendChild(option);
 });
 
-const fmt = (v, digits) => (v === undefined || v === null ? "–" : v.toFixed(digits));
+const fmt = (v, digits, unit = "") => (v === undefined || v === null ? "–" : `${v.toFixed(digits)}${unit}`);
 function readout(i) {
-  const cells = { t: `${fmt(count ? frames.t[i] : 0, 3)} s` };
-  cells.fe = frames.f_e ? `${fmt(Math.hypot(...frames.f_e[i]), 3)} N` : "–";
-  cells.lambda = frames.lambda ? `${fmt(frames.lambda[i], 3)} N` : "–";
-  cells.theta = frames.theta ? `${fmt((frames.theta[i] * 180) / Math.PI, 1)}°` : "–";
-  if (frames.theta_d) cells.theta += ` (desired ${fmt((frames.theta_d[i] * 180) / Math.PI, 1)}°)`;
+  const cells = { t: fmt(count ? frames.t[i] : 0, 3, " s") };
+  cells.fe = frames.f_e ? fmt(Math.hypot(...frames.f_e[i]), 3, " N") : "–";
+  cells.lambda = frames.lambda ? fmt(frames.lambda[i], 3, " N") : "–";
+  cells.theta = frames.theta ? fmt((frames.theta[i] * 180) / Math.PI, 1, "°") : "–";
+  if (frames.theta && frames.theta_d) cells.theta += ` (desired ${fmt((frames.theta_d[i] * 180) / Math.PI, 1, "°")})`;
   const stages = ["none", "yaw", "yaw + roll/pitch", "all torque + thrust"];
-  if (frames.saturated) cells.sat = frames.saturated[i] ? `yes${frames.give_up ? ` (${stages[frames.give_up[i]] ?? frames.give_up[i]})` : ""}` : "no";
-  else cells.sat = "– (no mixer)";
+  if (frames.saturated || frames.give_up) {
+    // The mixer's give_up stage (0: nothing given up) says as much as its saturated flag.
+    const on = frames.saturated ? frames.saturated[i] : frames.give_up[i] > 0;
+    cells.sat = on ? `yes${frames.give_up ? ` (gave up ${stages[frames.give_up[i]] ?? frames.give_up[i]})` : ""}` : "no";
+  } else cells.sat = "– (no mixer)";
   cells.rotors = frames.f_rotor ? frames.f_rotor[i].map((f) => f.toFixed(2)).join(" / ") + " N" : null;
   for (const [key, value] of Object.entries(cells)) {
     const cell = $(`r-${key}`);
@@ -247,7 +250,7 @@ function readout(i) {
 
 // Camera: orbit about the scene's centre, or follow (the orbit's target moves with x).
 const controls = new OrbitControls(camera, renderer.domElement);
-const home = new Vector3(-0.9, -1.6, -0.7).normalize().multiplyScalar(Math.max(1.2, 0.85 * size));
+const home = new Vector3(-0.9, -1.6, -0.7).normalize().multiplyScalar(Math.max(1.0, 0.7 * size));
 const startTarget = data.follow ? new Vector3().fromArray(pose(0).x) : centre;
 camera.position.copy(startTarget).add(data.follow ? home.clone().normalize().multiplyScalar(1.6) : home);
 controls.target.copy(startTarget);
@@ -352,6 +355,7 @@ function state() {
   return {
     t: frames.t[i], x: frames.x[i], R: frames.R[i], y: frames.y[i], f_e: pick("f_e"),
     f_rotor: pick("f_rotor"), lambda: pick("lambda"), theta: pick("theta"), saturated: pick("saturated"),
+    give_up: pick("give_up"),
   };
 }
 
