@@ -7,7 +7,7 @@ SwiftShader, driven by replay/tools/browse.mjs with playwright-core) opens every
 file://. What it looks at is what a person sees: screenshots of the 3D view, kept in
 out/test-artifacts/replay/ (with a diff image when a reference check fails).
 
-Reference screenshots (tests/data/replay/<scenario>.png, 320 x 200, the thumbnail's view):
+Reference screenshots (tests/data/replay/<scenario>.png, 320 x 200): the main job's thumbnails.
 refresh them after an intended change of the drawing with
 `QUADTOOL_UPDATE_REPLAY_REFERENCES=1 .venv/bin/python -m pytest tests/test_replay.py`, and look at them.
 """
@@ -34,7 +34,7 @@ from quadtool_scenarios import definition, engines, replay, ssp  # noqa: E402
 ARTEFACTS = ROOT / "out" / "test-artifacts" / "replay"
 REFERENCES = ROOT / "tests" / "data" / "replay"
 IDS = [s.id for s in definition.SCENARIOS]
-VIEWPORT = (800, 500)
+VIEWPORT = (640, 400)
 UPDATE = os.environ.get("QUADTOOL_UPDATE_REPLAY_REFERENCES") == "1"
 
 # Reference tolerance. SwiftShader rasterizes on the CPU in a fixed order, so the same
@@ -74,6 +74,7 @@ def written(scenario_fmus, tmp_path_factory):
     if missing:
         pytest.fail(f"the browser tests cannot run: {missing}")
     out = tmp_path_factory.mktemp("out")
+    ARTEFACTS.mkdir(parents=True, exist_ok=True)
     ssps = ssp.write_all(definition.SCENARIOS, scenario_fmus, out / "ssp")
     for scenario in definition.SCENARIOS:
         engines.run("ssp-master", ssps[scenario.id]).write_csv(out / f"{scenario.id}.csv")
@@ -117,13 +118,14 @@ def browsed(written):
             shot = ARTEFACTS / f"{scenario_id}-{label}.png"
             steps += [{"overlays": False}, {"seek": t}, {"box": True}, {"shot": str(shot)},
                       {"vehicle": False}, {"shot": str(shot.with_name(shot.stem + "-without-vehicle.png"))},
-                      {"vehicle": True}, {"overlays": True},
-                      {"shot": str(shot.with_name(shot.stem + "-as-seen.png"))}]
-        steps += [{"viewport": list(replay.THUMBNAIL_SIZE)}, {"overlays": False}, {"seek": replay.poster_time(out / f"{scenario_id}.csv")},
-                  {"shot": str(ARTEFACTS / f"{scenario_id}-reference-view.png")}]
+                      {"vehicle": True}, {"overlays": True}]
+        # What a person sees at a desktop size, readout and legend included (an artefact to look at).
+        steps += [{"viewport": [960, 600]}, {"shot": str(ARTEFACTS / f"{scenario_id}-b-as-seen.png")}]
         pages.append({"url": url, "viewport": list(VIEWPORT), "steps": steps})
     index = (out / "replay" / "index.html").resolve().as_uri()
-    pages.append({"url": index, "viewport": [1100, 900], "steps": [{"eval": "[...document.images].map(i => [i.getAttribute('src'), i.complete && i.naturalWidth])"}]})
+    pages.append({"url": index, "viewport": [1100, 900],
+                  "steps": [{"eval": "[...document.images].map(i => [i.getAttribute('src'), i.complete && i.naturalWidth])"},
+                            {"pageShot": str(ARTEFACTS / "index.png")}]})
     result = replay.browse({"pages": pages}, ARTEFACTS / ".browse")
     timing = {p["url"].rsplit("/", 1)[-1]: round(p["loadMilliseconds"]) for p in result["pages"][:-1]}
     (ARTEFACTS / "load-times.json").write_text(json.dumps(timing, indent=1))
@@ -262,8 +264,12 @@ def test_the_vehicle_is_on_screen_and_moves(browsed, scenario_id):
 
 
 @pytest.mark.parametrize("scenario_id", IDS)
-def test_the_reference_view_matches(browsed, scenario_id):
-    shot = ARTEFACTS / f"{scenario_id}-reference-view.png"
+def test_the_thumbnail_matches_its_reference(written, scenario_id):
+    """The main job's thumbnail (320 x 200, the largest tilt's frame, taken in Chromium) against
+    tests/data/replay/<scenario>.png, with the tolerance argued at the top."""
+    out, _ = written
+    shot = ARTEFACTS / f"{scenario_id}-thumbnail.png"
+    shutil.copyfile(out / "replay" / "thumbnails" / f"{scenario_id}.png", shot)
     reference = REFERENCES / f"{scenario_id}.png"
     if UPDATE:
         REFERENCES.mkdir(parents=True, exist_ok=True)

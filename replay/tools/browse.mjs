@@ -6,9 +6,12 @@
 // JOB: {"pages": [{"url": "file:///...", "viewport": [w, h], "steps": [STEP, ...]}, ...]}
 // STEP: {"seek": t} -> the frame time shown | {"state": true} -> window.replay.state()
 //     | {"box": true} -> the vehicle's screen box | {"vehicle": false|true} (hide/show it)
-//     | {"viewport": [w, h]} (resize the page) | {"overlays": false|true} (hide/show readout and legend) | {"shot": "/path.png"} (a screenshot of the 3D view) | {"duration": true} | {"eval": "js"}
+//     | {"viewport": [w, h]} (resize the page) | {"overlays": false|true} (hide/show readout and legend)
+//     | {"shot": "/path.png"} (a screenshot of the 3D view) | {"pageShot": "/path.png"} (of the whole page)
+//     | {"duration": true} | {"eval": "js"}
 // RESULT: per page {url, console: [{type, text}], pageErrors, requests (every URL requested),
-//   loadMilliseconds (goto to window.replay ready; measured, for the report), results: [per step]}.
+//   results: [per step]; for a replay page also loadMilliseconds (goto to window.replay set)
+//   and timing (the page's own marks, ms since navigation start): measured, for the report}.
 import { readFileSync, writeFileSync, mkdirSync } from "node:fs";
 import { dirname } from "node:path";
 import { chromium } from "playwright-core";
@@ -53,10 +56,14 @@ try {
     page.on("requestfailed", (r) => seen.failedRequests.push(`${r.url()}: ${r.failure()?.errorText}`));
     const started = performance.now();
     await page.goto(spec.url, { waitUntil: "load" });
-    await page.waitForFunction(() => window.replay !== undefined, null, { timeout: 30000 });
-    seen.loadMilliseconds = performance.now() - started;
-    // In the page's clock: navigation start to the first frame drawn.
-    seen.firstFrameMilliseconds = await page.evaluate(() => window.replay.timing.firstFrame);
+    // A replay page is ready when its script has drawn the first frame (window.replay set).
+    const replayPage = await page.evaluate(() => document.getElementById("replay-data") !== null);
+    if (replayPage) {
+      await page.waitForFunction(() => window.replay !== undefined, null, { timeout: 120000 });
+      seen.loadMilliseconds = performance.now() - started;
+      // In the page's clock: navigation start to the first frame drawn, and its parts.
+      seen.timing = await page.evaluate(() => window.replay.timing);
+    }
     for (const step of spec.steps || []) {
       let value = null;
       if ("seek" in step) value = await page.evaluate((t) => window.replay.seek(t), step.seek);
@@ -73,6 +80,10 @@ try {
         mkdirSync(dirname(step.shot), { recursive: true });
         await page.locator("#view canvas").screenshot({ path: step.shot, animations: "disabled" });
         value = step.shot;
+      } else if (step.pageShot) {
+        mkdirSync(dirname(step.pageShot), { recursive: true });
+        await page.screenshot({ path: step.pageShot, fullPage: true });
+        value = step.pageShot;
       } else throw new Error(`unknown step ${JSON.stringify(step)}`);
       seen.results.push(value);
     }
