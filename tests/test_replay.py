@@ -38,16 +38,16 @@ VIEWPORT = (640, 400)
 UPDATE = os.environ.get("QUADTOOL_UPDATE_REPLAY_REFERENCES") == "1"
 
 # Reference tolerance. SwiftShader rasterizes on the CPU in a fixed order, so the same
-# Chromium build on the same machine gives the same pixels: on this machine repeated runs
-# differ in no pixel at all. What may move the pixels without the drawing being wrong is a
-# different Chromium/SwiftShader or font build (antialiased edges, a glyph's hinting): such
-# changes touch edge pixels, a few per cent of an edge's length. So a reference check allows
-# up to 1 % of the pixels to differ by more than 24/255 in some channel, and the mean absolute
-# difference to stay under 1/255. A wrong drawing fails it: the vehicle 20 ms later (the next
-# frame) already moves several per cent of the pixels in the rotation scenarios, and a
-# missing arrow, trail or rotor changes whole strokes.
+# Chromium build on the same machine gives the same pixels: here two test runs, minutes apart
+# on a machine under full load, gave thumbnails equal in every pixel. What may move pixels
+# without the drawing being wrong is another Chromium/SwiftShader build: antialiasing and
+# rounding at edges, a shade or two on edge pixels. So a check allows 0.5 % of the pixels
+# (320 of 64,000) to differ by more than 24/255 in some channel, and a mean difference under
+# 1/255. A wrong drawing changes whole strokes: the views a third of a run apart differ in
+# 1.6 % (tracking) to 6.8 % (screwdriver_w1) of their pixels, and a missing rotor, arrow or
+# trail is hundreds of pixels.
 REFERENCE_PIXEL_THRESHOLD = 24 / 255
-REFERENCE_MAX_FRACTION = 0.01
+REFERENCE_MAX_FRACTION = 0.005
 REFERENCE_MAX_MEAN = 1 / 255
 
 
@@ -255,7 +255,6 @@ def test_the_vehicle_is_on_screen_and_moves(browsed, scenario_id):
         area = (bottom - top) * (right - left)
         # The body covers a fair part of its own box (hub, arms, rotor discs; the box is axis-aligned).
         assert inside.sum() >= max(30, 0.1 * area), f"{label}: only {inside.sum()} of {area} pixels show the vehicle"
-        # And nothing outside its box (and the tool's) changes when it is hidden: what is drawn there is it.
         images[label] = with_vehicle
     if seen["results"][0] == 0:
         return  # refused: one pose only
