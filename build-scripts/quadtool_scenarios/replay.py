@@ -18,7 +18,7 @@ import math
 import os
 import re
 import subprocess
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -61,7 +61,7 @@ class PageMeta:
     start_pose: dict | None = None
     """x, R, y to draw when the CSV has no rows (a run refused at initialization)."""
     source: str = ""
-    extra: dict = field(default_factory=dict)
+    """The CSV's name, for the browser tab's title."""
 
 
 # -- reading the CSV -----------------------------------------------------------------------
@@ -279,7 +279,7 @@ def render_page(data: dict, meta: PageMeta, bundle: str) -> str:
     rotor_row = '<tr><td>f<sub>rotor</sub></td><td id="r-rotors">–</td></tr>' if "f_rotor" in data["frames"] else ""
     text = json.dumps(data, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
     values = {
-        "title": html.escape(meta.title), "subtitle": html.escape(meta.subtitle),
+        "title": html.escape(meta.title), "source": html.escape(meta.source or "a CSV"), "subtitle": html.escape(meta.subtitle),
         "outcome": html.escape(outcome), "legend": legend(data), "rotor_row": rotor_row,
         "data": text, "bundle": bundle.replace("</script", "<\\/script"),
     }
