@@ -18,6 +18,7 @@ import math
 import os
 import re
 import subprocess
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -403,6 +404,7 @@ def write_all(out: Path, scenarios=None) -> list[Path]:
         pages.append((scenario, page.name, f"thumbnails/{thumb.name}"))
         written.append(page)
     if shots:
-        browse({"pages": shots}, replay_dir / ".browse")
+        with tempfile.TemporaryDirectory(prefix="replay-thumbnails-") as work:
+            browse({"pages": shots}, Path(work))
     written.append(write_index(pages, replay_dir))
     return written
