@@ -53,3 +53,8 @@ pub use tracking_run::{
 
 #[cfg(doc)]
 use quadtool_core::closed_loop::{SampledLoop, TrackingLoop};
+
+mod rotation_run;
+pub use rotation_run::{
+    ROTATION_SCENARIOS, RotationFigures, TRANSIENT, run_rotation, scenario_law,
+};

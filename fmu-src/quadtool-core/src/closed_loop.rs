@@ -255,7 +255,7 @@ impl SampledLoop for TrackingLoop {
 /// The plant, the rotation law and the worksite holding the tool tip, closed as in the
 /// screwdriver and jack scenarios: the worksite reads `y`, `ẏ`, `R`, `w`; the law reads `R`, `w`
 /// and the contact; the plant gets the law's `λ`, `τ` and the worksite's `f_e`, `τ_e`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RotationLoop {
     pub plant: PlantParameters,
     pub law: RotatorParameters,

@@ -5,7 +5,7 @@ use std::f64::consts::FRAC_PI_2;
 use fmi2_export::variables::Input;
 use fmi2_export::{Declaration, Dependencies, Model, ModelInfo, Shape, VariableTable};
 use quadtool_core::rotator::{
-    self, RotationAxis, RotatorInputs, RotatorOutputs, RotatorParameters,
+    self, ReferenceMode, RotationAxis, RotatorInputs, RotatorOutputs, RotatorParameters,
 };
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +38,10 @@ const THRUST_INPUTS: &[Input] = angle_inputs!("w[1]", "w[2]");
 pub struct ToolRotator {
     /// `axis` as the importer set it; checked into `parameters.axis` before use.
     axis: i32,
+    /// `reference` as the importer set it; checked into `parameters.reference` before use.
+    reference: i32,
+    /// `governor` as the importer set it (0 or 1).
+    governor: i32,
     parameters: RotatorParameters,
     inputs: RotatorInputs,
     validated: bool,
@@ -47,7 +51,18 @@ pub struct ToolRotator {
 impl ToolRotator {
     fn validate(&mut self) -> Result<(), String> {
         self.parameters.axis = RotationAxis::try_from(self.axis).map_err(refusal)?;
-        self.parameters.validate().map_err(refusal)
+        self.parameters.reference = ReferenceMode::try_from(self.reference).map_err(refusal)?;
+        self.parameters.governor = match self.governor {
+            0 => false,
+            1 => true,
+            other => {
+                return Err(format!(
+                    "parameter governor refused: governor = {other} must be 0 (off) or 1 (keep lambda >= lambda_min)"
+                ));
+            }
+        };
+        self.parameters = self.parameters.clone().prepared().map_err(refusal)?;
+        Ok(())
     }
 }
 
@@ -61,6 +76,8 @@ impl Model for ToolRotator {
         let parameters = RotatorParameters::default();
         calculated(ToolRotator {
             axis: parameters.axis.into(),
+            reference: parameters.reference.into(),
+            governor: i32::from(parameters.governor),
             parameters,
             inputs: RotatorInputs::default(),
             validated: false,
@@ -76,6 +93,35 @@ impl Model for ToolRotator {
             |s: &Self| s.axis,
             |s, v| s.axis = v,
         ));
+        table.add(choice(
+            "reference",
+            "Motion command theta_d: 1 = the paper's (18) theta_max sin(omega t); 2 = (18) under a smooth start \
+             envelope over ramp_time; 3 = the swing of least lateral contact force with the same \
+             theta_max and period (bang-bang in the phase plane of (17)/(20)), under the same envelope (docs/motion.md)",
+            3,
+            |s: &Self| s.reference,
+            |s, v| s.reference = v,
+        ));
+        table.add(
+            Declaration::integer(
+                "governor",
+                "1: keep the thrust command lambda >= lambda_min at every evaluation (the jack's commanded \
+                 acceleration is capped first, then lambda); 0: off (the paper's law)",
+                |s: &Self| s.governor,
+            )
+            .parameter()
+            .min(0.0)
+            .max(1.0)
+            .set_integer(|s, v| s.governor = v),
+        );
+        parameters!(table, Self;
+            ramp_time => parameters.ramp_time,
+                "Rise time of the start envelope of references 2 and 3 (theta_d, its rate and acceleration start at 0)",
+                unit "s", min 0.0;
+            lambda_min => parameters.lambda_min,
+                "Least thrust the governor keeps lambda at or above (governor = 1); must be below m g",
+                unit "N";
+        );
         parameters!(table, Self;
             theta_max => parameters.theta_max,
                 "Amplitude of the desired angle theta_d = theta_max sin(omega t) (18), in (0, pi/2)",
@@ -103,7 +149,7 @@ impl Model for ToolRotator {
             tau[VECTOR] => outputs.torque, "Torque command (19), in {B}", Dependencies::AllInputs, unit "N.m";
             theta => outputs.theta, "Measured tool angle about the chosen axis, from R",
                 Dependencies::Inputs(ANGLE_INPUTS), unit "rad", display DEGREES;
-            theta_d => outputs.theta_d, "Desired tool angle theta_max sin(omega t) (18)", Dependencies::None,
+            theta_d => outputs.theta_d, "Desired tool angle: theta_max sin(omega t) (18) for reference 1", Dependencies::None,
                 unit "rad", display DEGREES;
         );
         table.add(
