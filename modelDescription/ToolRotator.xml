@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolRotator"
-  guid="{7545fcad-227f-72e3-720b-e0a8637bce1e}"
+  guid="{dff2cdb2-21df-52c7-4862-8a735b69bd26}"
   description="Tool-rotation laws of Lee &amp; Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -50,6 +50,9 @@
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -235,12 +238,28 @@
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- 44 -->
-    <ScalarVariable name="theta_d" valueReference="43" description="Desired tool angle theta_max sin(omega t) (18)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="theta_d" valueReference="43" description="Desired tool angle: theta_max sin(omega t) (18) for reference 1" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- 45 -->
     <ScalarVariable name="omega_n" valueReference="44" description="Natural frequency sqrt(g/|d3|) of the internal pendulum mode" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="reference" valueReference="45" description="Motion command theta_d: 1 = the paper's (18) theta_max sin(omega t); 2 = (18) under a smooth start envelope over ramp_time; 3 = the swing of least lateral contact force with the same theta_max and period (bang-bang in the phase plane of (17)/(20)), under the same envelope (docs/motion.md)" causality="parameter" variability="fixed">
+      <Integer min="1" max="3" start="1"/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="governor" valueReference="46" description="1: keep the thrust command lambda &gt;= lambda_min at every evaluation (the jack's commanded acceleration is capped first, then lambda); 0: off (the paper's law)" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="ramp_time" valueReference="47" description="Rise time of the start envelope of references 2 and 3 (theta_d, its rate and acceleration start at 0)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0" start="1"/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="lambda_min" valueReference="48" description="Least thrust the governor keeps lambda at or above (governor = 1); must be below m g" causality="parameter" variability="fixed">
+      <Real unit="N" start="0.5"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -141,6 +141,26 @@ def test_rotator_commands_m_g_at_rest_and_follows_theta_d():
         assert np.all(result["theta"] == 0.0), "R input stays I: theta = 0"
 
 
+def test_rotator_smooth_start_is_the_enveloped_sine_and_starts_at_rest():
+    ramp = 0.8
+    result = simulate_fmu(str(fmu_path("ToolRotator")), stop_time=2.0, output_interval=0.01,
+                          start_values={"reference": 2, "ramp_time": ramp}, output=["theta_d"])
+    t = result["time"]
+    tau = np.minimum(t / ramp, 1.0)
+    envelope = tau ** 3 * (10 - 15 * tau + 6 * tau ** 2)
+    expected = envelope * math.pi / 6 * np.sin(math.sqrt(G / 0.2) * t)
+    assert result["theta_d"][0] == 0.0
+    assert np.allclose(result["theta_d"], expected, rtol=0, atol=1e-12)
+
+
+def test_rotator_refuses_a_bad_ramp_time_saying_what_to_set(fmu_cache, new_instance):
+    fmu = fmu_cache.get("ToolRotator")
+    instance = new_instance(fmu)
+    assert initialized_with(fmu, instance, "ramp_time", 0.0) == ERROR
+    instance.log.expect("logStatusError", "fmi2ExitInitializationMode", "must be positive and finite")
+    instance.log.expect("logStatusError", "fmi2ExitInitializationMode", "e.g. 1 s")
+
+
 # Inside the declared min/max, but refused by the model's own checks (strict bounds, J's
 # symmetry, Prop. 1's d3 = 0).
 @pytest.mark.parametrize(
@@ -152,6 +172,8 @@ def test_rotator_commands_m_g_at_rest_and_follows_theta_d():
         ("ToolRotator", "alpha", 0.0, "alpha"),
         ("ToolRotator", "omega_ratio", 0.0, "omega_ratio"),
         ("ToolRotator", "g", 0.0, "g"),
+        ("ToolRotator", "ramp_time", 0.0, "ramp_time"),
+        ("ToolRotator", "lambda_min", G, "lambda_min"),  # at m g: no thrust left to hold the tool
         ("ToolTipTracker", "m", 0.0, "m"),
         ("ToolTipTracker", "J[1,2]", 0.01, "J"),
         ("ToolTipTracker", "k", 0.0, "k"),
@@ -177,6 +199,9 @@ def test_out_of_range_parameters_are_refused_at_initialization(fmu_cache, new_in
         ("ToolRotator", "axis", 0, "min"),
         ("ToolRotator", "theta_max", 1.6, "max"),
         ("ToolRotator", "beta", -1.0, "min"),
+        ("ToolRotator", "reference", 4, "max"),
+        ("ToolRotator", "governor", 2, "max"),
+        ("ToolRotator", "ramp_time", -1.0, "min"),
         ("ToolTipTrajectory", "shape", 4, "max"),
         ("ToolTipTrajectory", "radius", -0.1, "min"),
         ("Worksite", "K", -1.0, "min"),

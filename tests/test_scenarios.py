@@ -411,3 +411,59 @@ def test_each_figure_shows_every_panel(runs, tmp_path):
         assert png.stat().st_size > 30_000
         assert non_blank(png) > 0.03
     assert plt.get_fignums() == []  # every figure closed
+
+
+# -- motion commands (issue 21, docs/motion.md) ------------------------------------------
+
+@pytest.mark.parametrize("engine", engines.ENGINES)
+@pytest.mark.parametrize("scenario_id", [s.id for s in definition.MOTION_SCENARIOS + definition.MOTION_ROTOR_SCENARIOS])
+def test_the_governor_keeps_lambda_at_or_above_lambda_min(runs, engine, scenario_id):
+    # governor = 1, lambda_min = 0.5 N: the floor holds at every communication point, even
+    # where the paper's law asks for -4.6 N (jack_w1) and through the rotors.
+    assert runs(engine, scenario_id)["rotator.lambda"].min() >= definition.LAMBDA_MIN
+
+
+@pytest.mark.parametrize("base", definition.ROTATION_IDS)
+def test_the_smooth_start_removes_the_start_peak(runs, base):
+    paper, smooth = metrics(runs, base).figures, metrics(runs, f"{base}_smooth").figures
+    # (18)'s peak is its start (t < 0.1 s, theta_d' = theta_max w at rest); the envelope moves the
+    # largest force out of it. Measured ratios 0.33 (screwdriver_w1), 0.67, 0.32, 0.41 (jack_w1,
+    # whose governor costs a little force): under 0.7 each, 1/3 where docs/motion.md says reached.
+    assert paper["max_force_time"] < 0.1
+    assert smooth["max_force"] < 0.7 * paper["max_force"]
+    if base in ("screwdriver_w1", "jack_w05"):
+        assert smooth["max_force"] <= paper["max_force"] / 3 + 0.05
+    # after the transient the swing is (18)'s: the same force, the same sweep
+    assert smooth["swept_per_cycle"] == pytest.approx(smooth["commanded_sweep"], abs=math.radians(5))
+
+
+def test_the_least_force_swing_lowers_jack_w1s_force_and_every_sweep_holds(runs):
+    paper, least = metrics(runs, "jack_w1").figures, metrics(runs, "jack_w1_least_force").figures
+    # With lambda >= 0.5 N the least-force swing stays near (18)'s after-transient force (measured
+    # 15 N against 12 N: the bang-bang switch, docs/motion.md) and a third of its peak.
+    assert least["max_force"] < 0.5 * paper["max_force"]
+    for base in definition.ROTATION_IDS:
+        f = metrics(runs, f"{base}_least_force").figures
+        assert f["swept_per_cycle"] == pytest.approx(f["commanded_sweep"], abs=math.radians(5))
+
+
+def test_through_the_rotors_the_motion_commands_stop_the_tumble(runs):
+    # (18) through the quad X tumbles (sweeps > 300 deg per cycle); the smooth start
+    # (screwdriver_w1) and the least-force swing with the governor (jack_w1) do not.
+    for paper, command in (("screwdriver_w1_rotors", "screwdriver_w1_smooth_rotors"),
+                           ("jack_w1_rotors", "jack_w1_least_force_rotors")):
+        p, c = metrics(runs, paper).figures, metrics(runs, command).figures
+        assert p["swept_per_cycle"] > math.radians(300)
+        assert c["swept_per_cycle"] < 1.2 * c["commanded_sweep"]
+        assert c["max_force_after"] < 0.5 * p["max_force_after"]
+
+
+def test_the_summary_has_the_motion_table(runs, tmp_path):
+    rows = [(s, runs("libcosim", s.id), metrics(runs, s.id), None) for s in definition.SCENARIOS
+            if s.expected == "complete" and ("rotator" in {c.name for c in s.components})]
+    from quadtool_scenarios import summary
+    text = "\n".join(summary.motion_table(rows))
+    for s in definition.MOTION_SCENARIOS + definition.MOTION_ROTOR_SCENARIOS:
+        f = metrics(runs, s.id).figures
+        assert f"| `{s.id}` |" in text
+        assert f"{f['max_force_after']:.3f}" in text and f"{f['min_lambda']:.2f}" in text

@@ -98,7 +98,16 @@ def rotation(scenario: Scenario, run: Run) -> Metrics:
     expected = abs(d3) if rotator["axis"] == 1 else math.hypot(d1, d3)
     lam = run["rotator.lambda"]
     theta = run["rotator.theta"]
+    # The measured angle's total variation per period, over the whole periods after the
+    # transient and the start envelope (4 theta_max for a full swing).
+    omega = rotator["omega_ratio"] * math.sqrt(rotator["g"] / abs(rotator["d[3]"]))
+    period = 2 * math.pi / omega
+    start = max(ROTATION_TRANSIENT, rotator.get("ramp_time", 0.0) if rotator.get("reference", 1) != 1 else 0.0)
+    cycles = math.floor((t[-1] - start) / period + 1e-9)
+    counted = (t >= start - 1e-9) & (t <= start + cycles * period + 1e-9)
+    swept = float(np.sum(np.abs(np.diff(theta[counted]))) / cycles) if cycles > 0 else math.nan
     m.figures.update(
+        swept_per_cycle=swept, commanded_sweep=4 * rotator["theta_max"],
         max_force=float(fn.max()), max_force_time=float(t[np.argmax(fn)]),
         max_force_after=float(fn[after].max()),
         steady_force=float(np.sqrt(np.mean(fn[after] ** 2))),

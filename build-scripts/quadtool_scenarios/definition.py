@@ -226,7 +226,43 @@ ROTOR_SCENARIOS: tuple[Scenario, ...] = tuple(
     with_rotors(s) for s in PAPER_SCENARIOS
     if s.id in ("tracking", "screwdriver_w1", "screwdriver_w05", "jack_w05", "jack_w1"))
 
-SCENARIOS: tuple[Scenario, ...] = PAPER_SCENARIOS + ROTOR_SCENARIOS
+ROTATION_IDS = ("screwdriver_w1", "screwdriver_w05", "jack_w05", "jack_w1")
+"""The paper's four rotation scenarios, which the motion-command scenarios vary."""
+
+MOTION_COMMANDS = {"smooth": 2, "least_force": 3}
+"""ToolRotator `reference` codes of the motion-command scenarios (issue 21, docs/motion.md):
+2 = (18) under a smooth start over `ramp_time`, 3 = the swing of least lateral contact force."""
+
+RAMP_TIME = 1.0
+"""Start envelope of the motion-command scenarios, s: over by the summary's transient (1 s)."""
+
+LAMBDA_MIN = 0.5
+"""The governor's thrust floor in the motion-command scenarios, N."""
+
+
+def with_motion(base: Scenario, command: str) -> Scenario:
+    """`base` with the ToolRotator's `reference` set to a motion command and its governor on
+    (lambda >= LAMBDA_MIN); everything else unchanged."""
+    code = MOTION_COMMANDS[command]
+    components = tuple(
+        dataclasses.replace(c, values={**c.values, "reference": code, "ramp_time": RAMP_TIME,
+                                       "governor": 1, "lambda_min": LAMBDA_MIN})
+        if c.name == "rotator" else c for c in base.components)
+    words = {"smooth": "(18) with a smooth start", "least_force": "the least-force swing"}[command]
+    return dataclasses.replace(
+        base, id=f"{base.id}_{command}", title=f"{base.title}; {words}", components=components,
+        figure=f"{base.figure} (issue 21)",
+        description=f"{base.description}; reference = {code} ({words}, ramp_time = {RAMP_TIME:g} s), "
+                    f"governor on (lambda >= {LAMBDA_MIN:g} N)")
+
+
+MOTION_SCENARIOS: tuple[Scenario, ...] = tuple(
+    with_motion(s, command) for command in MOTION_COMMANDS for s in PAPER_SCENARIOS if s.id in ROTATION_IDS)
+
+MOTION_ROTOR_SCENARIOS: tuple[Scenario, ...] = tuple(
+    with_rotors(s) for s in MOTION_SCENARIOS if s.id in ("screwdriver_w1_smooth", "jack_w1_least_force"))
+
+SCENARIOS: tuple[Scenario, ...] = PAPER_SCENARIOS + ROTOR_SCENARIOS + MOTION_SCENARIOS + MOTION_ROTOR_SCENARIOS
 
 BY_ID = {s.id: s for s in SCENARIOS}
 

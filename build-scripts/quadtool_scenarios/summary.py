@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from .analysis import ROTATION_TRANSIENT, TRACKING_TRANSIENT, Metrics
-from .definition import Scenario
+from .definition import ROTATION_IDS, Scenario
 from .engines import Run
 
 
@@ -116,6 +116,37 @@ def rotor_table(rows) -> list[str]:
     return lines
 
 
+def motion_table(rows) -> list[str]:
+    """Each motion-command scenario (issue 21) against the paper's (18) in the same set-up:
+    peak and after-transient |f_e|, least commanded lambda, tip error, swept angle per cycle."""
+    by_id = {s.id: (s, r, m) for s, r, m, o in rows}
+    lines = ["| scenario | command | actuators | outcome | peak \\|f_e\\| [N] (t) (vs (18)) "
+             "| max \\|f_e\\| after the transient [N] (vs (18)) | min λ [N] | tip error after the transient [mm] "
+             "| swept per cycle [°] (commanded) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for base in ROTATION_IDS:
+        for suffix, command in (("", "(18)"), ("_smooth", "smooth start"), ("_least_force", "least force")):
+            for rotors in ("", "_rotors"):
+                entry = by_id.get(base + suffix + rotors)
+                reference = by_id.get(base + rotors)
+                if entry is None or reference is None:
+                    continue
+                scenario, run, m = entry
+                f, f18 = m.figures, reference[2].figures
+                if "max_force" not in f:
+                    lines.append(f"| `{scenario.id}` | {command} | {'quad X' if rotors else 'ideal'} | {_outcome(run)} "
+                                 "| – | – | – | – | – |")
+                    continue
+                ratio = "" if not suffix else f" ({f['max_force'] / f18['max_force']:.2f}×)"
+                ratio_after = "" if not suffix else f" ({f['max_force_after'] / f18['max_force_after']:.2f}×)"
+                lines.append(
+                    f"| `{scenario.id}` | {command} | {'quad X' if rotors else 'ideal'} | {_outcome(run)} "
+                    f"| {f['max_force']:.2f} ({f['max_force_time']:.3f} s){ratio} | {f['max_force_after']:.3f}{ratio_after} "
+                    f"| {f['min_lambda']:.2f} | {f['max_tip_displacement_after'] * 1e3:.1f} "
+                    f"| {np.degrees(f['swept_per_cycle']):.1f} ({np.degrees(f['commanded_sweep']):.0f}) |")
+    return lines
+
+
 def render(rows, pairs, step_size: float, ecos_pairs=()) -> str:
     out = [
         "# The paper's scenarios: summary",
@@ -171,6 +202,19 @@ def render(rows, pairs, step_size: float, ecos_pairs=()) -> str:
             "",
         ]
         out += rotor_table(rows)
+    if any(s.id.endswith(("_smooth", "_least_force")) for s, r, m, o in rows):
+        out += [
+            "",
+            "## Motion commands against (18)",
+            "",
+            "The ToolRotator's `reference` modes (docs/motion.md) in the four rotation scenarios, each with the "
+            "governor on (λ ≥ 0.5 N) and a 1 s start envelope, against the paper's (18) in the same set-up "
+            "(ideal actuators, or the quad X RotorMixer). In brackets: the ratio to (18)'s figure. Swept per "
+            "cycle: the measured angle's total variation per period after the transient (4 θmax for the full "
+            "swing; more when the vehicle tumbles).",
+            "",
+        ]
+        out += motion_table(rows)
     if pairs:
         out += [
             "",

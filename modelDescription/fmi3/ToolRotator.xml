@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ToolRotator"
-  instantiationToken="{7705f346-6f51-903e-4c2d-405907688c4d}"
+  instantiationToken="{e0e7d3a4-8254-3af0-d3f6-167882e8909b}"
   description="Tool-rotation laws of Lee &amp; Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -54,6 +54,9 @@
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
     </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, steps that end early, state save and restore"/>
@@ -99,8 +102,12 @@
       <Dimension start="3"/>
     </Float64>
     <Float64 name="theta" valueReference="17" description="Measured tool angle about the chosen axis, from R" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="theta_d" valueReference="18" description="Desired tool angle theta_max sin(omega t) (18)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="theta_d" valueReference="18" description="Desired tool angle: theta_max sin(omega t) (18) for reference 1" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
     <Float64 name="omega_n" valueReference="19" description="Natural frequency sqrt(g/|d3|) of the internal pendulum mode" causality="calculatedParameter" variability="fixed" initial="calculated" unit="rad/s"/>
+    <Int32 name="reference" valueReference="20" description="Motion command theta_d: 1 = the paper's (18) theta_max sin(omega t); 2 = (18) under a smooth start envelope over ramp_time; 3 = the swing of least lateral contact force with the same theta_max and period (bang-bang in the phase plane of (17)/(20)), under the same envelope (docs/motion.md)" causality="parameter" variability="fixed" min="1" max="3" start="1"/>
+    <Int32 name="governor" valueReference="21" description="1: keep the thrust command lambda &gt;= lambda_min at every evaluation (the jack's commanded acceleration is capped first, then lambda); 0: off (the paper's law)" causality="parameter" variability="fixed" min="0" max="1" start="0"/>
+    <Float64 name="ramp_time" valueReference="22" description="Rise time of the start envelope of references 2 and 3 (theta_d, its rate and acceleration start at 0)" causality="parameter" variability="fixed" unit="s" min="0" start="1"/>
+    <Float64 name="lambda_min" valueReference="23" description="Least thrust the governor keeps lambda at or above (governor = 1); must be below m g" causality="parameter" variability="fixed" unit="N" start="0.5"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="15" dependencies="11 12" dependenciesKind="dependent dependent"/>

@@ -93,35 +93,6 @@ impl Model for ToolRotator {
             |s: &Self| s.axis,
             |s, v| s.axis = v,
         ));
-        table.add(choice(
-            "reference",
-            "Motion command theta_d: 1 = the paper's (18) theta_max sin(omega t); 2 = (18) under a smooth start \
-             envelope over ramp_time; 3 = the swing of least lateral contact force with the same \
-             theta_max and period (bang-bang in the phase plane of (17)/(20)), under the same envelope (docs/motion.md)",
-            3,
-            |s: &Self| s.reference,
-            |s, v| s.reference = v,
-        ));
-        table.add(
-            Declaration::integer(
-                "governor",
-                "1: keep the thrust command lambda >= lambda_min at every evaluation (the jack's commanded \
-                 acceleration is capped first, then lambda); 0: off (the paper's law)",
-                |s: &Self| s.governor,
-            )
-            .parameter()
-            .min(0.0)
-            .max(1.0)
-            .set_integer(|s, v| s.governor = v),
-        );
-        parameters!(table, Self;
-            ramp_time => parameters.ramp_time,
-                "Rise time of the start envelope of references 2 and 3 (theta_d, its rate and acceleration start at 0)",
-                unit "s", min 0.0;
-            lambda_min => parameters.lambda_min,
-                "Least thrust the governor keeps lambda at or above (governor = 1); must be below m g",
-                unit "N";
-        );
         parameters!(table, Self;
             theta_max => parameters.theta_max,
                 "Amplitude of the desired angle theta_d = theta_max sin(omega t) (18), in (0, pi/2)",
@@ -161,6 +132,36 @@ impl Model for ToolRotator {
             )
             .calculated_parameter()
             .unit("rad/s"),
+        );
+        // Issue 21's motion commands, after the v1 variables so that their value references stay.
+        table.add(choice(
+            "reference",
+            "Motion command theta_d: 1 = the paper's (18) theta_max sin(omega t); 2 = (18) under a smooth start \
+             envelope over ramp_time; 3 = the swing of least lateral contact force with the same \
+             theta_max and period (bang-bang in the phase plane of (17)/(20)), under the same envelope (docs/motion.md)",
+            3,
+            |s: &Self| s.reference,
+            |s, v| s.reference = v,
+        ));
+        table.add(
+            Declaration::integer(
+                "governor",
+                "1: keep the thrust command lambda >= lambda_min at every evaluation (the jack's commanded \
+                 acceleration is capped first, then lambda); 0: off (the paper's law)",
+                |s: &Self| s.governor,
+            )
+            .parameter()
+            .min(0.0)
+            .max(1.0)
+            .set_integer(|s, v| s.governor = v),
+        );
+        parameters!(table, Self;
+            ramp_time => parameters.ramp_time,
+                "Rise time of the start envelope of references 2 and 3 (theta_d, its rate and acceleration start at 0)",
+                unit "s", min 0.0;
+            lambda_min => parameters.lambda_min,
+                "Least thrust the governor keeps lambda at or above (governor = 1); must be below m g",
+                unit "N";
         );
     }
 
