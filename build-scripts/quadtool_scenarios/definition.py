@@ -239,6 +239,10 @@ RAMP_TIME = 1.0
 LAMBDA_MIN = 0.5
 """The governor's thrust floor in the motion-command scenarios, N."""
 
+MOTION_STOP_TIME = 5.0
+"""Horizon of the motion-command scenarios, s: the swing is periodic after the 1 s envelope, and
+4 s cover two or more periods at w_n/2 (1.8 s); half of (18)'s 10 s keeps the suite cheap."""
+
 
 def with_motion(base: Scenario, command: str) -> Scenario:
     """`base` with the ToolRotator's `reference` set to a motion command and its governor on
@@ -251,6 +255,7 @@ def with_motion(base: Scenario, command: str) -> Scenario:
     words = {"smooth": "(18) with a smooth start", "least_force": "the least-force swing"}[command]
     return dataclasses.replace(
         base, id=f"{base.id}_{command}", title=f"{base.title}; {words}", components=components,
+        stop_time=MOTION_STOP_TIME,
         figure=f"{base.figure} (issue 21)",
         description=f"{base.description}; reference = {code} ({words}, ramp_time = {RAMP_TIME:g} s), "
                     f"governor on (lambda >= {LAMBDA_MIN:g} N)")
