@@ -427,7 +427,7 @@ def test_the_governor_keeps_lambda_at_or_above_lambda_min(runs, engine, scenario
 def test_the_smooth_start_removes_the_start_peak(runs, base):
     paper, smooth = metrics(runs, base).figures, metrics(runs, f"{base}_smooth").figures
     # (18)'s peak is its start (t < 0.1 s, theta_d' = theta_max w at rest); the envelope moves the
-    # largest force out of it. Measured ratios 0.33 (screwdriver_w1), 0.67, 0.32, 0.41 (jack_w1,
+    # largest force out of it. Measured ratios 0.34 (screwdriver_w1), 0.66, 0.32, 0.43 (jack_w1,
     # whose governor costs a little force): under 0.7 each, 1/3 where docs/motion.md says reached.
     assert paper["max_force_time"] < 0.1
     assert smooth["max_force"] < 0.7 * paper["max_force"]
@@ -448,7 +448,7 @@ def test_the_least_force_swing_lowers_jack_w1s_force_and_every_sweep_holds(runs)
 
 
 def test_through_the_rotors_the_motion_commands_stop_the_tumble(runs):
-    # (18) through the quad X tumbles (sweeps > 300 deg per cycle); the smooth start
+    # (18) through the quad X tumbles (sweeps > 300 deg per cycle, measured 308 and 1354); the smooth start
     # (screwdriver_w1) and the least-force swing with the governor (jack_w1) do not.
     for paper, command in (("screwdriver_w1_rotors", "screwdriver_w1_smooth_rotors"),
                            ("jack_w1_rotors", "jack_w1_least_force_rotors")):
