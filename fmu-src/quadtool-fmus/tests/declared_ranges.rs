@@ -79,7 +79,7 @@ fn every_declared_range_is_the_models_own() {
         RotorMixer
     ];
     // m, g, max_angular_rate, max_internal_step | m, g, k, b, alpha, beta | axis, theta_max,
-    // omega_ratio, m, g, alpha, beta | shape, radius | K, B, B_rot | arm_length,
-    // yaw_coefficient, motor_time_constant
-    assert_eq!(counts, [4, 6, 7, 2, 3, 3]);
+    // omega_ratio, m, g, alpha, beta, reference, governor, ramp_time | shape, radius | K, B,
+    // B_rot | arm_length, yaw_coefficient, motor_time_constant
+    assert_eq!(counts, [4, 6, 10, 2, 3, 3]);
 }
