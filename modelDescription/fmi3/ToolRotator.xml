@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ToolRotator"
-  instantiationToken="{51e22b61-0c8c-4a2a-c2bc-48746b7a6253}"
+  instantiationToken="{798c6513-91df-27a0-80f5-c27794b9b2db}"
   description="Tool-rotation laws of Lee &amp; Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)"
   generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
@@ -54,6 +54,9 @@
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
     </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <Float64Type name="1/s" unit="1/s"/>
@@ -66,6 +69,7 @@
     <Float64Type name="m/s2" unit="m/s2"/>
     <Float64Type name="rad, displayed in deg" unit="rad" displayUnit="deg"/>
     <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="s" unit="s"/>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, steps that end early, state save and restore"/>
@@ -111,8 +115,12 @@
       <Dimension start="3"/>
     </Float64>
     <Float64 name="theta" valueReference="17" description="Measured tool angle about the chosen axis, from R" causality="output" variability="continuous" initial="calculated" declaredType="rad, displayed in deg"/>
-    <Float64 name="theta_d" valueReference="18" description="Desired tool angle theta_max sin(omega t) (18)" causality="output" variability="continuous" initial="calculated" declaredType="rad, displayed in deg"/>
+    <Float64 name="theta_d" valueReference="18" description="Desired tool angle: theta_max sin(omega t) (18) for reference 1" causality="output" variability="continuous" initial="calculated" declaredType="rad, displayed in deg"/>
     <Float64 name="omega_n" valueReference="19" description="Natural frequency sqrt(g/|d3|) of the internal pendulum mode" causality="calculatedParameter" variability="fixed" initial="calculated" declaredType="rad/s"/>
+    <Int32 name="reference" valueReference="20" description="Motion command theta_d: 1 = the paper's (18) theta_max sin(omega t); 2 = (18) under a smooth start envelope over ramp_time; 3 = the swing of least lateral contact force with the same theta_max and period (bang-bang in the phase plane of (17)/(20)), under the same envelope (docs/motion.md)" causality="parameter" variability="fixed" min="1" max="3" start="1"/>
+    <Int32 name="governor" valueReference="21" description="1: keep the thrust command lambda &gt;= lambda_min at every evaluation (the jack's commanded acceleration is capped first, then lambda); 0: off (the paper's law)" causality="parameter" variability="fixed" min="0" max="1" start="0"/>
+    <Float64 name="ramp_time" valueReference="22" description="Rise time of the start envelope of references 2 and 3 (theta_d, its rate and acceleration start at 0)" causality="parameter" variability="fixed" declaredType="s" min="0" start="1"/>
+    <Float64 name="lambda_min" valueReference="23" description="Least thrust the governor keeps lambda at or above (governor = 1); must be below m g" causality="parameter" variability="fixed" declaredType="N" start="0.5"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="15" dependencies="11 12" dependenciesKind="dependent dependent"/>
