@@ -307,6 +307,7 @@ impl SampledLoop for RotationLoop {
             torque: exchange.law.torque,
             contact_force: exchange.contact.force,
             contact_torque: exchange.contact.torque,
+            body_force: Vector3::zeros(),
         };
         (
             advance_plant(&self.plant, state, &inputs, time, h),

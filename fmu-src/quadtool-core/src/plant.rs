@@ -73,6 +73,9 @@ pub struct PlantInputs {
     pub contact_force: Vector3<f64>,
     /// `τ_e`, the worksite's torque on the tool, N m, in {O}.
     pub contact_torque: Vector3<f64>,
+    /// The rotors' force off `−D^B` (a tilted-rotor vehicle's lateral force), N, in {B}
+    /// (beyond the paper; 0 for the paper's vehicle).
+    pub body_force: Vector3<f64>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -375,9 +378,13 @@ impl<'a> Dynamics<'a> {
         // R must be a rotation even at stages off the unit sphere.
         let r = UnitQuaternion::new_normalize(point.attitude).to_rotation_matrix();
         let r_t = r.transpose();
-        // (1): m ẍ = −λ R e3 + m g e3 + f_e
-        let acceleration =
-            (u.contact_force - u.thrust * (r * e3)) / p.vehicle.mass + p.vehicle.gravity * e3;
+        // (1): m ẍ = −λ R e3 + m g e3 + f_e, and R F_b for a body force F_b (beyond the
+        // paper), added only when there is one so that the paper's runs stay bit for bit.
+        let mut force = u.contact_force - u.thrust * (r * e3);
+        if u.body_force != Vector3::zeros() {
+            force += r * u.body_force;
+        }
+        let acceleration = force / p.vehicle.mass + p.vehicle.gravity * e3;
         // (4): τ_c = d × Rᵀ f_e + Rᵀ τ_e; f_e and τ_e are held in {O}, so τ_c turns with R.
         let tool_torque =
             p.vehicle.tool_offset.cross(&(r_t * u.contact_force)) + r_t * u.contact_torque;
@@ -436,6 +443,35 @@ mod tests {
             + dq * dq
             + (a.angular_velocity - b.angular_velocity).norm_squared())
         .sqrt()
+    }
+
+    #[test]
+    fn body_force_acts_along_its_direction_in_the_body() {
+        // A tilted vehicle with a body force F_b and no torque: ẍ = (R (−λ e3 + F_b)) / m + g e3,
+        // the free-fall part exact as in free_fall_is_exact_to_round_off.
+        let p = PlantParameters::default();
+        let s = PlantState {
+            attitude: crate::so3::attitude_from_euler_zyx(0.3, -0.2, 0.7),
+            ..PlantState::default()
+        };
+        let u = PlantInputs {
+            thrust: 7.0,
+            body_force: Vector3::new(1.5, -0.5, 0.25),
+            ..PlantInputs::default()
+        };
+        let r = s.rotation();
+        let expected = r * (u.body_force - u.thrust * Vector3::z()) / p.vehicle.mass
+            + p.vehicle.gravity * Vector3::z();
+        let rate = Dynamics::new(&p, &u).state_rate(&s);
+        assert!((rate.velocity - expected).amax() <= 1e-14, "{rate:?}");
+        // No body force: the paper's (1) exactly, as it was computed before F_b existed.
+        let u0 = PlantInputs {
+            body_force: Vector3::zeros(),
+            ..u
+        };
+        let paper = (u0.contact_force - u0.thrust * (r * Vector3::z())) / p.vehicle.mass
+            + p.vehicle.gravity * Vector3::z();
+        assert_eq!(Dynamics::new(&p, &u0).state_rate(&s).velocity, paper);
     }
 
     #[test]

@@ -144,8 +144,11 @@ pub fn derivatives_tangent(
     let (r, dr) = rotation_and_tangent(&q, &dq);
     let (r_t, dr_t) = (r.transpose(), dr.transpose());
     // (1): m v̇ = −λ R e3 + m g e3 + f_e
-    let acceleration =
-        (du.contact_force - du.thrust * (r * e3) - u.thrust * (dr * e3)) / p.vehicle.mass;
+    let mut force = du.contact_force - du.thrust * (r * e3) - u.thrust * (dr * e3);
+    if u.body_force != Vector3::zeros() || du.body_force != Vector3::zeros() {
+        force += dr * u.body_force + r * du.body_force;
+    }
+    let acceleration = force / p.vehicle.mass;
     // (4): τ_c = d × Rᵀ f_e + Rᵀ τ_e
     let tool_torque = p
         .vehicle
@@ -261,6 +264,7 @@ mod tests {
             torque: rng.vector(0.1),
             contact_force: rng.vector(3.0),
             contact_torque: rng.vector(0.1),
+            body_force: rng.vector(2.0),
         }
     }
 
@@ -278,6 +282,7 @@ mod tests {
             torque: u.torque + h * du.torque,
             contact_force: u.contact_force + h * du.contact_force,
             contact_torque: u.contact_torque + h * du.contact_torque,
+            body_force: u.body_force + h * du.body_force,
         }
     }
 

@@ -34,6 +34,7 @@ pub fn driven_motion() -> (PlantState, PlantInputs) {
         torque: Vector3::new(0.05, -0.03, 0.02),
         contact_force: Vector3::new(1.0, -2.0, 0.5),
         contact_torque: Vector3::new(0.02, 0.01, -0.03),
+        body_force: Vector3::zeros(),
     };
     (state, inputs)
 }

@@ -157,6 +157,8 @@ signals! {
     // The controller's commands, the rotor mixer's inputs.
     THRUST_COMMAND = "lambda_d", Shape::Scalar, "Commanded thrust, along -D of {B}", Some("N");
     TORQUE_COMMAND = "tau_d", VECTOR, "Commanded torque, in {B}", Some("N.m");
+    // What tilted rotors push off -D, the rotor mixer's output and the plant's input.
+    BODY_FORCE = "body_force", VECTOR, "Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D", Some("N");
 }
 
 /// The Real variable `name` (its shape left out for a scalar) read from the field at

@@ -14,8 +14,9 @@ use quadtool_core::so3;
 use serde::{Deserialize, Serialize};
 
 use crate::common::{
-    ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, DEGREES, Elements, PLANT_VEHICLE, ROTATION,
-    THRUST, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, TORQUE, VECTOR, calculated, parameter, refusal,
+    ANGULAR_VELOCITY, BODY_FORCE, CONTACT_FORCE, CONTACT_TORQUE, DEGREES, Elements, PLANT_VEHICLE,
+    ROTATION, THRUST, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, TORQUE, VECTOR, calculated, parameter,
+    refusal,
 };
 
 /// The most RK4 sub-steps one `fmi2DoStep` may take (about 4 s of computing).
@@ -227,6 +228,10 @@ impl Model for QuadrotorTool {
                 .output(Dependencies::None),
             );
         crate::plant_exchange::declare_ode_variables(table);
+        // Interface v3, declared last so that the value references of v1 and v2 stay.
+        inputs!(table, Self;
+            BODY_FORCE => inputs.body_force,
+        );
     }
 
     const MODEL_EXCHANGE: Option<ModelExchange<Self>> = Some(crate::plant_exchange::MODEL_EXCHANGE);

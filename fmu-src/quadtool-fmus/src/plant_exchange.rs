@@ -129,6 +129,7 @@ pub fn declare_ode_variables(table: &mut VariableTable<QuadrotorTool>) {
                 All("q"),
                 All("lambda"),
                 SameElement("f_e"),
+                All("body_force"),
             ]))
             .unit("m/s2"),
         )
@@ -196,12 +197,13 @@ pub fn directional_derivative(
             "tau" => du.torque[element] += value,
             "f_e" => du.contact_force[element] += value,
             "tau_e" => du.contact_torque[element] += value,
+            "body_force" => du.body_force[element] += value,
             _ => match state_index(declared, element) {
                 Some(i) => dx[i] += value,
                 None => {
                     return Err(format!(
                         "the known {full} is not one: the knowns are the continuous states \
-                         (x, v, q, w) and the inputs (lambda, tau, f_e, tau_e)"
+                         (x, v, q, w) and the inputs (lambda, tau, f_e, tau_e, body_force)"
                     ));
                 }
             },
