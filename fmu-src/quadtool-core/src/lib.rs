@@ -14,6 +14,7 @@ use std::fmt;
 
 use serde::Serialize;
 
+pub mod bounded_least_squares;
 pub mod closed_loop;
 pub mod plant;
 pub mod plant_ode;

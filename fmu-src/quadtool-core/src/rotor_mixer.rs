@@ -1,5 +1,13 @@
-//! The rotor mixer (beyond the paper): what four real rotors in an X layout can deliver of a
-//! commanded thrust `λ_d` and torque `τ_d`, and the first-order lag of their motors.
+//! The rotor mixer (beyond the paper): what real rotors can deliver of a commanded thrust
+//! `λ_d` and torque `τ_d`, and the first-order lag of their motors.
+//!
+//! Any multirotor of up to [`MAX_ROTORS`] rotors (Interface v3): rotor `i` sits at `p_i` in
+//! {B}, pushes with `f_i ∈ [f_min, f_max]` along its unit axis `a_i` and drags the body with
+//! `−s_i c_τ f_i a_i` (spin `s_i = ±1`). The wrench `v = (λ, τ1, τ2, τ3, F1, F2) = B f`, with
+//! `λ = −F3` and `τ = Σ (p_i × a_i − s_i c_τ a_i) f_i`, `F = Σ f_i a_i`; see [`Layout`] for the
+//! built-in geometries and [`Allocator`] for the two allocations.
+//!
+//! The quad X (layout 1, Interface v2):
 //!
 //! Rotor `i` sits at `l (cos ψ_i, sin ψ_i, 0)` in {B} (N-E-D), `ψ_i` = 45°, 135°, 225°, 315°,
 //! pushes with `f_i` along −D and drags the body about D with `s_i c_τ f_i`,
@@ -18,11 +26,58 @@
 use std::f64::consts::FRAC_1_SQRT_2;
 use std::fmt;
 
-use nalgebra::{Matrix4, Vector3, Vector4};
+use nalgebra::{DMatrix, DVector, Matrix4, SMatrix, SVector, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 use crate::ParameterError;
+use crate::bounded_least_squares;
 use crate::validate;
+
+/// The most rotors a layout may have.
+pub const MAX_ROTORS: usize = 8;
+/// One value per rotor; 0 past the layout's rotor count.
+pub type Rotors = SVector<f64, MAX_ROTORS>;
+/// One row per rotor: its position or axis in {B}.
+pub type RotorVectors = SMatrix<f64, MAX_ROTORS, 3>;
+/// `v = (λ, τ1, τ2, τ3, F1, F2)`: thrust along −D, torque, and the force along N and E, in {B}.
+pub type Wrench = SVector<f64, 6>;
+/// `B`: the wrench of each rotor per unit thrust, one column per rotor (0 past the count).
+pub type Effectiveness = SMatrix<f64, 6, MAX_ROTORS>;
+
+/// `ε` of the allocation's regularisation `ε ‖f − f₀‖²` (in the units of the weighted
+/// wrench squared per N²): small enough that inside the limits `B f` equals the command to
+/// `ε / σ²` of it (σ the smallest nonzero singular value of `W B`, about 0.03 for the yaw
+/// row at the default weights: 1e-12 relative), large enough to pick one `f` where the
+/// rotors are redundant (the hexa X).
+pub const REGULARIZATION: f64 = 1e-15;
+
+/// A command `B f − v_d` that differs by more than this (N, N m) counts as given up.
+pub const GIVE_UP_TOLERANCE: f64 = 1e-9;
+
+validate::coded_enum! {
+    /// The rotor geometry.
+    pub enum Layout for "layout" {
+        /// 1: four rotors in an X, `ψ_i = 45° + 90° (i − 1)`, all pushing along −D (v2).
+        QuadX = 1, "quad X";
+        /// 2: six rotors, `ψ_i = 30° + 60° (i − 1)`, all pushing along −D, spins alternating.
+        HexaX = 2, "hexa X";
+        /// 3: the hexa X with each axis tilted about its own arm by `±tilt`, alternating
+        /// (fully actuated for tilt ≠ 0: Rajappa et al. 2015, Ryll et al. 2019).
+        TiltedHexa = 3, "tilted hexa";
+        /// 4: `rotor_count` rotors at `rotor_position`, along `rotor_axis`, with `rotor_spin`.
+        Custom = 4, "custom";
+    }
+}
+
+validate::coded_enum! {
+    /// How the command is shared among the rotors.
+    pub enum Allocator for "allocation" {
+        /// 1: the closed-form inverse with v2's give-up order (quad X only).
+        GiveUpOrder = 1, "sequential give-up (quad X)";
+        /// 2: bounded weighted least squares, solved by an active-set method.
+        WeightedLeastSquares = 2, "bounded weighted least squares";
+    }
+}
 
 /// The signs of `M`: row 0 thrust, rows 1-3 the torques about N, E, D.
 const SIGNS: [[f64; 4]; 4] = [
@@ -44,17 +99,82 @@ pub struct MixerParameters {
     pub f_max: f64,
     /// `T_m`, s: motor time constant (0: the rotors follow at once).
     pub motor_time_constant: f64,
+    /// Code of the [`Layout`].
+    pub layout: i32,
+    /// Code of the [`Allocator`].
+    pub allocation: i32,
+    /// The tilt of the tilted hexa's axes about their arms, rad.
+    pub tilt: f64,
+    /// The custom layout's rotor count (1..=8), positions (m), axes and spins (±1).
+    pub rotor_count: i32,
+    pub rotor_position: RotorVectors,
+    pub rotor_axis: RotorVectors,
+    pub rotor_spin: Rotors,
+    /// `W`'s diagonal: thrust, roll and pitch torque, yaw torque, lateral force.
+    pub weight_thrust: f64,
+    pub weight_roll_pitch: f64,
+    pub weight_yaw: f64,
+    pub weight_lateral: f64,
+    /// The spin-down time constant, s, for a rotor whose command is below its thrust;
+    /// negative: the same as `motor_time_constant`.
+    pub motor_time_constant_down: f64,
 }
 
 impl Default for MixerParameters {
     fn default() -> Self {
+        // The custom layout starts as the quad X.
+        let mut rotor_position = RotorVectors::zeros();
+        let mut rotor_axis = RotorVectors::zeros();
+        let mut rotor_spin = Rotors::zeros();
+        for i in 0..4 {
+            let psi = (45.0 + 90.0 * i as f64).to_radians();
+            rotor_position[(i, 0)] = 0.2 * psi.cos();
+            rotor_position[(i, 1)] = 0.2 * psi.sin();
+            rotor_axis[(i, 2)] = -1.0;
+            rotor_spin[i] = if i % 2 == 0 { 1.0 } else { -1.0 };
+        }
         Self {
             arm_length: 0.2,
             yaw_coefficient: 0.016,
             f_min: 0.0,
             f_max: 6.0,
             motor_time_constant: 0.02,
+            layout: 1,
+            allocation: 1,
+            tilt: 0.0,
+            rotor_count: 4,
+            rotor_position,
+            rotor_axis,
+            rotor_spin,
+            weight_thrust: 100.0,
+            weight_roll_pitch: 1000.0,
+            weight_yaw: 1.0,
+            weight_lateral: 100.0,
+            motor_time_constant_down: -1.0,
         }
+    }
+}
+
+/// One rotor: position `p` (m) and unit axis `a` in {B}, spin `s = ±1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rotor {
+    pub position: Vector3<f64>,
+    pub axis: Vector3<f64>,
+    pub spin: f64,
+}
+
+/// A validated geometry: its rotors and `B`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Geometry {
+    pub layout: Layout,
+    pub allocator: Allocator,
+    pub rotors: Vec<Rotor>,
+    pub effectiveness: Effectiveness,
+}
+
+impl Geometry {
+    pub fn count(&self) -> usize {
+        self.rotors.len()
     }
 }
 
@@ -102,6 +222,20 @@ impl MixerParameters {
             self.motor_time_constant,
             "the motor time constant in s; 0 = the rotors follow at once",
         )?;
+        validate::finite(
+            "motor_time_constant_down",
+            self.motor_time_constant_down,
+            "the spin-down time constant in s; negative = motor_time_constant",
+        )?;
+        for (name, value) in [
+            ("weight_thrust", self.weight_thrust),
+            ("weight_roll_pitch", self.weight_roll_pitch),
+            ("weight_yaw", self.weight_yaw),
+            ("weight_lateral", self.weight_lateral),
+        ] {
+            validate::positive(name, value, "a priority weight of the allocation")?;
+        }
+        self.geometry()?;
         Ok(if self.f_min < 0.0 {
             vec![MixerWarning::ReversibleRotors { f_min: self.f_min }]
         } else {
@@ -196,6 +330,333 @@ impl MixerParameters {
         }
         let decay = (-h / self.motor_time_constant).exp();
         commanded + (f - commanded) * decay
+    }
+
+    /// The spin-down time constant in effect.
+    pub fn spin_down_time_constant(&self) -> f64 {
+        if self.motor_time_constant_down < 0.0 {
+            self.motor_time_constant
+        } else {
+            self.motor_time_constant_down
+        }
+    }
+
+    /// Whether the rotors follow their command at once (no lag up or down).
+    pub fn instantaneous(&self) -> bool {
+        self.motor_time_constant == 0.0 && self.spin_down_time_constant() == 0.0
+    }
+
+    /// The lag of every rotor over `h`, exact for a held command: each rotor follows
+    /// [`lag`](Self::lag)'s exponential with `T_m` when it spins up and with the spin-down
+    /// constant when its command is below its thrust. Both equal (the default), it is `lag`
+    /// rotor by rotor, bit for bit.
+    pub fn lag_rotors(&self, f: &Rotors, commanded: &Rotors, h: f64) -> Rotors {
+        let decay = |time_constant: f64| {
+            if time_constant == 0.0 {
+                0.0
+            } else {
+                (-h / time_constant).exp()
+            }
+        };
+        let (up, down) = (
+            decay(self.motor_time_constant),
+            decay(self.spin_down_time_constant()),
+        );
+        Rotors::from_fn(|i, _| {
+            let time_constant = if commanded[i] < f[i] {
+                self.spin_down_time_constant()
+            } else {
+                self.motor_time_constant
+            };
+            if time_constant == 0.0 {
+                commanded[i]
+            } else {
+                let d = if commanded[i] < f[i] { down } else { up };
+                commanded[i] + (f[i] - commanded[i]) * d
+            }
+        })
+    }
+
+    /// The rotors of the layout, unvalidated.
+    fn rotors(&self, layout: Layout) -> Result<Vec<Rotor>, ParameterError> {
+        let ring = |count: usize, first: f64, tilt: f64| -> Vec<Rotor> {
+            (0..count)
+                .map(|i| {
+                    let psi = (first + 360.0 / count as f64 * i as f64).to_radians();
+                    let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+                    // −e3 turned about the arm (cos ψ, sin ψ, 0) by sign·tilt (Rodrigues).
+                    let alpha = sign * tilt;
+                    Rotor {
+                        position: Vector3::new(psi.cos(), psi.sin(), 0.0) * self.arm_length,
+                        axis: Vector3::new(
+                            -psi.sin() * alpha.sin(),
+                            psi.cos() * alpha.sin(),
+                            -alpha.cos(),
+                        ),
+                        spin: sign,
+                    }
+                })
+                .collect()
+        };
+        Ok(match layout {
+            Layout::QuadX => ring(4, 45.0, 0.0),
+            Layout::HexaX => ring(6, 30.0, 0.0),
+            Layout::TiltedHexa => ring(6, 30.0, self.tilt),
+            Layout::Custom => {
+                let count = self.rotor_count;
+                if !(1..=MAX_ROTORS as i32).contains(&count) {
+                    return Err(validate::refuse(
+                        "rotor_count",
+                        format!(
+                            "rotor_count = {count} is out of range: a custom layout has 1 to {MAX_ROTORS} rotors"
+                        ),
+                    ));
+                }
+                let mut rotors = Vec::new();
+                for i in 0..count as usize {
+                    let position = Vector3::new(
+                        self.rotor_position[(i, 0)],
+                        self.rotor_position[(i, 1)],
+                        self.rotor_position[(i, 2)],
+                    );
+                    let axis = Vector3::new(
+                        self.rotor_axis[(i, 0)],
+                        self.rotor_axis[(i, 1)],
+                        self.rotor_axis[(i, 2)],
+                    );
+                    if !position.iter().all(|x| x.is_finite()) {
+                        return Err(validate::refuse(
+                            "rotor_position",
+                            format!(
+                                "rotor_position of rotor {} = {position:?} is not finite (m, in {{B}})",
+                                i + 1
+                            ),
+                        ));
+                    }
+                    let norm = axis.norm();
+                    if !norm.is_finite() || norm == 0.0 {
+                        return Err(validate::refuse(
+                            "rotor_axis",
+                            format!(
+                                "rotor_axis of rotor {} = ({}, {}, {}) has no direction: give each rotor's thrust                                  axis in {{B}} as a nonzero vector (it is normalised)",
+                                i + 1,
+                                axis[0],
+                                axis[1],
+                                axis[2]
+                            ),
+                        ));
+                    }
+                    let spin = self.rotor_spin[i];
+                    if spin != 1.0 && spin != -1.0 {
+                        return Err(validate::refuse(
+                            "rotor_spin",
+                            format!(
+                                "rotor_spin of rotor {} = {spin}: each rotor's spin is +1 or -1",
+                                i + 1
+                            ),
+                        ));
+                    }
+                    rotors.push(Rotor {
+                        position,
+                        axis: axis / norm,
+                        spin,
+                    });
+                }
+                rotors
+            }
+        })
+    }
+
+    /// The validated geometry and `B`. Refused: an unknown layout or allocation code, a tilt
+    /// outside (−90°, 90°), a bad custom rotor, allocation 1 on any layout but the quad X,
+    /// and a layout whose rotors cannot produce thrust and roll and pitch torque.
+    pub fn geometry(&self) -> Result<Geometry, ParameterError> {
+        let layout = Layout::try_from(self.layout)?;
+        let allocator = Allocator::try_from(self.allocation)?;
+        if !(self.tilt.is_finite() && self.tilt.abs() < std::f64::consts::FRAC_PI_2) {
+            return Err(validate::refuse(
+                "tilt",
+                format!(
+                    "tilt = {} rad must be finite and within (-pi/2, pi/2)",
+                    self.tilt
+                ),
+            ));
+        }
+        if allocator == Allocator::GiveUpOrder && layout != Layout::QuadX {
+            return Err(validate::refuse(
+                "allocation",
+                format!(
+                    "allocation = 1 (the quad X's closed-form give-up order) does not apply to layout = {};                      use allocation = 2 (bounded weighted least squares)",
+                    self.layout
+                ),
+            ));
+        }
+        let rotors = self.rotors(layout)?;
+        let mut effectiveness = Effectiveness::zeros();
+        if layout == Layout::QuadX {
+            // v2's M, bit for bit; no lateral force.
+            effectiveness
+                .fixed_view_mut::<4, 4>(0, 0)
+                .copy_from(&self.mixer());
+        } else {
+            for (i, rotor) in rotors.iter().enumerate() {
+                let torque = rotor.position.cross(&rotor.axis)
+                    - rotor.axis * (rotor.spin * self.yaw_coefficient);
+                let column = Wrench::new(
+                    -rotor.axis[2],
+                    torque[0],
+                    torque[1],
+                    torque[2],
+                    rotor.axis[0],
+                    rotor.axis[1],
+                );
+                effectiveness.set_column(i, &column);
+            }
+        }
+        let n = rotors.len();
+        let upward: f64 = (0..n).map(|i| effectiveness[(0, i)]).sum();
+        let thrust_roll_pitch = DMatrix::from_fn(3, n, |row, i| effectiveness[(row, i)]);
+        let singular = thrust_roll_pitch.singular_values();
+        let largest = singular.max();
+        let rank = singular.iter().filter(|&&s| s > 1e-9 * largest).count();
+        if upward <= 0.0 || rank < 3 {
+            let parameter = if layout == Layout::Custom {
+                "rotor_axis"
+            } else {
+                "layout"
+            };
+            return Err(validate::refuse(
+                parameter,
+                format!(
+                    "the {n} rotors of layout = {} cannot produce thrust and roll and pitch torque independently                      (the thrust, roll and pitch rows of B have rank {rank} of 3, summed upward thrust per N                      {upward:.3}): place the rotors around the centre of mass with axes that push along -D",
+                    self.layout
+                ),
+            ));
+        }
+        Ok(Geometry {
+            layout,
+            allocator,
+            rotors,
+            effectiveness,
+        })
+    }
+
+    /// The wrench `B f` the rotor thrusts `f` deliver. For the quad X the thrust and torque
+    /// are v2's `M f`, bit for bit.
+    pub fn wrench(&self, geometry: &Geometry, f: &Rotors) -> Wrench {
+        if geometry.layout == Layout::QuadX {
+            let (lambda, tau) = self.delivered(&f.fixed_rows::<4>(0).into_owned());
+            Wrench::new(lambda, tau[0], tau[1], tau[2], 0.0, 0.0)
+        } else {
+            geometry.effectiveness * f
+        }
+    }
+
+    /// `W`'s diagonal.
+    pub fn weights(&self) -> Wrench {
+        Wrench::new(
+            self.weight_thrust,
+            self.weight_roll_pitch,
+            self.weight_roll_pitch,
+            self.weight_yaw,
+            self.weight_lateral,
+            self.weight_lateral,
+        )
+    }
+
+    /// The rotor thrusts for `(λ_d, τ_d)` by the geometry's allocator, with what they
+    /// deliver before the lag.
+    pub fn command(&self, geometry: &Geometry, thrust: f64, torque: &Vector3<f64>) -> RotorCommand {
+        match geometry.allocator {
+            Allocator::GiveUpOrder => {
+                let allocation = self.allocate(thrust, torque);
+                let mut rotor_thrust = Rotors::zeros();
+                rotor_thrust
+                    .fixed_rows_mut::<4>(0)
+                    .copy_from(&allocation.rotor_thrust);
+                RotorCommand {
+                    rotor_thrust,
+                    thrust: allocation.thrust_kept,
+                    torque: allocation.torque_kept,
+                    body_force: Vector3::zeros(),
+                    give_up: allocation.give_up.stage(),
+                    iterations: 0,
+                }
+            }
+            Allocator::WeightedLeastSquares => {
+                let solution = self.least_squares(geometry, thrust, torque);
+                let n = geometry.count();
+                let rotor_thrust = Rotors::from_fn(|i, _| if i < n { solution.x[i] } else { 0.0 });
+                let v = self.wrench(geometry, &rotor_thrust);
+                let commanded = Wrench::new(thrust, torque[0], torque[1], torque[2], 0.0, 0.0);
+                let given_up = (v - commanded).amax() > GIVE_UP_TOLERANCE;
+                RotorCommand {
+                    rotor_thrust,
+                    thrust: v[0],
+                    torque: Vector3::new(v[1], v[2], v[3]),
+                    body_force: Vector3::new(v[4], v[5], 0.0),
+                    give_up: if given_up { GIVE_UP_LEAST_SQUARES } else { 0 },
+                    iterations: solution.iterations,
+                }
+            }
+        }
+    }
+
+    /// The hover share `f₀`: the commanded thrust split equally, in the limits.
+    pub fn hover_share(&self, geometry: &Geometry, thrust: f64) -> f64 {
+        let upward: f64 = (0..geometry.count())
+            .map(|i| geometry.effectiveness[(0, i)])
+            .sum();
+        (thrust / upward).clamp(self.f_min, self.f_max)
+    }
+
+    /// Allocation 2: the minimiser of `‖W (B f − v_d)‖² + ε ‖f − f₀‖²` over
+    /// `f_min ≤ f ≤ f_max`, `v_d = (λ_d, τ_d, 0, 0)`, by [`bounded_least_squares::solve`].
+    pub fn least_squares(
+        &self,
+        geometry: &Geometry,
+        thrust: f64,
+        torque: &Vector3<f64>,
+    ) -> bounded_least_squares::Solution {
+        let n = geometry.count();
+        let w = self.weights();
+        let a = DMatrix::from_fn(6, n, |row, i| w[row] * geometry.effectiveness[(row, i)]);
+        let commanded = [thrust, torque[0], torque[1], torque[2], 0.0, 0.0];
+        let b = DVector::from_fn(6, |row, _| w[row] * commanded[row]);
+        let share = self.hover_share(geometry, thrust);
+        bounded_least_squares::solve(
+            &a,
+            &b,
+            REGULARIZATION,
+            &DVector::from_element(n, share),
+            &DVector::from_element(n, self.f_min),
+            &DVector::from_element(n, self.f_max),
+        )
+    }
+}
+
+/// `give_up` of allocation 2 when it gave part of the command up (which part: `unallocated`).
+pub const GIVE_UP_LEAST_SQUARES: i32 = 4;
+
+/// The rotor thrusts commanded for one `(λ_d, τ_d)` and what they deliver.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RotorCommand {
+    /// `f_c`, N, each in `[f_min, f_max]`; 0 past the rotor count.
+    pub rotor_thrust: Rotors,
+    /// The delivered thrust (N), torque and body force (N m, N; in {B}).
+    pub thrust: f64,
+    pub torque: Vector3<f64>,
+    pub body_force: Vector3<f64>,
+    /// Allocation 1: the stage of the give-up order (0 to 3); allocation 2: 0 nothing given
+    /// up, [`GIVE_UP_LEAST_SQUARES`] some.
+    pub give_up: i32,
+    /// Steps of the active-set method (allocation 2).
+    pub iterations: usize,
+}
+
+impl RotorCommand {
+    pub fn saturated(&self) -> bool {
+        self.give_up != 0
     }
 }
 
