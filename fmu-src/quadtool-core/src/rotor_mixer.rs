@@ -1026,4 +1026,198 @@ mod tests {
             Ok(vec![MixerWarning::ReversibleRotors { f_min: -1e3 }])
         );
     }
+
+    fn layout(layout: i32, tilt: f64) -> MixerParameters {
+        MixerParameters {
+            layout,
+            allocation: 2,
+            tilt,
+            ..MixerParameters::default()
+        }
+    }
+
+    #[test]
+    fn each_layout_is_its_geometry_by_hand() {
+        // Rotor i at ψ_i, spin s_i = ±1, axis tilted about the arm by α_i = s_i·tilt:
+        // a = (−sin ψ sin α, cos ψ sin α, −cos α), so λ = cos α and
+        // τ = p × a − s c a = (−l sin ψ cos α + s c sin ψ sin α, l cos ψ cos α − s c cos ψ sin α,
+        //                      l sin α + s c cos α), F = (a1, a2).
+        for (code, count, first, tilt) in [
+            (2, 6, 30.0_f64, 0.0_f64),
+            (3, 6, 30.0, 25_f64.to_radians()),
+            (3, 6, 30.0, -0.4),
+            (1, 4, 45.0, 0.0),
+        ] {
+            let p = layout(code, tilt);
+            let g = p.geometry().expect("valid");
+            assert_eq!(g.count(), count);
+            let (l, c) = (p.arm_length, p.yaw_coefficient);
+            for i in 0..count {
+                let psi = (first + 360.0 / count as f64 * i as f64).to_radians();
+                let s = if i % 2 == 0 { 1.0 } else { -1.0 };
+                let alpha = s * tilt;
+                let expected = [
+                    alpha.cos(),
+                    -l * psi.sin() * alpha.cos() + s * c * psi.sin() * alpha.sin(),
+                    l * psi.cos() * alpha.cos() - s * c * psi.cos() * alpha.sin(),
+                    l * alpha.sin() + s * c * alpha.cos(),
+                    -psi.sin() * alpha.sin(),
+                    psi.cos() * alpha.sin(),
+                ];
+                for (row, e) in expected.iter().enumerate() {
+                    let b = g.effectiveness[(row, i)];
+                    assert!(
+                        (b - e).abs() <= 1e-15,
+                        "layout {code} B[{row},{i}] = {b}, by hand {e}"
+                    );
+                }
+            }
+            for i in count..MAX_ROTORS {
+                assert_eq!(g.effectiveness.column(i).amax(), 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn quad_x_keeps_v2_bit_for_bit() {
+        // The default is layout 1 with allocation 1: v2's M and give-up order, and its lag.
+        let p = MixerParameters::default();
+        let g = p.geometry().expect("valid");
+        let mut rng = Rng::new(5);
+        for _ in 0..200 {
+            let thrust = rng.uniform(-5.0, 30.0);
+            let torque = rng.vector(1.0);
+            let v2 = p.allocate(thrust, &torque);
+            let v3 = p.command(&g, thrust, &torque);
+            assert_eq!(
+                v3.rotor_thrust.fixed_rows::<4>(0).into_owned(),
+                v2.rotor_thrust
+            );
+            assert_eq!((v3.thrust, v3.torque), (v2.thrust_kept, v2.torque_kept));
+            assert_eq!(v3.give_up, v2.give_up.stage());
+            let f = Rotors::from_fn(|i, _| if i < 4 { rng.uniform(0.0, 6.0) } else { 0.0 });
+            let lagged = p.lag_rotors(&f, &v3.rotor_thrust, 1e-3);
+            let v2_lagged = p.lag(&f.fixed_rows::<4>(0).into_owned(), &v2.rotor_thrust, 1e-3);
+            assert_eq!(lagged.fixed_rows::<4>(0).into_owned(), v2_lagged);
+            let (lambda, tau) = p.delivered(&v2_lagged);
+            let w = p.wrench(&g, &lagged);
+            assert_eq!((w[0], Vector3::new(w[1], w[2], w[3])), (lambda, tau));
+        }
+    }
+
+    #[test]
+    fn spin_down_has_its_own_time_constant() {
+        let p = MixerParameters {
+            motor_time_constant: 0.02,
+            motor_time_constant_down: 0.05,
+            ..MixerParameters::default()
+        };
+        let f = Rotors::from_fn(|i, _| if i < 4 { 3.0 } else { 0.0 });
+        let commanded =
+            Rotors::from_fn(|i, _| [5.0, 1.0, 3.0, 0.0][i.min(3)] * f64::from(u8::from(i < 4)));
+        let h = 0.01;
+        let lagged = p.lag_rotors(&f, &commanded, h);
+        assert_eq!(lagged[0], 5.0 + (3.0 - 5.0) * (-h / 0.02_f64).exp());
+        assert_eq!(lagged[1], 1.0 + (3.0 - 1.0) * (-h / 0.05_f64).exp());
+        assert_eq!(lagged[2], 3.0);
+        assert_eq!(lagged[3], 0.0 + (3.0 - 0.0) * (-h / 0.05_f64).exp());
+    }
+
+    #[test]
+    fn inside_the_limits_least_squares_delivers_the_command() {
+        let mut rng = Rng::new(21);
+        for (code, tilt) in [(1, 0.0), (2, 0.0), (3, 0.35)] {
+            let p = layout(code, tilt);
+            let g = p.geometry().expect("valid");
+            let (mut checked, mut worst) = (0, 0.0_f64);
+            for _ in 0..500 {
+                let thrust = rng.uniform(5.0, 20.0);
+                let torque = Vector3::new(
+                    rng.uniform(-0.3, 0.3),
+                    rng.uniform(-0.3, 0.3),
+                    rng.uniform(-0.05, 0.05),
+                );
+                let c = p.command(&g, thrust, &torque);
+                let interior = c
+                    .rotor_thrust
+                    .iter()
+                    .take(g.count())
+                    .all(|&f| f > p.f_min && f < p.f_max);
+                if !interior {
+                    continue;
+                }
+                checked += 1;
+                let v = p.wrench(&g, &c.rotor_thrust);
+                let error =
+                    (v - Wrench::new(thrust, torque[0], torque[1], torque[2], 0.0, 0.0)).amax();
+                assert!(error <= 1e-12, "layout {code}: |B f - v_d| = {error:e}");
+                worst = worst.max(error);
+                assert!(!c.saturated());
+            }
+            println!("layout {code}: {checked} interior commands, largest |B f - v_d| {worst:e}");
+            assert!(checked > 100);
+        }
+    }
+
+    #[test]
+    fn bad_geometry_is_refused_by_name() {
+        let custom = |edit: fn(&mut MixerParameters)| {
+            let mut p = MixerParameters {
+                layout: 4,
+                allocation: 2,
+                ..MixerParameters::default()
+            };
+            edit(&mut p);
+            p.validate().expect_err("refused")
+        };
+        assert_eq!(custom(|p| p.rotor_count = 0).parameter, "rotor_count");
+        assert_eq!(custom(|p| p.rotor_count = 9).parameter, "rotor_count");
+        let zero_axis = custom(|p| p.rotor_axis.row_mut(2).fill(0.0));
+        assert_eq!(zero_axis.parameter, "rotor_axis");
+        assert!(
+            zero_axis.message.contains("rotor 3"),
+            "{}",
+            zero_axis.message
+        );
+        assert_eq!(custom(|p| p.rotor_spin[1] = 0.5).parameter, "rotor_spin");
+        // Two rotors on one line through the centre of mass: no pitch torque.
+        let coaxial = custom(|p| p.rotor_count = 2);
+        assert_eq!(coaxial.parameter, "rotor_axis");
+        assert!(
+            coaxial.message.contains("rank 2 of 3"),
+            "{}",
+            coaxial.message
+        );
+        // Every rotor on the centre of mass: thrust only.
+        let central = custom(|p| p.rotor_position.fill(0.0));
+        assert!(
+            central.message.contains("rank 1 of 3"),
+            "{}",
+            central.message
+        );
+        // Axes along +D only: no thrust upwards.
+        let upside_down = custom(|p| p.rotor_axis.column_mut(2).fill(1.0));
+        assert!(
+            upside_down.message.contains("upward"),
+            "{}",
+            upside_down.message
+        );
+        let p = MixerParameters {
+            layout: 2,
+            ..MixerParameters::default()
+        };
+        assert_eq!(
+            p.validate().expect_err("alloc 1 on a hexa").parameter,
+            "allocation"
+        );
+        assert_eq!(
+            layout(5, 0.0).validate().expect_err("code").parameter,
+            "layout"
+        );
+        assert_eq!(
+            layout(3, 2.0).validate().expect_err("tilt").parameter,
+            "tilt"
+        );
+        assert!(layout(3, 0.5).validate().is_ok());
+    }
 }
