@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorTool"
-  guid="{ca62859c-47e7-65ed-eb23-6220394a8952}"
+  guid="{3a1af8ee-3a11-26ae-0489-51d7430b93a9}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -376,6 +376,18 @@
     <ScalarVariable name="escape_indicator" valueReference="74" description="Event indicator of the escape (Prop. 2), max_angular_rate - |w|: where it reaches 0 the simulation ends" causality="local" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
+    <!-- 76 -->
+    <ScalarVariable name="body_force[1]" valueReference="75" description="Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 77 -->
+    <ScalarVariable name="body_force[2]" valueReference="76" description="Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 78 -->
+    <ScalarVariable name="body_force[3]" valueReference="77" description="Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -412,9 +424,9 @@
       <Unknown index="62" dependencies="33" dependenciesKind="dependent"/>
       <Unknown index="63" dependencies="34" dependenciesKind="dependent"/>
       <Unknown index="64" dependencies="35" dependenciesKind="dependent"/>
-      <Unknown index="65" dependencies="20 24 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="66" dependencies="20 25 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="67" dependencies="20 26 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="65" dependencies="20 24 58 59 60 61 76 77 78" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="66" dependencies="20 25 58 59 60 61 76 77 78" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="67" dependencies="20 26 58 59 60 61 76 77 78" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="68" dependencies="36 37 38 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="69" dependencies="36 37 38 58 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="70" dependencies="36 37 38 58 59 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>

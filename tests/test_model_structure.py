@@ -40,6 +40,10 @@ PARAMETER_SETS = {
         {"motor_time_constant": 0.0, "f_min": -12.33, "f_max": 12.99},
         {"motor_time_constant": 0.0, "f_min": -2.0, "f_max": 2.0},
         {"motor_time_constant": 0.0, "f_min": -1.0, "f_max": 1.0},
+        # Allocation 2 (Interface v3), saturated: every channel trades against every other;
+        # on the tilted hexa the lateral force (body_force) too.
+        {"motor_time_constant": 0.0, "allocation": 2},
+        {"motor_time_constant": 0.0, "allocation": 2, "layout": 3, "tilt": 0.4},
     ],
 }
 

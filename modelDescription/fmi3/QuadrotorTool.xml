@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="QuadrotorTool"
-  instantiationToken="{2637d0e8-ad1e-349f-41ca-19d92e86faf8}"
+  instantiationToken="{80d285bc-09ba-e940-0370-356aee643c43}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -145,6 +145,9 @@
       <Dimension start="3"/>
     </Float64>
     <Float64 name="escape_indicator" valueReference="29" description="Event indicator of the escape (Prop. 2), max_angular_rate - |w|: where it reaches 0 the simulation ends" causality="local" variability="continuous" unit="rad/s"/>
+    <Float64 name="body_force" valueReference="30" description="Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D" causality="input" variability="continuous" unit="N" start="0 0 0">
+      <Dimension start="3"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="14" dependencies="14" dependenciesKind="dependent"/>
@@ -158,7 +161,7 @@
     <Output valueReference="22" dependencies="24" dependenciesKind="dependent"/>
     <Output valueReference="23" dependencies=""/>
     <ContinuousStateDerivative valueReference="25" dependencies="15" dependenciesKind="dependent"/>
-    <ContinuousStateDerivative valueReference="26" dependencies="10 12 24" dependenciesKind="dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="26" dependencies="10 12 24 30" dependenciesKind="dependent dependent dependent dependent"/>
     <ContinuousStateDerivative valueReference="27" dependencies="16 24" dependenciesKind="dependent dependent"/>
     <ContinuousStateDerivative valueReference="28" dependencies="11 12 13 16 24" dependenciesKind="dependent dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="17"/>

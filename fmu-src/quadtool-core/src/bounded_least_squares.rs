@@ -8,7 +8,7 @@
 //! With `ε > 0` the problem is strictly convex, so its minimiser is unique. The method keeps
 //! a working set of variables held at a bound and a feasible iterate `x`:
 //! 1. Solve the problem with the working set held and the other (free) variables
-//!    unbounded: `y` (from the SVD of the free columns, stable for any `ε`).
+//!    unbounded: `y` (a QR least-squares solve, backward stable for any `ε`).
 //! 2. If `y` is inside the bounds, move to it. The gradient `g = Aᵀ(A x − b) + ε (x − x₀)`
 //!    gives each held variable's multiplier (`g_i` at a lower bound, `−g_i` at an upper
 //!    one). If none is negative (below a round-off tolerance) `x` is the minimiser; else the
@@ -69,10 +69,13 @@ pub fn solve(
             }
         })
         .collect();
-    // Round-off scale of the gradient: multipliers smaller than this are taken as zero.
-    let scale = a.abs().max() * (a.abs().max() * x.abs().max().max(1.0) * n as f64 + b.abs().max())
-        + epsilon * (x.abs().max() + x0.abs().max());
-    let tolerance = 1e3 * f64::EPSILON * scale;
+    // The round-off bound of each gradient element, |A|ᵀ (|A| |x| + |b|) ε_mach (with x at
+    // its largest, the bounds), times a margin: a multiplier above −tolerance_i is taken as 0.
+    let reach = DVector::from_fn(n, |i, _| lo[i].abs().max(hi[i].abs()).max(x0[i].abs()));
+    let a_abs = a.abs();
+    let tolerance = (a_abs.transpose() * (&a_abs * &reach + b.abs())
+        + reach.map(|r| 2.0 * epsilon * r))
+        * (64.0 * f64::EPSILON);
     for iteration in 1..=MAX_ITERATIONS {
         let y = free_optimum(a, b, epsilon, x0, &x, &bounds);
         // The first free variable that the move from x to y takes out of its bounds.
@@ -110,7 +113,7 @@ pub fn solve(
                 Bound::Lower => gradient[i],
                 Bound::Upper => -gradient[i],
             };
-            if multiplier < -tolerance && freed.is_none_or(|(best, _)| multiplier < best) {
+            if multiplier < -tolerance[i] && freed.is_none_or(|(best, _)| multiplier < best) {
                 freed = Some((multiplier, i));
             }
         }
@@ -136,8 +139,8 @@ pub fn solve(
 
 /// `x` with its free variables replaced by the minimiser over them alone, the held ones
 /// fixed: with `F` the free columns, `d = b − A x_held − A_F x₀_F`, the free part is
-/// `x₀_F + V diag(σ/(σ² + ε)) Uᵀ d` from the SVD `A_F = U Σ Vᵀ` (no normal equations, so the
-/// conditioning is that of `A_F`, not its square).
+/// `x₀_F + z`, `z` the least-squares solution of `[A_F; √ε I] z = [d; 0]` (QR, no normal
+/// equations).
 fn free_optimum(
     a: &DMatrix<f64>,
     b: &DVector<f64>,
@@ -159,18 +162,27 @@ fn free_optimum(
         start[i] = x0[i];
     }
     let d = b - a * &start;
-    let svd = a_free.svd(true, true);
-    let (u, v_t) = (svd.u.expect("U requested"), svd.v_t.expect("Vᵀ requested"));
-    let projected = u.transpose() * d;
-    let scaled = DVector::from_fn(svd.singular_values.len(), |k, _| {
-        let sigma = svd.singular_values[k];
-        if sigma == 0.0 {
-            0.0
+    // The step z minimises ‖A_F z − d‖² + ε ‖z‖²: the least-squares problem of the stacked
+    // [A_F; √ε I] z = [d; 0], full column rank, solved by a Householder QR (backward stable:
+    // the residual of every channel is exact to round-off, whatever the conditioning).
+    let (m, k) = (a_free.nrows(), a_free.ncols());
+    let root = epsilon.sqrt();
+    let stacked = DMatrix::from_fn(m + k, k, |row, column| {
+        if row < m {
+            a_free[(row, column)]
+        } else if row - m == column {
+            root
         } else {
-            projected[k] * sigma / (sigma * sigma + epsilon)
+            0.0
         }
     });
-    let step = v_t.transpose() * scaled;
+    let mut rhs = DVector::from_fn(m + k, |row, _| if row < m { d[row] } else { 0.0 });
+    let qr = stacked.qr();
+    qr.q_tr_mul(&mut rhs);
+    let r = qr.r();
+    let step = r
+        .solve_upper_triangular(&rhs.rows(0, k).into_owned())
+        .unwrap_or_else(|| DVector::zeros(k));
     for (k, &i) in free.iter().enumerate() {
         y[i] = x0[i] + step[k];
     }

@@ -233,5 +233,14 @@ fn rotor_mixer_outputs_depend_on_the_inputs_without_motor_lag() {
         ],
         // Thrust clamped:
         &[("motor_time_constant", 0.0)],
+        // Allocation 2 (Interface v3), saturated: every channel trades against every other.
+        &[("motor_time_constant", 0.0), ("allocation", 2.0)],
+        // The tilted hexa, saturated: its lateral force (body_force) depends on every input.
+        &[
+            ("motor_time_constant", 0.0),
+            ("allocation", 2.0),
+            ("layout", 3.0),
+            ("tilt", 0.4),
+        ],
     ]);
 }
