@@ -6,5 +6,7 @@ cd "$(dirname "$0")/.."
 ./build-scripts/python-env.sh
 ./build-scripts/build-fmus.sh
 .venv/bin/python build-scripts/run_scenarios.py
+# Which vehicle can do which paper task (docs/vehicles.md): out/vehicles.{md,csv,png}.
+.venv/bin/python build-scripts/vehicles_study.py --engine ssp-master --out out
 .venv/bin/python build-scripts/stability_map.py --small --no-progress
 .venv/bin/python build-scripts/monte_carlo.py --runs 40 --no-progress --summary out/summary.md

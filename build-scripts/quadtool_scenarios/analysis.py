@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .definition import Scenario
+from .definition import Scenario, rotor_count
 from .engines import Run
 
 TRACKING_TRANSIENT = 10.0
@@ -134,7 +134,8 @@ def saturated(run: Run) -> np.ndarray:
 def rotors(scenario: Scenario, run: Run, m: Metrics) -> Metrics:
     """The mixer's figures: the fraction of communication points at which its allocation gave
     part of the command up, at which stage, and the range of the rotor thrusts."""
-    f = np.column_stack([run[f"mixer.f_rotor[{i}]"] for i in (1, 2, 3, 4)])
+    count = rotor_count(scenario.component("mixer").values)
+    f = np.column_stack([run[f"mixer.f_rotor[{i}]"] for i in range(1, count + 1)])
     stage = run["mixer.give_up"]
     given_up = saturated(run)
     m.figures.update(

@@ -47,10 +47,40 @@ ROTORS = {"arm_length": 0.2, "yaw_coefficient": 0.016, "f_min": 0.0, "f_max": 6.
 """The rotor scenarios' mixer (issue #12): l = 0.2 m, c_tau = 0.016 m, 0 to 6 N per rotor
 (24 N in all, 2.4 times the hover thrust), motors with T_m = 20 ms."""
 
+# The vehicles of the vehicle study (issue 20, build-scripts/vehicles_study.py, docs/vehicles.md):
+# RotorMixer values for real multirotors, each with its source. The plant (the paper's mass,
+# inertia and tool) is the same for all: only what the rotors deliver changes.
+FIREFLY_ROTORS = {"arm_length": 0.215, "yaw_coefficient": 0.016, "f_min": 0.0, "f_max": 6.0,
+                  "motor_time_constant": 0.0125, "motor_time_constant_down": 0.025}
+"""The AscTec Firefly hexarotor of RotorS (ethz-asl/rotors_simulator, rotors_description/urdf/
+firefly.xacro): arm 0.215 m at 30 + 60 (i - 1) deg, moment_constant 0.016 m, motor_constant
+8.54858e-6 N/(rad/s)^2 at max_rot_velocity 838 rad/s (6.0 N), time constants 12.5 ms up,
+25 ms down."""
+VEHICLES: dict[str, tuple[str, dict[str, float | int]]] = {
+    "quad_x_6": ("quad X, 6 N per rotor", dict(ROTORS)),
+    "quad_x_12": ("quad X, 12.5 N per rotor",
+                  # RotorPy's AscTec Hummingbird (spencerfolk/rotorpy, rotorpy/vehicles/hummingbird_params.py):
+                  # d = 0.17 m, k_eta = 5.57e-6 N/(rad/s)^2 at 1500 rad/s (12.53 N), k_m = 1.36e-7 N m/(rad/s)^2
+                  # (c_tau = k_m / k_eta = 0.0244 m), tau_m = 5 ms.
+                  {"arm_length": 0.17, "yaw_coefficient": 1.36e-7 / 5.57e-6, "f_min": 0.0,
+                   "f_max": 5.57e-6 * 1500.0 ** 2, "motor_time_constant": 0.005}),
+    "hexa_x": ("hexa X (Firefly)", {"layout": 2, "allocation": 2, **FIREFLY_ROTORS}),
+    **{f"tilted_hexa_{t}": (f"tilted hexa {t} deg (Firefly)",
+                            {"layout": 3, "allocation": 2, "tilt": math.radians(t), **FIREFLY_ROTORS})
+       for t in (15, 25, 35)},
+}
+
+
+def rotor_count(mixer_values: dict) -> int:
+    """How many rotors a RotorMixer with these values has."""
+    layout = int(mixer_values.get("layout", 1))
+    return {1: 4, 2: 6, 3: 6}.get(layout) or int(mixer_values.get("rotor_count", 4))
+
+
 # Signal shapes of Interfaces v1 and v2 (DESIGN.md): a vector is name[1..3], a matrix
 # name[i,j]; the rotor thrusts are f_rotor[1..4].
 VECTORS = {"x", "v", "w", "y", "y_dot", "tau", "f_e", "tau_e", "y_d", "y_d_dot",
-           "y_d_ddot", "u", "e", "w_dot_d", "d", "center", "target", "y_s", "tau_d"}
+           "y_d_ddot", "u", "e", "w_dot_d", "d", "center", "target", "y_s", "tau_d", "body_force"}
 MATRICES = {"R", "J"}
 ROTOR_VECTORS = {"f_rotor"}
 
@@ -203,6 +233,21 @@ def with_rotors(base: Scenario, id: str | None = None, **mixer_values) -> Scenar
                     f"[{values['f_min']:g}, {values['f_max']:g}] N, T_m = {values['motor_time_constant'] * 1e3:g} ms)")
 
 
+def with_vehicle(base: Scenario, vehicle: str, id: str | None = None, **mixer_values) -> Scenario:
+    """`base` through the RotorMixer of `VEHICLES[vehicle]` (Interface v3): as `with_rotors`,
+    and the mixer's `body_force` into the plant (0 unless the rotors are tilted)."""
+    label, values = VEHICLES[vehicle]
+    values = {**values, **mixer_values}
+    scenario = with_rotors(base, id=id or f"{base.id}_{vehicle}")
+    mixer = Component("mixer", MIXER_FMU, values)
+    return dataclasses.replace(
+        scenario, title=f"{base.title}, through the rotors of a {label}",
+        components=scenario.components[:-1] + (mixer,),
+        connections=scenario.connections + tuple(connect("mixer", "plant", "body_force")),
+        description=f"{base.description}; the commands go through the RotorMixer of a {label} "
+                    f"({', '.join(f'{k} = {v:g}' for k, v in values.items())})")
+
+
 PAPER_SCENARIOS: tuple[Scenario, ...] = (
     tracking_system(
         "tracking", "tool-tip tracking of the saddle", "Fig. 5", TOOL_OFFSET[2], "complete",
@@ -226,9 +271,20 @@ ROTOR_SCENARIOS: tuple[Scenario, ...] = tuple(
     with_rotors(s) for s in PAPER_SCENARIOS
     if s.id in ("tracking", "screwdriver_w1", "screwdriver_w05", "jack_w05", "jack_w1"))
 
-SCENARIOS: tuple[Scenario, ...] = PAPER_SCENARIOS + ROTOR_SCENARIOS
+VEHICLE_SCENARIOS: tuple[Scenario, ...] = (
+    with_vehicle(next(s for s in PAPER_SCENARIOS if s.id == "screwdriver_w1"), "tilted_hexa_35"),
+    with_vehicle(next(s for s in PAPER_SCENARIOS if s.id == "jack_w05"), "hexa_x"),
+)
+"""Rotor scenarios with the layouts of Interface v3 (issue 20; docs/vehicles.md)."""
+
+SCENARIOS: tuple[Scenario, ...] = PAPER_SCENARIOS + ROTOR_SCENARIOS + VEHICLE_SCENARIOS
 
 BY_ID = {s.id: s for s in SCENARIOS}
+
+
+def base_id(id: str) -> str:
+    """The paper scenario a rotor or vehicle scenario puts rotors under."""
+    return max((s.id for s in PAPER_SCENARIOS if id.startswith(s.id)), key=len, default=id)
 
 
 def scenario(id: str) -> Scenario:

@@ -165,7 +165,7 @@ def fig_rotation(runs: list[tuple[str, Run]], axis: int, number: int, title: str
 
 
 def fig_rotors(runs: list[tuple[str, Run]], limits: tuple[float, float], path: Path) -> Path:
-    """The rotor thrusts f_1..f_4 of each rotor scenario, one panel each, with the limits
+    """The rotor thrusts f_1..f_n of each rotor scenario, one panel each, with the limits
     [f_min, f_max] drawn and the intervals in which the allocation saturated shaded."""
     fig, axes = plt.subplots(len(runs), 1, figsize=(12, 2.6 * len(runs)), squeeze=False)
     for ax, (label, run) in zip(axes[:, 0], runs):
@@ -175,8 +175,11 @@ def fig_rotors(runs: list[tuple[str, Run]], limits: tuple[float, float], path: P
         edges = np.flatnonzero(np.diff(np.concatenate([[0], saturated.astype(int), [0]])))
         for a, b in zip(edges[::2], edges[1::2]):
             ax.axvspan(t[a], t[min(b, len(t) - 1)], color="tab:red", alpha=0.15, lw=0)
-        for i, colour in enumerate(("tab:blue", "tab:orange", "tab:green", "tab:purple"), start=1):
-            ax.plot(t, run[f"mixer.f_rotor[{i}]"], color=colour, lw=0.9, label=f"$f_{i}$")
+        # Rotors 5..8 only where the layout has them (f_rotor is 0 past the rotor count).
+        shown = [i for i in range(1, 9) if f"mixer.f_rotor[{i}]" in run.data and (i <= 4 or run[f"mixer.f_rotor[{i}]"].any())]
+        colours = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
+        for i in shown:
+            ax.plot(t, run[f"mixer.f_rotor[{i}]"], color=colours[i - 1], lw=0.9, label=f"$f_{i}$")
         for limit in limits:
             ax.axhline(limit, color="k", lw=0.8, ls="--")
         ax.set_ylabel("rotor thrust [N]")

@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from .analysis import ROTATION_TRANSIENT, TRACKING_TRANSIENT, Metrics
-from .definition import Scenario
+from .definition import Scenario, base_id
 from .engines import Run
 
 
@@ -100,7 +100,7 @@ def rotor_table(rows) -> list[str]:
         f = m.figures
         if "saturated_fraction" not in f:
             continue
-        base = plain.get(scenario.id.removesuffix("_rotors"))
+        base = plain.get(base_id(scenario.id))
         reference = base.figures if base is not None else {}
         error = force = "–"
         if "rms_error" in f:
