@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="RotorMixer"
-  guid="{e51ef046-0122-f947-746d-46c2a98cce24}"
+  guid="{48327acf-664e-0679-f37c-5f8198fa3c86}"
   description="Rotor mixer (beyond the paper): quad X, hexa X, tilted hexa or custom rotors with thrust limits, a give-up order or bounded weighted least-squares allocation and a first-order motor lag, between controller and plant"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -446,7 +446,7 @@
       <Unknown index="23" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="89" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="90" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="91" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="91" dependencies=""/>
       <Unknown index="92" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="93" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="94" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>

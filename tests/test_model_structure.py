@@ -44,6 +44,13 @@ PARAMETER_SETS = {
         # on the tilted hexa the lateral force (body_force) too.
         {"motor_time_constant": 0.0, "allocation": 2},
         {"motor_time_constant": 0.0, "allocation": 2, "layout": 3, "tilt": 0.4},
+        # An 8-rotor custom layout (f_rotor[5..8] move with the inputs): the quad X's rotors
+        # and four more near the body axes (off them: each rotor then moves with every input), wide limits so that no rotor sits on one.
+        {"motor_time_constant": 0.0, "allocation": 2, "layout": 4, "rotor_count": 8, "f_min": -1e3, "f_max": 1e3,
+         "rotor_position[5,1]": 0.3, "rotor_position[6,2]": 0.3, "rotor_position[7,1]": -0.3, "rotor_position[7,2]": 0.1,
+         "rotor_position[8,1]": 0.1, "rotor_position[8,2]": -0.3,
+         **{f"rotor_axis[{i},3]": -1.0 for i in range(5, 9)},
+         **{f"rotor_spin[{i}]": (-1.0) ** i for i in range(5, 9)}},
     ],
 }
 

@@ -190,9 +190,14 @@ impl Model for RotorMixer {
                     .set_real(|s, i, v| s.parameters.rotor_spin[i] = v),
             )
             .add(
+                // Its third element is 0 by definition (F + λ e3 has no D part).
                 BODY_FORCE
                     .declaration(|s: &Self, i| s.body_force[i])
-                    .output(Dependencies::AllInputs),
+                    .output(Dependencies::PerElement(&[
+                        Dependencies::AllInputs,
+                        Dependencies::AllInputs,
+                        Dependencies::None,
+                    ])),
             )
             .add(
                 Declaration::real(
