@@ -167,7 +167,9 @@ def render(rows, pairs, step_size: float, ecos_pairs=()) -> str:
             "The `_rotors` scenarios put the RotorMixer (X layout, l = 0.2 m, c_τ = 0.016 m, 0 ≤ f_i ≤ 6 N, "
             "T_m = 20 ms) between the controller and the plant. Saturated: the fraction of communication "
             "points at which the allocation gave part of the command up (yaw, then roll/pitch, then thrust). "
-            "In brackets: the plain scenario (docs/rotors.md).",
+            "In brackets: the plain scenario (docs/rotors.md). The vehicle scenarios (`_hexa_x`, "
+            "`_tilted_hexa_35`) put the rotors of RotorS's Firefly hexarotor, untilted or tilted, in their place, "
+            "with bounded weighted least-squares allocation (docs/vehicles.md).",
             "",
         ]
         out += rotor_table(rows)
