@@ -217,6 +217,7 @@ mod tests {
             torque: Vector3::from(floor.torque),
             contact_force: Vector3::from(floor.contact_force),
             contact_torque: Vector3::from(floor.contact_torque),
+            body_force: Vector3::zeros(),
         };
         let mut core = PlantState {
             angular_velocity: Vector3::new(1.0, -0.5, 0.8),

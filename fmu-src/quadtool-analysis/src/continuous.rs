@@ -364,6 +364,7 @@ mod tests {
                 torque: rng.vector(0.1),
                 contact_force: rng.vector(2.0),
                 contact_torque: rng.vector(0.05),
+                body_force: Vector3::zeros(),
             };
             let h = 1e-3;
             let start = LoopPoint::from_state(&TrackingState {
