@@ -127,7 +127,7 @@ def test_the_fmi3_plant_declares_13_states_their_derivatives_and_the_escape_indi
     assert sum(plant3.size(s) for s in STATES) == NX
     deps = {d.variable.name: {v.name for v in d.dependencies} for d in md.derivatives}
     # (1), (2), (4) and q̇ = ½ q ⊗ (0, w), array by array (no per-element dependencies).
-    assert deps == {"der(x)": {"v"}, "der(v)": {"q", "lambda", "f_e"}, "der(q)": {"q", "w"},
+    assert deps == {"der(x)": {"v"}, "der(v)": {"q", "lambda", "f_e", "body_force"}, "der(q)": {"q", "w"},
                     "der(w)": {"q", "w", "tau", "f_e", "tau_e"}}
     assert [(e.variable.name, [v.name for v in e.dependencies]) for e in md.eventIndicators] == \
         [("escape_indicator", ["w"])]

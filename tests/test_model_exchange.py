@@ -19,7 +19,7 @@ MASS = 1.0
 Q = [f"q[{i}]" for i in (1, 2, 3, 4)]
 STATES = X + V + Q + W
 DERIVATIVES = [f"der({s})" for s in STATES]
-INPUTS = ["lambda"] + [f"{n}[{i}]" for n in ("tau", "f_e", "tau_e") for i in VEC]
+INPUTS = ["lambda"] + [f"{n}[{i}]" for n in ("tau", "f_e", "tau_e", "body_force") for i in VEC]
 REAL_OUTPUTS = X + V + W + R + Y + Y_DOT + ["roll", "pitch", "yaw"]
 
 TOLERANCE = 1e-10  # CVode's relative tolerance in every ME run here
@@ -127,8 +127,9 @@ def test_derivative_dependencies_are_those_of_the_equations(plant):
     deps = {d.variable.name: {v.name for v in d.dependencies} for d in plant.md.derivatives}
     for i in VEC:
         assert deps[f"der(x[{i}])"] == {f"v[{i}]"}
-        assert deps[f"der(v[{i}])"] == set(Q) | {"lambda", f"f_e[{i}]"}
-        assert deps[f"der(w[{i}])"] == set(Q + W + INPUTS) - {"lambda"}
+        # (1) with the body force of tilted rotors (Interface v3): R body_force mixes its elements.
+        assert deps[f"der(v[{i}])"] == set(Q) | {"lambda", f"f_e[{i}]"} | {f"body_force[{j}]" for j in VEC}
+        assert deps[f"der(w[{i}])"] == set(Q + W + INPUTS) - {"lambda"} - {f"body_force[{j}]" for j in VEC}
     for k, name in enumerate(Q):
         # q̇ = ½ q ⊗ (0, w): element k does not involve q_k.
         assert deps[f"der({name})"] == (set(Q) - {name}) | set(W)
@@ -204,11 +205,11 @@ def test_torque_free_tumbling_keeps_energy_momentum_and_so3(plant):
 
 def random_point(rng) -> tuple[np.ndarray, np.ndarray]:
     """A random state x, v, q, w (q off the unit sphere, as a solver leaves it) and the inputs
-    lambda, tau, f_e, tau_e as one vector."""
+    lambda, tau, f_e, tau_e, body_force as one vector."""
     q = rng.normal(size=4)
     q *= rng.uniform(0.8, 1.25) / np.linalg.norm(q)
     x = np.concatenate([rng.uniform(-1, 1, 6), q, rng.uniform(-3, 3, 3)])
-    return x, np.concatenate([[rng.uniform(5, 15)], rng.uniform(-1, 1, 9)])
+    return x, np.concatenate([[rng.uniform(5, 15)], rng.uniform(-1, 1, 12)])
 
 
 def check_against_central_differences(exact, shifted, value, known) -> float:
@@ -252,7 +253,7 @@ def test_directional_derivatives_match_central_differences_at_random_states(plan
 
             value = x[k] if k < 13 else u[known]
             worst = max(worst, check_against_central_differences(exact, shifted, value, known))
-    print(f"directional derivatives vs central differences, 5 random states x 23 knowns: "
+    print(f"directional derivatives vs central differences, 5 random states x 26 knowns: "
           f"worst relative error {worst:.2e}")
 
 

@@ -191,6 +191,8 @@ def _interface_v1():
              ("max_internal_step", "parameter", "fixed", "s", 1e-3, None)]
     rows += [("lambda", "input", None, "N", 0.0, None)]
     rows += [(f"{n}[{i}]", "input", None, u, 0.0, None) for n, u in (("tau", "N.m"), ("f_e", "N"), ("tau_e", "N.m")) for i in VEC]
+    # Interface v3: the body force of tilted rotors, 0 by default.
+    rows += [(f"body_force[{i}]", "input", None, "N", 0.0, None) for i in VEC]
     rows += [(n, "output", None, "m", s, "exact") for n, s in zip(X, (0.0, 0.0, -1.0))]
     rows += [(n, "output", None, "m/s", 0.0, "exact") for n in V]
     rows += [(n, "output", None, "rad/s", 0.0, "exact") for n in W]
