@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="RotorMixer"
-  guid="{48327acf-664e-0679-f37c-5f8198fa3c86}"
+  guid="{860aaaa0-cb9a-c389-ea34-d6bf589b0ff6}"
   description="Rotor mixer (beyond the paper): quad X, hexa X, tilted hexa or custom rotors with thrust limits, a give-up order or bounded weighted least-squares allocation and a first-order motor lag, between controller and plant"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -369,35 +369,35 @@
     </ScalarVariable>
     <!-- 81 -->
     <ScalarVariable name="rotor_spin[1]" valueReference="80" description="Layout 4: spin s_i of each rotor, +1 or -1" causality="parameter" variability="fixed">
-      <Real min="-1" max="1" start="1"/>
+      <Real start="1"/>
     </ScalarVariable>
     <!-- 82 -->
     <ScalarVariable name="rotor_spin[2]" valueReference="81" description="Layout 4: spin s_i of each rotor, +1 or -1" causality="parameter" variability="fixed">
-      <Real min="-1" max="1" start="-1"/>
+      <Real start="-1"/>
     </ScalarVariable>
     <!-- 83 -->
     <ScalarVariable name="rotor_spin[3]" valueReference="82" description="Layout 4: spin s_i of each rotor, +1 or -1" causality="parameter" variability="fixed">
-      <Real min="-1" max="1" start="1"/>
+      <Real start="1"/>
     </ScalarVariable>
     <!-- 84 -->
     <ScalarVariable name="rotor_spin[4]" valueReference="83" description="Layout 4: spin s_i of each rotor, +1 or -1" causality="parameter" variability="fixed">
-      <Real min="-1" max="1" start="-1"/>
+      <Real start="-1"/>
     </ScalarVariable>
     <!-- 85 -->
     <ScalarVariable name="rotor_spin[5]" valueReference="84" description="Layout 4: spin s_i of each rotor, +1 or -1" causality="parameter" variability="fixed">
-      <Real min="-1" max="1" start="0"/>
+      <Real start="0"/>
     </ScalarVariable>
     <!-- 86 -->
     <ScalarVariable name="rotor_spin[6]" valueReference="85" description="Layout 4: spin s_i of each rotor, +1 or -1" causality="parameter" variability="fixed">
-      <Real min="-1" max="1" start="0"/>
+      <Real start="0"/>
     </ScalarVariable>
     <!-- 87 -->
     <ScalarVariable name="rotor_spin[7]" valueReference="86" description="Layout 4: spin s_i of each rotor, +1 or -1" causality="parameter" variability="fixed">
-      <Real min="-1" max="1" start="0"/>
+      <Real start="0"/>
     </ScalarVariable>
     <!-- 88 -->
     <ScalarVariable name="rotor_spin[8]" valueReference="87" description="Layout 4: spin s_i of each rotor, +1 or -1" causality="parameter" variability="fixed">
-      <Real min="-1" max="1" start="0"/>
+      <Real start="0"/>
     </ScalarVariable>
     <!-- 89 -->
     <ScalarVariable name="body_force[1]" valueReference="88" description="Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D" causality="output" variability="continuous" initial="calculated">

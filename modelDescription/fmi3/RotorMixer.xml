@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="RotorMixer"
-  instantiationToken="{2d0e26b5-701c-85b3-b285-ef49b71b09f0}"
+  instantiationToken="{dd11d181-6e33-b984-2675-f8237d8b3ab9}"
   description="Rotor mixer (beyond the paper): quad X, hexa X, tilted hexa or custom rotors with thrust limits, a give-up order or bounded weighted least-squares allocation and a first-order motor lag, between controller and plant"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
@@ -86,7 +86,7 @@
       <Dimension start="8"/>
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="rotor_spin" valueReference="24" description="Layout 4: spin s_i of each rotor, +1 or -1" causality="parameter" variability="fixed" min="-1" max="1" start="1 -1 1 -1 0 0 0 0">
+    <Float64 name="rotor_spin" valueReference="24" description="Layout 4: spin s_i of each rotor, +1 or -1" causality="parameter" variability="fixed" start="1 -1 1 -1 0 0 0 0">
       <Dimension start="8"/>
     </Float64>
     <Float64 name="body_force" valueReference="25" description="Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D" causality="output" variability="continuous" initial="calculated" unit="N">

@@ -185,8 +185,6 @@ impl Model for RotorMixer {
             .add(
                 Declaration::real("rotor_spin", Shape::Vector(MAX_ROTORS), "Layout 4: spin s_i of each rotor, +1 or -1", |s: &Self, i| s.parameters.rotor_spin[i])
                     .parameter()
-                    .min(-1.0)
-                    .max(1.0)
                     .set_real(|s, i, v| s.parameters.rotor_spin[i] = v),
             )
             .add(
