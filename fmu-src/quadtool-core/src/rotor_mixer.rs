@@ -235,6 +235,16 @@ impl MixerParameters {
         ] {
             validate::positive(name, value, "a priority weight of the allocation")?;
         }
+        // Out of range even where the layout does not read it (an FMU's declared range).
+        if !(1..=MAX_ROTORS as i32).contains(&self.rotor_count) {
+            return Err(validate::refuse(
+                "rotor_count",
+                format!(
+                    "rotor_count = {} is out of range: a custom layout has 1 to {MAX_ROTORS} rotors",
+                    self.rotor_count
+                ),
+            ));
+        }
         self.geometry()?;
         Ok(if self.f_min < 0.0 {
             vec![MixerWarning::ReversibleRotors { f_min: self.f_min }]

@@ -80,6 +80,6 @@ fn every_declared_range_is_the_models_own() {
     ];
     // m, g, max_angular_rate, max_internal_step | m, g, k, b, alpha, beta | axis, theta_max,
     // omega_ratio, m, g, alpha, beta | shape, radius | K, B, B_rot | arm_length,
-    // yaw_coefficient, motor_time_constant
-    assert_eq!(counts, [4, 6, 7, 2, 3, 3]);
+    // yaw_coefficient, motor_time_constant, layout, allocation, the four weights, rotor_count
+    assert_eq!(counts, [4, 6, 7, 2, 3, 10]);
 }
