@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorTool"
-  guid="{d9e429ca-58bb-05de-702b-c6eaad49c283}"
+  guid="{b0f27330-0fd7-367f-baff-e1d7c4d7e97e}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
@@ -412,6 +412,18 @@
     <ScalarVariable name="w_start[3]" valueReference="83" description="Initial angular velocity of {B}, in {B}; a start value written to w[i] wins over w_start[i]" causality="parameter" variability="fixed">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
+    <!-- 85 -->
+    <ScalarVariable name="body_force[1]" valueReference="84" description="Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 86 -->
+    <ScalarVariable name="body_force[2]" valueReference="85" description="Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 87 -->
+    <ScalarVariable name="body_force[3]" valueReference="86" description="Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -448,9 +460,9 @@
       <Unknown index="62" dependencies="33" dependenciesKind="dependent"/>
       <Unknown index="63" dependencies="34" dependenciesKind="dependent"/>
       <Unknown index="64" dependencies="35" dependenciesKind="dependent"/>
-      <Unknown index="65" dependencies="20 24 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="66" dependencies="20 25 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="67" dependencies="20 26 58 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="65" dependencies="20 24 58 59 60 61 85 86 87" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="66" dependencies="20 25 58 59 60 61 85 86 87" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="67" dependencies="20 26 58 59 60 61 85 86 87" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="68" dependencies="36 37 38 59 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="69" dependencies="36 37 38 58 60 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="70" dependencies="36 37 38 58 59 61" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="QuadrotorTool"
-  instantiationToken="{d4deb70d-dde8-97d2-5b11-f30c134821fd}"
+  instantiationToken="{01630f72-5116-6277-3cd9-e5402705c4e4}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"
@@ -168,6 +168,9 @@
     <Float64 name="w_start" valueReference="32" description="Initial angular velocity of {B}, in {B}; a start value written to w[i] wins over w_start[i]" causality="parameter" variability="fixed" declaredType="rad/s" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
+    <Float64 name="body_force" valueReference="33" description="Rotor force off -D (the part not along the thrust axis), in {B}; 0 for rotors that all push along -D" causality="input" variability="continuous" declaredType="N" start="0 0 0">
+      <Dimension start="3"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="14" dependencies="14" dependenciesKind="dependent"/>
@@ -181,7 +184,7 @@
     <Output valueReference="22" dependencies="24" dependenciesKind="dependent"/>
     <Output valueReference="23" dependencies=""/>
     <ContinuousStateDerivative valueReference="25" dependencies="15" dependenciesKind="dependent"/>
-    <ContinuousStateDerivative valueReference="26" dependencies="10 12 24" dependenciesKind="dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="26" dependencies="10 12 24 33" dependenciesKind="dependent dependent dependent dependent"/>
     <ContinuousStateDerivative valueReference="27" dependencies="16 24" dependenciesKind="dependent dependent"/>
     <ContinuousStateDerivative valueReference="28" dependencies="11 12 13 16 24" dependenciesKind="dependent dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="17"/>

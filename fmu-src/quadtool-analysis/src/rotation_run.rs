@@ -159,6 +159,7 @@ pub fn run_rotation(
             torque,
             contact_force: exchange.contact.force,
             contact_torque: exchange.contact.torque,
+            body_force: nalgebra::Vector3::zeros(),
         };
         let advance = plant::advance(&closed_loop.plant, &state, &inputs, h);
         if advance.escape.is_some() {

@@ -82,6 +82,7 @@ fn every_declared_range_is_the_models_own() {
     ];
     // m, g, max_angular_rate, max_internal_step | m, g, k, b, alpha, beta | axis, theta_max,
     // omega_ratio, m, g, alpha, beta, reference, governor, ramp_time | shape, radius | K, B,
-    // B_rot | arm_length, yaw_coefficient, motor_time_constant
-    assert_eq!(counts, [4, 6, 10, 2, 3, 3]);
+    // B_rot | arm_length, yaw_coefficient, motor_time_constant, layout, allocation, the four
+    // weights, rotor_count
+    assert_eq!(counts, [4, 6, 10, 2, 3, 10]);
 }

@@ -234,5 +234,38 @@ fn rotor_mixer_outputs_depend_on_the_inputs_without_motor_lag() {
         ],
         // Thrust clamped:
         &[("motor_time_constant", 0.0)],
+        // Allocation 2 (Interface v3), saturated: every channel trades against every other.
+        &[("motor_time_constant", 0.0), ("allocation", 2.0)],
+        // The tilted hexa, saturated: its lateral force (body_force) depends on every input.
+        &[
+            ("motor_time_constant", 0.0),
+            ("allocation", 2.0),
+            ("layout", 3.0),
+            ("tilt", 0.4),
+        ],
+        // An 8-rotor custom layout: the quad X's rotors and four more near the body axes,
+        // wide limits so that no rotor sits on one.
+        &[
+            ("motor_time_constant", 0.0),
+            ("allocation", 2.0),
+            ("layout", 4.0),
+            ("rotor_count", 8.0),
+            ("f_min", -1e3),
+            ("f_max", 1e3),
+            ("rotor_position[5,1]", 0.3),
+            ("rotor_position[6,2]", 0.3),
+            ("rotor_position[7,1]", -0.3),
+            ("rotor_position[7,2]", 0.1),
+            ("rotor_position[8,1]", 0.1),
+            ("rotor_position[8,2]", -0.3),
+            ("rotor_axis[5,3]", -1.0),
+            ("rotor_axis[6,3]", -1.0),
+            ("rotor_axis[7,3]", -1.0),
+            ("rotor_axis[8,3]", -1.0),
+            ("rotor_spin[5]", -1.0),
+            ("rotor_spin[6]", 1.0),
+            ("rotor_spin[7]", -1.0),
+            ("rotor_spin[8]", 1.0),
+        ],
     ]);
 }

@@ -17,8 +17,9 @@ use quadtool_core::so3;
 use serde::{Deserialize, Serialize};
 
 use crate::common::{
-    ANGULAR_VELOCITY, CONTACT_FORCE, CONTACT_TORQUE, DEGREES, Elements, PLANT_VEHICLE, ROTATION,
-    THRUST, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, TORQUE, VECTOR, calculated, parameter, refusal,
+    ANGULAR_VELOCITY, BODY_FORCE, CONTACT_FORCE, CONTACT_TORQUE, DEGREES, Elements, PLANT_VEHICLE,
+    ROTATION, THRUST, TOOL_TIP_POSITION, TOOL_TIP_VELOCITY, TORQUE, VECTOR, calculated, parameter,
+    refusal,
 };
 
 /// The most RK4 sub-steps one communication step (`fmi2DoStep`, `fmi3DoStep`) may take (about
@@ -322,6 +323,10 @@ impl Model for QuadrotorTool {
                 .unit("rad/s"),
                 STATE_W
             ));
+        // Interface v3, declared last so that the value references of v1 and v2 stay.
+        inputs!(table, Self;
+            BODY_FORCE => inputs.body_force,
+        );
     }
 
     const MODEL_EXCHANGE: Option<ModelExchange<Self>> = Some(model_exchange::MODEL_EXCHANGE);
