@@ -88,6 +88,75 @@ pub fn fingerprint(text: &str) -> String {
     )
 }
 
+/// Stands for the release attributes in the text that is fingerprinted, so that the GUID
+/// depends on the interface only, not on the generating tool, the version or the licence.
+const RELEASE_PLACEHOLDER: &str = "{release}";
+
+/// The attributes of `<fmiModelDescription>` that describe a release of an FMU rather than
+/// its interface; the packager (fmu-build) chooses them.
+pub struct Release<'a> {
+    pub version: &'a str,
+    /// `copyright` and `license`; left out when empty.
+    pub copyright: &'a str,
+    pub license: &'a str,
+}
+
+/// What the writers put in: the layer's own version, no licence.
+pub const UNRELEASED: Release<'static> = Release {
+    version: env!("CARGO_PKG_VERSION"),
+    copyright: "",
+    license: "",
+};
+
+fn release_attributes(release: &Release) -> String {
+    let mut text = format!(
+        "generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"",
+        escape(release.version)
+    );
+    for (name, value) in [
+        ("copyright", release.copyright),
+        ("license", release.license),
+    ] {
+        if !value.is_empty() {
+            let _ = write!(text, "\n  {name}=\"{}\"", escape(value));
+        }
+    }
+    text
+}
+
+/// `xml` (as written by either writer) with the attributes of `release`; the GUID or
+/// instantiationToken stays.
+pub fn with_release(xml: &str, release: &Release) -> String {
+    xml.replacen(
+        &release_attributes(&UNRELEASED),
+        &release_attributes(release),
+        1,
+    )
+}
+
+/// The fingerprinted `xml` with its GUID and release attributes filled in.
+pub(crate) fn fill_placeholders(xml: &str, guid: &str) -> String {
+    xml.replacen(GUID_PLACEHOLDER, guid, 1).replacen(
+        RELEASE_PLACEHOLDER,
+        &release_attributes(&UNRELEASED),
+        1,
+    )
+}
+
+/// The text of `xml` that its GUID (or instantiationToken) `guid` is the fingerprint of:
+/// the release attributes, whatever they are, and the GUID put back as placeholders.
+pub fn fingerprinted_text(xml: &str, guid: &str) -> String {
+    let start = xml.find("generationTool=").unwrap_or(0);
+    let end = xml[start..]
+        .find("variableNamingConvention=")
+        .map_or(start, |at| start + at - "\n  ".len());
+    format!("{}{RELEASE_PLACEHOLDER}{}", &xml[..start], &xml[end..]).replacen(
+        guid,
+        GUID_PLACEHOLDER,
+        1,
+    )
+}
+
 /// The modelDescription.xml of `M` and its GUID.
 pub struct ModelDescription {
     pub xml: String,
@@ -328,9 +397,8 @@ pub(crate) fn write_root_start<M: Model>(xml: &mut String, fmi_version: &str, to
         xml,
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
 <fmiModelDescription\n  fmiVersion=\"{fmi_version}\"\n  modelName=\"{id}\"\n  {token}=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
-generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"\n  variableNamingConvention=\"structured\"",
+{RELEASE_PLACEHOLDER}\n  variableNamingConvention=\"structured\"",
         escape(info.description),
-        env!("CARGO_PKG_VERSION"),
         id = info.model_identifier,
     );
 }
@@ -394,7 +462,7 @@ canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"true\"\n    providesDi
     xml.push_str("</fmiModelDescription>\n");
 
     let guid = fingerprint(&xml);
-    let xml = xml.replacen(GUID_PLACEHOLDER, &guid, 1);
+    let xml = fill_placeholders(&xml, &guid);
     ModelDescription { xml, guid }
 }
 

@@ -163,10 +163,7 @@ fn each_declaration_is_one_fmi3_variable_and_the_token_fingerprints_the_xml() {
         FMU.fmi3.token, FMU.description.guid,
         "each front end has its own identity"
     );
-    let placeholder = xml.replace(
-        &FMU.fmi3.token,
-        fmi2_export::model_description::GUID_PLACEHOLDER,
-    );
+    let placeholder = fmi2_export::model_description::fingerprinted_text(xml, &FMU.fmi3.token);
     assert_eq!(
         fmi2_export::model_description::fingerprint(&placeholder),
         FMU.fmi3.token

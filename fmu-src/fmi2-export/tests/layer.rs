@@ -92,12 +92,24 @@ fn model_description_declares_starts_units_structure_and_escapes_text() {
 
 #[test]
 fn the_guid_is_a_fingerprint_of_the_interface() {
-    use fmi2_export::model_description::{GUID_PLACEHOLDER, fingerprint};
+    use fmi2_export::model_description::{Release, fingerprint, fingerprinted_text, with_release};
     let description = &FMU.description;
-    let fingerprinted = description
-        .xml
-        .replacen(&description.guid, GUID_PLACEHOLDER, 1);
+    let fingerprinted = fingerprinted_text(&description.xml, &description.guid);
     assert_eq!(fingerprint(&fingerprinted), description.guid);
+    let release = Release {
+        version: "9.9.9",
+        copyright: "someone",
+        license: "MIT",
+    };
+    let released = with_release(&description.xml, &release);
+    assert!(
+        released.contains("\n  version=\"9.9.9\"\n  copyright=\"someone\"\n  license=\"MIT\"\n")
+    );
+    assert_eq!(
+        fingerprinted_text(&released, &description.guid),
+        fingerprinted,
+        "the release attributes are not part of the interface"
+    );
     assert_eq!(
         Fmu::<Decay>::new().description.guid,
         description.guid,

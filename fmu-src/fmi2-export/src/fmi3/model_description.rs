@@ -8,7 +8,7 @@ use super::vocabulary::translate;
 use super::{ArrayVariable, Interface, TIME_VALUE_REFERENCE};
 use crate::model::Model;
 use crate::model_description::{
-    GUID_PLACEHOLDER, escape, fingerprint, is_event_indicator, is_initial_unknown, is_known,
+    escape, fill_placeholders, fingerprint, is_event_indicator, is_initial_unknown, is_known,
     log_categories_and_experiment, unit_definitions, write_root_start, write_unit_and_range,
 };
 use crate::variables::{BaseType, Causality, Shape, VariableTable};
@@ -222,6 +222,6 @@ causality=\"independent\" variability=\"continuous\"/>"
     xml.push_str("</fmiModelDescription>\n");
 
     let token = fingerprint(&xml);
-    let xml = xml.replacen(GUID_PLACEHOLDER, &token, 1);
+    let xml = fill_placeholders(&xml, &token);
     (xml, token)
 }
