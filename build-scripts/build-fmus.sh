@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds every FMU of the workspace into dist/<modelIdentifier>.fmu (FMI 2.0) and
 # dist/fmi3/<modelIdentifier>.fmu (FMI 3.0, the same binary) and refreshes
-# modelDescription/ from the variable tables.
+# modelDescription/ from the variable tables (each FMU's version from CHANGELOG.md).
 #
 # The shared objects are linked against the glibc 2.17 symbol floor (manylinux2014: RHEL/
 # CentOS 7, Ubuntu 14.04 and later) with cargo-zigbuild, zig as the linker; both are pinned
@@ -17,4 +17,11 @@ fmus=(quadrotor-tool-fmu tool-tip-tracker-fmu tool-rotator-fmu tool-tip-trajecto
 # The Panicking test fixture (fmu-src/test-fixtures) is built the same way, for the unload
 # tests, and never packaged.
 cargo zigbuild --release --locked --target "$shipped_target.2.17" $(printf -- '-p %s ' "${fmus[@]}" panicking-fmu)
-cargo run --release --locked -q -p fmu-build -- package "${CARGO_TARGET_DIR:-target}/$shipped_target/release" dist
+# What the archives carry beyond the binary (build-scripts/../target/fmu-assets): the
+# licences of the crates compiled into each binary (cargo-about) and the icons and FMI 3.0
+# terminals drawn from each FMU's own modelDescription.
+assets="${CARGO_TARGET_DIR:-target}/fmu-assets"
+cargo run --release --locked -q -p fmu-build -- descriptions
+./build-scripts/third-party-licenses.sh "$assets/third-party-licenses" "${fmus[@]}"
+python build-scripts/fmu_icons.py modelDescription/fmi3 "$assets/icons"
+cargo run --release --locked -q -p fmu-build -- package "${CARGO_TARGET_DIR:-target}/$shipped_target/release" dist "$assets"

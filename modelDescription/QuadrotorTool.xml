@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorTool"
-  guid="{ca62859c-47e7-65ed-eb23-6220394a8952}"
+  guid="{29d3b135-7fa6-244d-e0e0-0a3a49214d3a}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured"
   numberOfEventIndicators="1">
   <ModelExchange

@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolRotator"
-  guid="{7545fcad-227f-72e3-720b-e0a8637bce1e}"
+  guid="{a8cf9af9-1077-99bb-eb4b-ac9f37b60c1e}"
   description="Tool-rotation laws of Lee &amp; Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

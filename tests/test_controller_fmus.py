@@ -31,8 +31,11 @@ def test_fmpy_validate_finds_no_problem(name):
 @pytest.mark.parametrize("name", CONTROLLERS)
 def test_archive_holds_description_binary_and_documentation(fmu_cache, name):
     names = fmu_cache.get(name).zip_names()
+    licenses = [f"documentation/licenses/{f}" for f in
+                ("license.txt", "LICENSE-MIT", "LICENSE-APACHE", "third-party-licenses.html")]
     assert sorted(names) == sorted(
-        ["modelDescription.xml", f"binaries/linux64/{name}.so", "documentation/index.html"]
+        ["modelDescription.xml", f"binaries/linux64/{name}.so", "documentation/index.html",
+         "model.png", *licenses]
     )
 
 

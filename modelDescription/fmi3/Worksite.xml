@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="Worksite"
-  instantiationToken="{35fc3622-58cc-73bb-46f4-681978122612}"
+  instantiationToken="{bb354548-316c-0f1b-240e-ea56346b154a}"
   description="Worksite contact of Lee &amp; Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured">
   <CoSimulation
     modelIdentifier="Worksite"

@@ -11,12 +11,17 @@ use fmi2_export::variables::Variable;
 use fmi2_export::{Fmu, Model};
 use zip::write::SimpleFileOptions;
 
+pub mod release;
+
 /// One FMU of the workspace, type-erased for the packager.
 pub struct Entry {
     pub model_identifier: &'static str,
     pub model_description: String,
     pub fmi3_model_description: String,
     pub documentation: String,
+    /// The FMI 2.0 GUID and the FMI 3.0 instantiationToken.
+    pub guid: String,
+    pub token: String,
 }
 
 /// The entry of model `M`: its generated modelDescription.xml (FMI 2.0 and 3.0) and
@@ -26,6 +31,8 @@ pub fn entry<M: Model>() -> Entry {
     Entry {
         model_identifier: M::INFO.model_identifier,
         documentation: documentation_page::<M>(&fmu),
+        guid: fmu.description.guid.clone(),
+        token: fmu.fmi3.token.clone(),
         model_description: fmu.description.xml,
         fmi3_model_description: fmu.fmi3.xml,
     }
@@ -117,6 +124,27 @@ pub fn write_fmu(
     binary: &[u8],
     documentation: &str,
 ) -> Result<(), String> {
+    write_fmu_with(
+        path,
+        platform,
+        id,
+        model_description,
+        binary,
+        documentation,
+        &[],
+    )
+}
+
+/// [`write_fmu`] with further members `(name in the archive, bytes)`: licences, icons.
+pub fn write_fmu_with(
+    path: &Path,
+    platform: &str,
+    id: &str,
+    model_description: &str,
+    binary: &[u8],
+    documentation: &str,
+    extras: &[(String, Vec<u8>)],
+) -> Result<(), String> {
     let file =
         fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
@@ -124,7 +152,7 @@ pub fn write_fmu(
     let options = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
-    let members: [(String, &[u8], u32); 3] = [
+    let mut members: Vec<(String, &[u8], u32)> = vec![
         (
             "modelDescription.xml".to_owned(),
             model_description.as_bytes(),
@@ -137,6 +165,11 @@ pub fn write_fmu(
             0o644,
         ),
     ];
+    members.extend(
+        extras
+            .iter()
+            .map(|(name, bytes)| (name.clone(), bytes.as_slice(), 0o644)),
+    );
     for (name, bytes, mode) in members {
         zip.start_file(name.as_str(), options.unix_permissions(mode))
             .map_err(|e| format!("{}: {e}", path.display()))?;
