@@ -178,3 +178,56 @@ def test_a_scenario_runs_from_the_bundle_with_fmpy_alone(bundle):
         values = np.array([float(r[column]) for r in rows[:len(reference.steps)]])
         assert np.all(np.isfinite(values))
         np.testing.assert_array_equal(values, reference.data[column], err_msg=column)
+
+
+# --------------------------------------------------------------------------------------
+# The changelog draft (build-scripts/changelog_draft.py)
+
+
+def test_the_changelog_draft_names_the_interface_changes(tmp_path):
+    # A copy of the repository's changelog and interfaces, committed; then an interface change
+    # as another branch would make it: the plant loses `roll`, gains an input `body_force`.
+    (tmp_path / "build-scripts").mkdir()
+    (tmp_path / "build-scripts" / "changelog_draft.py").write_bytes(
+        (ROOT / "build-scripts" / "changelog_draft.py").read_bytes())
+    (tmp_path / "CHANGELOG.md").write_bytes((ROOT / "CHANGELOG.md").read_bytes())
+    for path in (ROOT / "modelDescription").rglob("*.xml"):
+        target = tmp_path / path.relative_to(ROOT)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(path.read_bytes())
+    git = ["git", "-c", "user.name=test", "-c", "user.email=test@invalid"]
+    for command in (["init", "-q"], ["add", "-A"], ["commit", "-qm", "interfaces"]):
+        subprocess.run(git + command, cwd=tmp_path, check=True, capture_output=True)
+    md3 = tmp_path / "modelDescription" / "fmi3" / "QuadrotorTool.xml"
+    tree = etree.parse(str(md3))
+    variables = tree.find("ModelVariables")
+    variables.remove(variables.find("Float64[@name='roll']"))
+    etree.SubElement(variables, "Float64", name="body_force", valueReference="999", causality="input",
+                     variability="continuous", unit="N", start="0")
+    tree.getroot().set("instantiationToken", "{11111111-2222-3333-4444-555555555555}")
+    tree.write(str(md3))
+    md2 = tmp_path / "modelDescription" / "QuadrotorTool.xml"
+    md2.write_text(re.sub(r'guid="\{[^}]+\}"', 'guid="{66666666-7777-8888-9999-000000000000}"',
+                          md2.read_text(encoding="utf-8")), encoding="utf-8")
+    done = subprocess.run([sys.executable, "build-scripts/changelog_draft.py", "--write"], cwd=tmp_path,
+                          capture_output=True, text=True, check=True)
+    assert "wrote 1 entries" in done.stdout
+    text = (tmp_path / "CHANGELOG.md").read_text(encoding="utf-8")
+    old_guid = newest_versions()["QuadrotorTool"][1]
+    entry = text[text.index("### QuadrotorTool"):].split("\n\n", 1)[0].splitlines()
+    # The unreleased release's entry is updated in place: its version and `was` stay.
+    assert entry[0] == f"### QuadrotorTool {newest_versions()['QuadrotorTool'][0]}"
+    assert entry[1].startswith("- GUID `{66666666-7777-8888-9999-000000000000}` (was `")
+    assert old_guid not in entry[1]
+    assert entry[2].startswith("- FMI 3.0 instantiationToken `{11111111-2222-3333-4444-555555555555}`")
+    assert "- removed `roll` (output)" in entry and "- added `body_force` (input, Float64, N)" in entry
+    assert text.count("### QuadrotorTool") == 1
+    # The other FMUs' entries are as they were.
+    assert text.replace("\n".join(entry), "") == \
+        (ROOT / "CHANGELOG.md").read_text(encoding="utf-8").replace(
+            text_entry(ROOT / "CHANGELOG.md", "QuadrotorTool"), "")
+
+
+def text_entry(path: Path, fmu: str) -> str:
+    text = path.read_text(encoding="utf-8")
+    return text[text.index(f"### {fmu}"):].split("\n\n", 1)[0]
