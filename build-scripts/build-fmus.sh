@@ -18,10 +18,10 @@ fmus=(quadrotor-tool-fmu tool-tip-tracker-fmu tool-rotator-fmu tool-tip-trajecto
 # tests, and never packaged.
 cargo zigbuild --release --locked --target "$shipped_target.2.17" $(printf -- '-p %s ' "${fmus[@]}" panicking-fmu)
 # What the archives carry beyond the binary (build-scripts/../target/fmu-assets): the
-# licences of the crates compiled into each binary (cargo-about) and the icons and FMI 3.0
+# licences of the crates compiled into each binary (cargo tree, cargo-deny) and the icons and FMI 3.0
 # terminals drawn from each FMU's own modelDescription.
 assets="${CARGO_TARGET_DIR:-target}/fmu-assets"
 cargo run --release --locked -q -p fmu-build -- descriptions
-./build-scripts/third-party-licenses.sh "$assets/third-party-licenses" "${fmus[@]}"
+python build-scripts/third_party_licenses.py "$assets/third-party-licenses" "${fmus[@]}"
 python build-scripts/fmu_icons.py modelDescription/fmi3 "$assets/icons"
 cargo run --release --locked -q -p fmu-build -- package "${CARGO_TARGET_DIR:-target}/$shipped_target/release" dist "$assets"

@@ -65,7 +65,7 @@ def test_every_fmu_carries_its_licences_copyright_and_version(fmi, name):
         md = etree.fromstring(archive.read("modelDescription.xml"))
     # The crates the binary is made of (Cargo.toml: nalgebra, serde, postcard) and their texts.
     for crate in ("nalgebra", "serde", "postcard"):
-        assert re.search(rf"<li>{crate} \d", third_party), f"{crate} not in {name}'s third-party licences"
+        assert re.search(rf">{crate}</a></td><td>\d", third_party), f"{crate} not in {name}'s third-party licences"
     assert "Permission is hereby granted" in third_party and "Apache License" in third_party
     assert md.get("copyright") == "Copyright (c) the quadtool-fmu developers"
     assert md.get("license").startswith("MIT OR Apache-2.0")

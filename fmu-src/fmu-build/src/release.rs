@@ -190,7 +190,8 @@ pub fn version_of(id: &str, changelog: &str) -> Result<String, String> {
 /// `documentation/licenses/` (the project's licence and the third-party licences of the
 /// crates compiled into the binary), and the icon as `model.png` (FMI 2.0) or
 /// `terminalsAndIcons/icon.png` with `terminalsAndIcons.xml` (FMI 3.0). `assets` is what
-/// build-scripts/build-fmus.sh prepared: `<assets>/third-party-licenses/<Id>.html` (cargo-about)
+/// build-scripts/build-fmus.sh prepared: `<assets>/third-party-licenses/<Id>.html`
+/// (build-scripts/third_party_licenses.py)
 /// and `<assets>/icons/<Id>/` (build-scripts/fmu_icons.py).
 pub fn extra_members(
     assets: &Path,
@@ -207,7 +208,7 @@ pub fn extra_members(
     };
     let third_party = read(
         &assets.join(format!("third-party-licenses/{id}.html")),
-        "build-scripts/third-party-licenses.sh",
+        "build-scripts/third_party_licenses.py",
     )?;
     let icons = assets.join(format!("icons/{id}"));
     let icon = read(&icons.join("icon.png"), "build-scripts/fmu_icons.py")?;
@@ -216,7 +217,8 @@ pub fn extra_members(
          Licensed under either of the Apache License, Version 2.0 (LICENSE-APACHE) or the MIT\n\
          license (LICENSE-MIT), at your option (SPDX: {}).\n\n\
          The binary includes Rust crates by others; their licences are in\n\
-         third-party-licenses.html, gathered by cargo-about from the crates compiled into it.\n",
+         third-party-licenses.html: the crates linked into it, their licences as cargo-deny\n\
+         lists them and the licence files they ship.\n",
         env!("CARGO_PKG_LICENSE")
     );
     let mut members = vec![
