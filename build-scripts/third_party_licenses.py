@@ -31,7 +31,7 @@ def run(*command: str) -> str:
 def linked_crates(package: str) -> set[tuple[str, str]]:
     """(name, version) of every registry crate linked into the package's binary."""
     tree = run("cargo", "tree", "-p", package, "-e", "normal,no-proc-macro", "--target", TARGET,
-               "--prefix", "none", "--format", "{p}", "--locked", "--offline")
+               "--prefix", "none", "--format", "{p}", "--locked")
     crates = set()
     for line in tree.splitlines():
         words = line.split()
@@ -45,13 +45,13 @@ def cargo_deny_licences(manifest: Path) -> dict[tuple[str, str], list[str]]:
     if deny is None:
         raise SystemExit("third_party_licenses.py: cargo-deny not found: run build-scripts/python-env.sh "
                          "(requirements.txt pins it)")
-    listing = json.loads(run(deny, "--log-level", "error", "--manifest-path", str(manifest), "--offline",
+    listing = json.loads(run(deny, "--log-level", "error", "--manifest-path", str(manifest),
                              "--locked", "--exclude-dev", "--target", TARGET, "list", "-f", "json", "-l", "crate"))
     return {(key.split()[0], key.split()[1]): value["licenses"] for key, value in listing.items()}
 
 
 def crate_sources() -> dict[tuple[str, str], dict]:
-    metadata = json.loads(run("cargo", "metadata", "--format-version", "1", "--locked", "--offline",
+    metadata = json.loads(run("cargo", "metadata", "--format-version", "1", "--locked",
                               "--filter-platform", TARGET))
     return {(p["name"], p["version"]): p for p in metadata["packages"]}
 
