@@ -86,6 +86,9 @@ def test_the_icons_are_drawn_from_the_current_interface(tmp_path, name):
         assert fmi3.read("terminalsAndIcons/icon.png") == drawn
         assert fmi3.read("terminalsAndIcons/terminalsAndIcons.xml") == \
             (tmp_path / name / "terminalsAndIcons.xml").read_bytes()
+    readme_icon = ROOT / "docs" / "icons" / f"{name}.png"
+    if readme_icon.exists():
+        assert readme_icon.read_bytes() == drawn, f"{readme_icon} is stale: copy it from the FMU's model.png"
 
 
 def terminals_schema() -> etree.XMLSchema:
