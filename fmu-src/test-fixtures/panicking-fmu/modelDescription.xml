@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Panicking"
-  guid="{8385519e-1091-b646-d100-a4ab4f78148b}"
+  guid="{675c029d-5091-8e76-09c7-f328532194bf}"
   description="A test fixture: fmi2DoStep panics while trigger &gt; 0"
   generationTool="quadtool-fmu fmi2-export 0.1.0"
   version="0.1.0"
