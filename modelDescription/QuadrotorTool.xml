@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorTool"
-  guid="{b0f27330-0fd7-367f-baff-e1d7c4d7e97e}"
+  guid="{bade339f-4403-c5ba-2cd4-ef777d00851f}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured"
   numberOfEventIndicators="1">
   <ModelExchange

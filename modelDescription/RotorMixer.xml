@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="RotorMixer"
-  guid="{b5222a29-7ffc-d290-bf9c-8d01acea44b7}"
+  guid="{6458d7d4-ed28-f879-3af3-d288b9e74a6a}"
   description="Rotor mixer (beyond the paper): quad X, hexa X, tilted hexa or custom rotors with thrust limits, a give-up order or bounded weighted least-squares allocation and a first-order motor lag, between controller and plant"
   generationTool="quadtool-fmu 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

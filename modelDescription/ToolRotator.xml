@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="ToolRotator"
-  guid="{5e94bc28-c2b0-228a-303c-b030b3c595c7}"
+  guid="{c7dfb57d-d736-2a9f-1d39-de64a4636b26}"
   description="Tool-rotation laws of Lee &amp; Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)"
   generationTool="quadtool-fmu 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

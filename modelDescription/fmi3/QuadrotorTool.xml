@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="QuadrotorTool"
-  instantiationToken="{01630f72-5116-6277-3cd9-e5402705c4e4}"
+  instantiationToken="{2d5db40b-cef8-8908-4ac0-d773f49574ef}"
   description="Quadrotor with a rigidly attached tool (Lee &amp; Ha, eqs. (1), (2), (4)): rigid body on SE(3), RK4"
   generationTool="quadtool-fmu 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured">
   <ModelExchange
     modelIdentifier="QuadrotorTool"

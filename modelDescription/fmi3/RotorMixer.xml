@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="RotorMixer"
-  instantiationToken="{10259dcb-aac0-62ce-127e-d41c008414d7}"
+  instantiationToken="{0f4abb25-34ac-661d-ce28-b018c7242b34}"
   description="Rotor mixer (beyond the paper): quad X, hexa X, tilted hexa or custom rotors with thrust limits, a give-up order or bounded weighted least-squares allocation and a first-order motor lag, between controller and plant"
   generationTool="quadtool-fmu 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured">
   <CoSimulation
     modelIdentifier="RotorMixer"

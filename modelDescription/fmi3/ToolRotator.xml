@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ToolRotator"
-  instantiationToken="{798c6513-91df-27a0-80f5-c27794b9b2db}"
+  instantiationToken="{170411b4-37e7-366b-87fd-5a8fcd3f69dc}"
   description="Tool-rotation laws of Lee &amp; Ha, Sec. 4.2: screwdriver about N (17)-(19), vertical jack about E (20)"
   generationTool="quadtool-fmu 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured">
   <CoSimulation
     modelIdentifier="ToolRotator"

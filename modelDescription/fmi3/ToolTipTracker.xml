@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ToolTipTracker"
-  instantiationToken="{1a444c14-9918-c9ff-678e-47976d7e45ee}"
+  instantiationToken="{62b482eb-d2d5-1dee-f2e7-f255bab16cfb}"
   description="Tool-tip trajectory tracking law of Lee &amp; Ha, Sec. 4.1: desired force (14), allocation (8), attitude torque (15)"
   generationTool="quadtool-fmu 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured">
   <CoSimulation
     modelIdentifier="ToolTipTracker"

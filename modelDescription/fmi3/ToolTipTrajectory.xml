@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="ToolTipTrajectory"
-  instantiationToken="{6c62545b-5cf6-5f3b-105d-772b9be5053a}"
+  instantiationToken="{111fc334-04c9-4ee8-2ed8-6473bb444bf9}"
   description="Desired tool-tip trajectory: saddle (Fig. 5), hold, or minimum-jerk approach; analytic derivatives"
   generationTool="quadtool-fmu 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured">
   <CoSimulation
     modelIdentifier="ToolTipTrajectory"

@@ -2,10 +2,12 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="Worksite"
-  instantiationToken="{bec30dfd-1317-dfc7-bd46-152d12e649e0}"
+  instantiationToken="{a22364b4-c8de-b1b4-631b-383ba36b8307}"
   description="Worksite contact of Lee &amp; Ha, Sec. 4.2: f_e = -B y_dot - K (y - y_s), tau_e = -B_rot R w"
   generationTool="quadtool-fmu 0.1.0"
-  version="0.1.0"
+  version="1.0.0"
+  copyright="Copyright (c) the quadtool-fmu developers"
+  license="MIT OR Apache-2.0; texts in documentation/licenses/"
   variableNamingConvention="structured">
   <CoSimulation
     modelIdentifier="Worksite"

@@ -296,13 +296,23 @@ fn model_description_declares_starts_units_structure_and_escapes_text() {
 
 #[test]
 fn the_guid_is_a_fingerprint_of_the_interface() {
-    use fmu_export::core::description::{GENERATION_TOOL, fingerprint, fingerprinted_text};
+    use fmu_export::core::description::{Release, fingerprint, fingerprinted_text, with_release};
     let description = &FMU.description;
     let fingerprinted = fingerprinted_text(&description.xml, &description.guid);
     assert_eq!(fingerprint(&fingerprinted), description.guid);
+    let release = Release {
+        version: "9.9.9",
+        copyright: "someone",
+        license: "MIT",
+    };
+    let released = with_release(&description.xml, &release);
     assert!(
-        !fingerprinted.contains(GENERATION_TOOL),
-        "the tool and version that wrote it are not part of the interface"
+        released.contains("\n  version=\"9.9.9\"\n  copyright=\"someone\"\n  license=\"MIT\"\n")
+    );
+    assert_eq!(
+        fingerprinted_text(&released, &description.guid),
+        fingerprinted,
+        "the release attributes are not part of the interface"
     );
     assert_eq!(
         Fmu::<Decay>::new().description.guid,

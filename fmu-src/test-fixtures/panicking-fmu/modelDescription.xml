@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Panicking"
-  guid="{3743bf11-287d-8a95-8b24-87b8c68e6d5c}"
+  guid="{675c029d-5091-8e76-09c7-f328532194bf}"
   description="A test fixture: fmi2DoStep panics while trigger &gt; 0"
   generationTool="quadtool-fmu 0.1.0"
   version="0.1.0"

@@ -70,11 +70,6 @@ pub fn escape(text: &str) -> String {
 /// Stands for the GUID in the text that is fingerprinted.
 pub const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
 
-/// Stand for the generating tool and the version in the text that is fingerprinted: the
-/// GUID is a fingerprint of the interface alone, not of the build that wrote it.
-pub const GENERATION_TOOL_PLACEHOLDER: &str = "{generationTool}";
-pub const VERSION_PLACEHOLDER: &str = "{version}";
-
 /// FNV-1a, 64 bit, from a chosen offset basis.
 fn fnv1a(bytes: &[u8], basis: u64) -> u64 {
     let mut hasher = FnvHasher::with_key(basis);
@@ -103,27 +98,76 @@ pub const GENERATION_TOOL: &str = concat!("quadtool-fmu ", env!("CARGO_PKG_VERSI
 /// finished text and its GUID (FMI 2.0) or instantiation token (FMI 3.0).
 pub(crate) fn seal(xml: &str) -> (String, String) {
     let guid = fingerprint(xml);
-    let xml = xml
-        .replacen(GUID_PLACEHOLDER, &guid, 1)
-        .replacen(GENERATION_TOOL_PLACEHOLDER, GENERATION_TOOL, 1)
-        .replacen(VERSION_PLACEHOLDER, env!("CARGO_PKG_VERSION"), 1);
-    (xml, guid)
+    (fill_placeholders(xml, &guid), guid)
 }
 
-/// The text that [`seal`] fingerprinted: `xml` (whose GUID or token is `guid`) with the
-/// placeholders back in. Tests and tools check a GUID with it.
+/// Stands for the release attributes in the text that is fingerprinted, so that the GUID
+/// depends on the interface only, not on the generating tool, the version or the licence.
+const RELEASE_PLACEHOLDER: &str = "{release}";
+
+/// The attributes of `<fmiModelDescription>` that describe a release of an FMU rather than
+/// its interface; the packager (fmu-build) chooses them.
+pub struct Release<'a> {
+    pub version: &'a str,
+    /// `copyright` and `license`; left out when empty.
+    pub copyright: &'a str,
+    pub license: &'a str,
+}
+
+/// What the writers put in: the layer's own version, no licence.
+pub const UNRELEASED: Release<'static> = Release {
+    version: env!("CARGO_PKG_VERSION"),
+    copyright: "",
+    license: "",
+};
+
+fn release_attributes(release: &Release) -> String {
+    let mut text = format!(
+        "generationTool=\"{GENERATION_TOOL}\"\n  version=\"{}\"",
+        escape(release.version)
+    );
+    for (name, value) in [
+        ("copyright", release.copyright),
+        ("license", release.license),
+    ] {
+        if !value.is_empty() {
+            let _ = write!(text, "\n  {name}=\"{}\"", escape(value));
+        }
+    }
+    text
+}
+
+/// `xml` (as written by either writer) with the attributes of `release`; the GUID or
+/// instantiationToken stays.
+pub fn with_release(xml: &str, release: &Release) -> String {
+    xml.replacen(
+        &release_attributes(&UNRELEASED),
+        &release_attributes(release),
+        1,
+    )
+}
+
+/// The fingerprinted `xml` with its GUID and release attributes filled in.
+pub(crate) fn fill_placeholders(xml: &str, guid: &str) -> String {
+    xml.replacen(GUID_PLACEHOLDER, guid, 1).replacen(
+        RELEASE_PLACEHOLDER,
+        &release_attributes(&UNRELEASED),
+        1,
+    )
+}
+
+/// The text of `xml` that its GUID (or instantiationToken) `guid` is the fingerprint of:
+/// the release attributes, whatever they are, and the GUID put back as placeholders.
 pub fn fingerprinted_text(xml: &str, guid: &str) -> String {
-    xml.replacen(guid, GUID_PLACEHOLDER, 1)
-        .replacen(
-            &format!("generationTool=\"{GENERATION_TOOL}\""),
-            &format!("generationTool=\"{GENERATION_TOOL_PLACEHOLDER}\""),
-            1,
-        )
-        .replacen(
-            concat!("\n  version=\"", env!("CARGO_PKG_VERSION"), "\""),
-            &format!("\n  version=\"{VERSION_PLACEHOLDER}\""),
-            1,
-        )
+    let start = xml.find("generationTool=").unwrap_or(0);
+    let end = xml[start..]
+        .find("variableNamingConvention=")
+        .map_or(start, |at| start + at - "\n  ".len());
+    format!("{}{RELEASE_PLACEHOLDER}{}", &xml[..start], &xml[end..]).replacen(
+        guid,
+        GUID_PLACEHOLDER,
+        1,
+    )
 }
 
 /// The continuous states of `M` and their derivatives, as value-reference indices:
@@ -282,7 +326,7 @@ pub(crate) fn write_root_start<M: Model>(xml: &mut String, fmi_version: &str, to
         xml,
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
 <fmiModelDescription\n  fmiVersion=\"{fmi_version}\"\n  modelName=\"{id}\"\n  {token}=\"{GUID_PLACEHOLDER}\"\n  description=\"{}\"\n  \
-generationTool=\"{GENERATION_TOOL_PLACEHOLDER}\"\n  version=\"{VERSION_PLACEHOLDER}\"\n  variableNamingConvention=\"structured\"",
+{RELEASE_PLACEHOLDER}\n  variableNamingConvention=\"structured\"",
         escape(info.description),
         id = info.model_identifier,
     );
