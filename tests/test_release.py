@@ -189,7 +189,7 @@ def test_a_scenario_runs_from_the_bundle_with_fmpy_alone(bundle):
 
 def test_the_changelog_draft_names_the_interface_changes(tmp_path):
     # A copy of the repository's changelog and interfaces, committed; then an interface change
-    # as another branch would make it: the plant loses `roll`, gains an input `body_force`.
+    # as another branch would make it: the plant loses `roll`, gains an input `probe_force`.
     (tmp_path / "build-scripts").mkdir()
     (tmp_path / "build-scripts" / "changelog_draft.py").write_bytes(
         (ROOT / "build-scripts" / "changelog_draft.py").read_bytes())
@@ -205,7 +205,7 @@ def test_the_changelog_draft_names_the_interface_changes(tmp_path):
     tree = etree.parse(str(md3))
     variables = tree.find("ModelVariables")
     variables.remove(variables.find("Float64[@name='roll']"))
-    etree.SubElement(variables, "Float64", name="body_force", valueReference="999", causality="input",
+    etree.SubElement(variables, "Float64", name="probe_force", valueReference="999", causality="input",
                      variability="continuous", unit="N", start="0")
     tree.getroot().set("instantiationToken", "{11111111-2222-3333-4444-555555555555}")
     tree.write(str(md3))
@@ -223,7 +223,7 @@ def test_the_changelog_draft_names_the_interface_changes(tmp_path):
     assert entry[1].startswith("- GUID `{66666666-7777-8888-9999-000000000000}` (was `")
     assert old_guid not in entry[1]
     assert entry[2].startswith("- FMI 3.0 instantiationToken `{11111111-2222-3333-4444-555555555555}`")
-    assert "- removed `roll` (output)" in entry and "- added `body_force` (input, Float64, N)" in entry
+    assert "- removed `roll` (output)" in entry and "- added `probe_force` (input, Float64, N)" in entry
     assert text.count("### QuadrotorTool") == 1
     # The other FMUs' entries are as they were.
     assert text.replace("\n".join(entry), "") == \
