@@ -290,7 +290,7 @@ def test_fmi3_model_exchange_calls_are_refused_where_the_state_machine_forbids_t
     assert me.vector("fmi3GetEventIndicators", 2)[0] == ERROR
     me.i.expect("fmi3GetEventIndicators", "nEventIndicators = 2")
     assert me.set_states(np.concatenate([x[:12], [np.nan]])) == ERROR
-    me.i.expect("fmi3SetContinuousStates", "x[12] = NaN")
+    me.i.expect("fmi3SetContinuousStates", "continuousStates[12] = NaN")
     enter, terminate = c_bool(), c_bool()
     assert me.i.call("fmi3CompletedIntegratorStep", True, byref(enter), byref(terminate)) == OK
     assert not enter.value and not terminate.value

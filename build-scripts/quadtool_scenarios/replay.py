@@ -317,7 +317,8 @@ def scenario_meta(scenario: definition.Scenario, csv_path: Path, table=None) -> 
                    f"the replay ends at its last good state.")
     start_pose = None
     if len(table) == 0:
-        x0 = [float(plant[f"x[{i}]"]) for i in (1, 2, 3)]
+        # The initial position: the parameter x_start, or a start value bound to x itself.
+        x0 = [float(plant.get(f"x_start[{i}]", plant.get(f"x[{i}]", 0.0))) for i in (1, 2, 3)]
         start_pose = {"x": x0, "R": [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
                       "y": [x0[i] + d[i] for i in range(3)]}
         outcome = ("Refused at initialization: the controller rejected this set-up, so nothing ran; "
