@@ -247,12 +247,16 @@ def test_the_vehicle_is_on_screen_and_moves(browsed, scenario_id):
         shot = ARTEFACTS / f"{scenario_id}-{label}.png"
         with_vehicle, without = pixels(shot), pixels(shot.with_name(shot.stem + "-without-vehicle.png"))
         height, width = with_vehicle.shape[:2]
-        assert 0 <= box["left"] < box["right"] <= width and 0 <= box["top"] < box["bottom"] <= height, \
-            f"the vehicle's box {box} is not inside the {width} x {height} view"
-        top, bottom = int(box["top"]), int(np.ceil(box["bottom"]))
-        left, right = int(box["left"]), int(np.ceil(box["right"]))
+        # On screen: most of the projected box inside the view (a vehicle that climbs may leave
+        # a corner of its box above the frame, as jack_w1_least_force_rotors does), and the part
+        # inside showing the vehicle.
+        full = (box["right"] - box["left"]) * (box["bottom"] - box["top"])
+        top, bottom = max(0, int(box["top"])), min(height, int(np.ceil(box["bottom"])))
+        left, right = max(0, int(box["left"])), min(width, int(np.ceil(box["right"])))
+        area = max(0, bottom - top) * max(0, right - left)
+        assert full > 0 and area >= 0.5 * full, \
+            f"the vehicle's box {box} is mostly outside the {width} x {height} view"
         inside = np.abs(with_vehicle - without)[top:bottom, left:right].max(axis=2) > 0.1
-        area = (bottom - top) * (right - left)
         # The body covers a fair part of its own box (hub, arms, rotor discs; the box is axis-aligned,
         # so a vehicle seen tilted and edge-on fills less of it: 9.5 % in screwdriver_w1_tilted_hexa_35).
         assert inside.sum() >= max(30, 0.05 * area), f"{label}: only {inside.sum()} of {area} pixels show the vehicle"
